@@ -1,0 +1,28 @@
+# libalula: model, loader, config sections, assembly, solvers, output; and `alula`.
+add_subdirectory(config)
+
+add_library(alula_kernel STATIC
+  src/log.cpp
+  src/plugin/loader.cpp
+  src/plugin/registry.cpp
+  src/model/model.cpp
+  src/model/sections.cpp
+  src/model/builder.cpp
+  src/model/evaluate.cpp
+  src/model/schema_document.cpp
+  src/output/output.cpp
+  src/analysis/check.cpp
+  src/conformance/harness.cpp
+  src/run.cpp)
+target_include_directories(alula_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(alula_kernel
+  PUBLIC alula_config Alula::sdk Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json
+  PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+target_compile_options(alula_kernel PRIVATE ${ALULA_WARNINGS})
+
+add_executable(alula app/main.cpp)
+target_link_libraries(alula PRIVATE alula_kernel CLI11::CLI11)
+target_compile_options(alula PRIVATE ${ALULA_WARNINGS})
+# bin/ next to plugins/ in the build tree: the loader looks in <exe>/../plugins.
+set_target_properties(alula PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS alula RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

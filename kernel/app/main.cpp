@@ -1,0 +1,63 @@
+// alula: the command line tool.
+//   alula run CONFIG [-o OUTDIR] [--set /pointer=value ...]
+//   alula validate CONFIG [--set ...]
+//   alula plugins | describe TYPE | schema | conformance [PLUGIN.so|TYPE ...]
+// Exit status 0 on success, non-zero otherwise; errors are one line on stderr.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "alula/kernel/log.hpp"
+#include "alula/kernel/run.hpp"
+#include "alula/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace alula::kernel;
+  CLI::App app{"Alula: multibody simulation kernel for flexible flapping wings"};
+  app.set_version_flag("--version", ALULA_SDK_VERSION);
+  app.require_subcommand(1);
+  std::string level = "info";
+  app.add_option("--log-level", level, "trace, debug, info, warn, error, off")
+      ->default_val("info");
+
+  RunOptions ro;
+  std::string outdir;
+  auto* run = app.add_subcommand("run", "run the analysis of a config");
+  run->add_option("config", ro.config, "config file (JSON)")->required();
+  run->add_option("-o,--output", outdir, "output directory (default out/<config stem>)");
+  run->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
+      ->take_all();
+
+  auto* validate = app.add_subcommand("validate", "validate a config without running it");
+  validate->add_option("config", ro.config, "config file (JSON)")->required();
+  validate->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
+      ->take_all();
+
+  auto* plugins = app.add_subcommand("plugins", "list the plugins on the search path");
+  std::string type;
+  auto* describe = app.add_subcommand("describe", "describe a type and its parameters");
+  describe->add_option("type", type, "type name")->required();
+  auto* schema = app.add_subcommand("schema", "print the JSON Schema of configs");
+  std::vector<std::string> targets;
+  auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
+  conformance->add_option("targets", targets,
+                          "plugin files or type names (default: all)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (!set_log_level(level)) {
+    std::cerr << "alula: unknown --log-level '" << level
+              << "' (expected trace, debug, info, warn, error or off)\n";
+    return 2;
+  }
+  ro.output_dir = outdir;
+  if (*run) return command_run(ro);
+  if (*validate) return command_validate(ro);
+  if (*plugins) return command_plugins();
+  if (*describe) return command_describe(type);
+  if (*schema) return command_schema();
+  if (*conformance) return command_conformance(targets);
+  return 2;
+}

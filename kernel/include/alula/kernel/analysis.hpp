@@ -1,0 +1,26 @@
+// Running the analysis a config asks for.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "alula/kernel/builder.hpp"
+
+namespace alula::kernel {
+
+struct AnalysisResult {
+  bool ok = true;
+  std::string reason;    // why it failed
+  nlohmann::json where;  // when and where (time, lambda, instance)
+  nlohmann::json statistics = nlohmann::json::object();
+  nlohmann::json final_probes = nlohmann::json::object();
+  nlohmann::json details;  // analysis-specific section of summary.json
+};
+
+AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir);
+
+// "check": every residual and Jacobian once at the reference state.
+AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir);
+
+}  // namespace alula::kernel

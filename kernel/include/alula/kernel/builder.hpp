@@ -1,0 +1,47 @@
+// Building a Model from a config: the kernel's sections, validated in order, each
+// error naming the file and JSON pointer and what was expected.
+//
+//   alula        schema version of the config (1)
+//   title        free text
+//   plugins      extra plugins, by name or path (the search path is always loaded)
+//   constants    name -> number or expression of earlier constants
+//   drives       name -> expression of t, lambda and the constants
+//   nodes        [{label, position, orientation, velocity, angular_velocity}]
+//   node_sets    name -> [labels]
+//   contributions, constraints, aerodynamics, mappers
+//                [{type, label, <parameters of the type>}]
+//   analysis     {type, <parameters of the analysis>}
+//   output       {interval, vtu, probes: [{name, node, quantity, component}]}
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "alula/config/source.hpp"
+#include "alula/kernel/loader.hpp"
+#include "alula/kernel/model.hpp"
+#include "alula/kernel/registry.hpp"
+#include "alula/kernel/sections.hpp"
+
+namespace alula::kernel {
+
+// Loads the config's plugins and the search path into loader and registry.
+void load_plugins(const config::Source& src, Loader& loader, Registry& registry);
+
+struct BuiltModel {
+  std::unique_ptr<Model> model;
+  AnalysisSettings analysis;
+  OutputSettings output;
+};
+
+// Validates an instance object against its type's declaration and creates it; the
+// instance is added to the model. ConfigError (file, pointer) on any problem.
+Instance& add_instance(Model& m, const TypeEntry& entry, const nlohmann::json& obj,
+                       const std::string& pointer, const std::string& section,
+                       const std::string& label);
+
+// Validates every section and creates every instance (plugins must be loaded).
+BuiltModel build_model(const config::Source& src, const Registry& registry);
+
+}  // namespace alula::kernel

@@ -1,0 +1,50 @@
+// Finding and loading plugin shared objects, and checking their manifests.
+//
+// dlopen(RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE): every symbol resolves at load time,
+// nothing leaks into the global namespace, and a plugin is never unloaded, so no
+// function pointer or static of it can dangle while anything of it lives.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "alula/abi.h"
+
+namespace alula::kernel {
+
+struct LoadedPlugin {
+  std::string path;  // canonical file that was loaded
+  void* handle = nullptr;
+  const alula_manifest* manifest = nullptr;
+  std::vector<std::string> warnings;  // toolchain differences (reported, not refused)
+};
+
+// Checks a manifest against this kernel; throws PluginError naming both sides.
+void check_manifest(const alula_manifest& m, const std::string& path);
+
+// The directories searched for plugins named without a path, in order:
+// ALULA_PLUGIN_PATH (colon-separated), then <exe>/../lib/alula/plugins (the same
+// relative place in the build tree and in the install tree).
+std::vector<std::filesystem::path> plugin_search_path();
+
+// "core" -> libalula_core.so on the search path; a name with '/' or ending in ".so"
+// is a path (relative to base_dir if relative).
+std::filesystem::path resolve_plugin(const std::string& name_or_path,
+                                     const std::filesystem::path& base_dir);
+
+class Loader {
+ public:
+  // Loads (once per canonical path) and checks the manifest.
+  const LoadedPlugin& load(const std::filesystem::path& file);
+  // Every libalula_*.so in the search path; failures of these are returned as
+  // messages, not thrown (a broken file there must not stop unrelated runs).
+  std::vector<std::string> load_search_path();
+  const std::vector<std::unique_ptr<LoadedPlugin>>& plugins() const { return plugins_; }
+
+ private:
+  std::vector<std::unique_ptr<LoadedPlugin>> plugins_;
+};
+
+}  // namespace alula::kernel

@@ -1,0 +1,83 @@
+// The model: nodes, node sets, drives, and the plugin instances built from a config.
+// It owns every instance and destroys them (in reverse order of creation) before the
+// plugins that made them could ever go away (plugins are never unloaded).
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "alula/abi.h"
+#include "alula/config/drives.hpp"
+#include "alula/config/expressions.hpp"
+#include "alula/kernel/registry.hpp"
+
+namespace alula::kernel {
+
+class Model;
+
+struct NodeRecord {
+  std::string label;
+  std::string pointer;  // where in the config it was declared
+  Eigen::Vector3d x0 = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d v0 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w0 = Eigen::Vector3d::Zero();
+};
+
+// One plugin instance: the plugin's handle, what it declared, and the host services
+// table handed to it (ctx points back here).
+struct Instance {
+  std::string label;
+  std::string section;  // "contributions", "constraints", "aerodynamics", "mappers"
+  std::string pointer;  // JSON pointer of its config object
+  const TypeEntry* type = nullptr;
+  void* self = nullptr;
+  alula_instance_info info{};
+  alula_host host{};
+  Model* model = nullptr;
+
+  int kind() const { return type->decl->kind; }
+  uint32_t flags() const { return type->decl->flags | info.flags; }
+  const alula_type_vtable& vt() const { return *type->decl->vtable; }
+  std::string type_name() const { return type->decl->name; }
+  // "contribution 'spring1' (type spring, plugin /path/libalula_core.so)"
+  std::string describe() const;
+  alula_index n_rows() const { return 6 * info.n_nodes + info.n_internal; }
+  alula_index n_cols() const { return 12 * info.n_nodes + info.n_internal; }
+};
+
+class Model {
+ public:
+  Model() = default;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+  ~Model();
+
+  std::string file;  // config file the model came from
+  std::vector<NodeRecord> nodes;
+  std::unordered_map<std::string, alula_index> node_ids;
+  std::map<std::string, std::vector<alula_index>> node_sets;
+  config::Constants constants;
+  std::optional<config::DriveTable> drives;  // made once the constants are known
+  std::vector<std::unique_ptr<Instance>> instances;
+  std::unordered_map<std::string, Instance*> by_label;
+
+  // Current kinematics the host services report (the solvers keep it up to date).
+  std::vector<alula_node_state> state;
+  double time = 0.0;
+  double lambda = 0.0;
+
+  // Node states at the reference configuration (x0, R0, v0, w0, zero accelerations).
+  void reset_state_to_reference();
+  Instance* find_instance(const std::string& label) const;
+};
+
+// Fills the host-services table of an instance (ctx = the instance).
+void install_host_services(Instance& inst);
+
+}  // namespace alula::kernel

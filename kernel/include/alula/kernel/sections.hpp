@@ -1,0 +1,44 @@
+// Declarations of the kernel's own config sections, in the same form as a plugin's
+// parameters, so the same validator checks them and the same generator documents them.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "alula/params.hpp"
+
+namespace alula::kernel {
+
+// Keys of an instance object that are not parameters of its type.
+const std::vector<std::string>& instance_reserved_keys();
+
+const ParamSpec& node_section_spec();
+// Analysis types the kernel knows, each with its parameter declaration.
+struct AnalysisType {
+  std::string name, doc;
+  ParamSpec spec;
+};
+const std::vector<AnalysisType>& analysis_types();
+const ParamSpec& output_section_spec();
+const ParamSpec& probe_spec();
+
+struct Probe {
+  std::string name;
+  alula_index node = 0;
+  std::string quantity;   // position, displacement, rotation_vector, velocity, ...
+  std::string component;  // x, y, z, norm
+};
+
+struct AnalysisSettings {
+  std::string type = "check";
+  nlohmann::json params;  // validated values, by name
+};
+
+struct OutputSettings {
+  double interval = 0.0;
+  bool vtu = true;
+  std::vector<Probe> probes;
+};
+
+}  // namespace alula::kernel

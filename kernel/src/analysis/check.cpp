@@ -1,0 +1,69 @@
+#include <cmath>
+
+#include "alula/kernel/analysis.hpp"
+#include "alula/kernel/evaluate.hpp"
+#include "alula/kernel/output.hpp"
+
+using nlohmann::json;
+
+namespace alula::kernel {
+
+AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir) {
+  if (b.analysis.type == "check") return run_check(b, dir);
+  throw KernelError("internal: analysis type '" + b.analysis.type + "' has no solver");
+}
+
+AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
+  Model& m = *b.model;
+  AnalysisResult r;
+  m.time = b.analysis.params.value("time", 0.0);
+  m.lambda = b.analysis.params.value("lambda", 1.0);
+  m.reset_state_to_reference();
+
+  ProbeWriter probes(dir / "probes.csv", "lambda", b.output.probes);
+  json per = json::array();
+  long residual_calls = 0, jacobian_calls = 0;
+  Eigen::VectorXd f;
+  Eigen::MatrixXd J;
+  for (const auto& inst : m.instances) {
+    if (inst->kind() != ALULA_KIND_CONTRIBUTION && inst->kind() != ALULA_KIND_CONSTRAINT)
+      continue;
+    const InstanceEvalInput in = gather(*inst, m);
+    const alula_eval ev = in.eval(m.time, m.lambda, ALULA_ANALYSIS_CHECK, 0);
+    try {
+      instance_residual(*inst, ev, f);
+      ++residual_calls;
+      instance_jacobian(*inst, ev, 1.0, 0.0, J);
+      ++jacobian_calls;
+    } catch (const HookError& e) {
+      r.ok = false;
+      r.reason = e.what();
+      r.where = {{"instance", inst->label},
+                 {"pointer", inst->pointer},
+                 {"time", m.time},
+                 {"lambda", m.lambda}};
+      break;
+    }
+    if (!f.allFinite()) {
+      r.ok = false;
+      r.reason = inst->describe() + ": residual is not finite at the reference state";
+      r.where = {{"instance", inst->label}, {"pointer", inst->pointer}};
+      break;
+    }
+    per.push_back({{"label", inst->label},
+                   {"type", inst->type_name()},
+                   {"residual_norm", f.norm()},
+                   {"jacobian_norm", J.norm()}});
+  }
+  probes.row(m.lambda, m);
+  probes.flush();
+  r.statistics = {{"residual_evaluations", residual_calls},
+                  {"jacobian_evaluations", jacobian_calls}};
+  const auto cols = probe_columns(b.output.probes);
+  const auto vals = probe_values(b.output.probes, m);
+  for (std::size_t i = 0; i < cols.size(); ++i) r.final_probes[cols[i]] = vals[i];
+  r.details = {{"instances", per}};
+  return r;
+}
+
+}  // namespace alula::kernel

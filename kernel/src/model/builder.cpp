@@ -1,0 +1,433 @@
+#include "alula/kernel/builder.hpp"
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <set>
+
+#include "alula/config/error.hpp"
+#include "alula/config/names.hpp"
+#include "alula/config/params.hpp"
+#include "alula/kernel/error.hpp"
+#include "alula/kernel/log.hpp"
+#include "alula/rotation.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace alula::kernel {
+namespace {
+
+const char* const kSections[] = {
+    "alula",   "title",     "plugins",       "constants",   "drives",
+    "nodes",   "node_sets", "contributions", "constraints", "aerodynamics",
+    "mappers", "analysis",  "output"};
+
+struct InstanceSection {
+  const char* name;
+  int kind;
+};
+const InstanceSection kInstanceSections[] = {
+    {"contributions", ALULA_KIND_CONTRIBUTION},
+    {"constraints", ALULA_KIND_CONSTRAINT},
+    {"aerodynamics", ALULA_KIND_AERO_MODEL},
+    {"mappers", ALULA_KIND_MAPPER},
+};
+
+[[noreturn]] void fail(const std::string& file, const std::string& ptr,
+                       const std::string& m) {
+  throw config::ConfigError(file, ptr, m);
+}
+
+// Node labels, node sets and drives as the parameter validator sees them.
+class ModelResolver : public config::Resolver {
+ public:
+  explicit ModelResolver(Model& m) : m_(m) {}
+  std::optional<alula_index> node(std::string_view label) const override {
+    auto it = m_.node_ids.find(std::string(label));
+    if (it == m_.node_ids.end()) return std::nullopt;
+    return it->second;
+  }
+  std::vector<std::string> node_labels() const override {
+    std::vector<std::string> l;
+    l.reserve(m_.nodes.size());
+    for (const auto& n : m_.nodes) l.push_back(n.label);
+    return l;
+  }
+  std::optional<std::vector<alula_index>> node_set(std::string_view name) const override {
+    auto it = m_.node_sets.find(std::string(name));
+    if (it == m_.node_sets.end()) return std::nullopt;
+    return it->second;
+  }
+  alula_index drive(const json& value, const std::string& pointer) override {
+    if (!m_.drives) m_.drives.emplace(m_.constants);
+    return m_.drives->add_inline(value, config::Where{m_.file, pointer});
+  }
+
+ private:
+  Model& m_;
+};
+
+const json& member_or_null(const json& obj, const char* key) {
+  static const json null_value;
+  auto it = obj.find(key);
+  return it == obj.end() ? null_value : *it;
+}
+
+Eigen::Vector3d vec3_of(const alula_param_value& v) {
+  return {v.reals[0], v.reals[1], v.reals[2]};
+}
+
+const alula_param_value& value_named(const config::ResolvedParams& p, const char* name) {
+  for (const auto& v : p.values())
+    if (std::string_view(v.name) == name) return v;
+  throw KernelError(std::string("internal: no parameter ") + name);
+}
+
+Eigen::Vector3d read_vec3(const json& j, const std::string& file, const std::string& ptr,
+                          const config::Constants& c) {
+  if (!j.is_array() || j.size() != 3) fail(file, ptr, "expected an array of 3 numbers");
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k)
+    v[k] = c.number(j[k], config::Where{file, ptr + "/" + std::to_string(k)});
+  return v;
+}
+
+// {"rotation_vector": [..]} | {"axis": [..], "angle": a} | {"x": [..], "y": [..]}
+Eigen::Matrix3d read_orientation(const json& j, const std::string& file,
+                                 const std::string& ptr, const config::Constants& c) {
+  const char* expected =
+      "expected {\"rotation_vector\": [3 numbers]}, {\"axis\": [3 numbers], \"angle\": "
+      "number} or {\"x\": [3 numbers], \"y\": [3 numbers]}";
+  if (!j.is_object()) fail(file, ptr, expected);
+  std::set<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.insert(it.key());
+  if (keys == std::set<std::string>{"rotation_vector"}) {
+    return so3::exp(read_vec3(j["rotation_vector"], file, ptr + "/rotation_vector", c));
+  }
+  if (keys == std::set<std::string>{"axis", "angle"}) {
+    Eigen::Vector3d axis = read_vec3(j["axis"], file, ptr + "/axis", c);
+    if (axis.norm() == 0.0) fail(file, ptr + "/axis", "the axis must not be zero");
+    const double angle = c.number(j["angle"], config::Where{file, ptr + "/angle"});
+    return so3::exp(Eigen::Vector3d(axis.normalized() * angle));
+  }
+  if (keys == std::set<std::string>{"x", "y"}) {
+    const Eigen::Vector3d x = read_vec3(j["x"], file, ptr + "/x", c);
+    const Eigen::Vector3d y = read_vec3(j["y"], file, ptr + "/y", c);
+    const Eigen::Vector3d z = x.cross(y);
+    if (x.norm() == 0.0 || z.norm() <= 1e-12 * x.norm() * y.norm())
+      fail(file, ptr, "x and y must be non-zero and not parallel");
+    Eigen::Matrix3d R;
+    R.col(0) = x.normalized();
+    R.col(2) = z.normalized();
+    R.col(1) = R.col(2).cross(R.col(0));
+    return R;
+  }
+  fail(file, ptr, expected);
+}
+
+void read_constants(const json& root, Model& m) {
+  const json& j = member_or_null(root, "constants");
+  if (j.is_null()) return;
+  if (!j.is_object()) fail(m.file, "/constants", "expected an object of name: number");
+  m.constants.define_all(j, config::Where{m.file, "/constants"});
+}
+
+void read_drives(const json& root, Model& m) {
+  m.drives.emplace(m.constants);
+  const json& j = member_or_null(root, "drives");
+  if (j.is_null()) return;
+  if (!j.is_object()) fail(m.file, "/drives", "expected an object of name: expression");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    m.drives->add_named(it.key(), it.value(),
+                        config::Where{m.file, "/drives"}.child(it.key()));
+}
+
+void read_nodes(const json& root, Model& m, ModelResolver& resolver) {
+  const json& j = member_or_null(root, "nodes");
+  if (j.is_null()) return;
+  if (!j.is_array()) fail(m.file, "/nodes", "expected an array of node objects");
+  const auto& decls = node_section_spec().decls();
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string ptr = "/nodes/" + std::to_string(i);
+    const auto p =
+        config::validate_params(decls.data(), static_cast<alula_index>(decls.size()),
+                                j[i], m.file, ptr, m.constants, resolver, {});
+    NodeRecord n;
+    n.label = value_named(p, "label").text;
+    n.pointer = ptr;
+    if (n.label.empty()) fail(m.file, ptr + "/label", "a node label must not be empty");
+    if (m.node_ids.count(n.label) != 0)
+      fail(m.file, ptr + "/label",
+           "duplicate node label '" + n.label + "' (first at " +
+               m.nodes[static_cast<std::size_t>(m.node_ids[n.label])].pointer + ")");
+    n.x0 = vec3_of(value_named(p, "position"));
+    if (value_named(p, "orientation").given)
+      n.R0 = read_orientation(j[i]["orientation"], m.file, ptr + "/orientation",
+                              m.constants);
+    n.v0 = vec3_of(value_named(p, "velocity"));
+    n.w0 = vec3_of(value_named(p, "angular_velocity"));
+    m.node_ids[n.label] = static_cast<alula_index>(m.nodes.size());
+    m.nodes.push_back(std::move(n));
+  }
+}
+
+void read_node_sets(const json& root, Model& m) {
+  const json& j = member_or_null(root, "node_sets");
+  if (j.is_null()) return;
+  if (!j.is_object())
+    fail(m.file, "/node_sets", "expected an object of name: [node labels]");
+  ModelResolver r(m);
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string ptr = "/node_sets/" + it.key();
+    if (!it.value().is_array()) fail(m.file, ptr, "expected an array of node labels");
+    std::vector<alula_index> ids;
+    for (std::size_t k = 0; k < it.value().size(); ++k) {
+      const json& l = it.value()[k];
+      const std::string lp = ptr + "/" + std::to_string(k);
+      if (!l.is_string()) fail(m.file, lp, "expected a node label (string)");
+      auto id = r.node(l.get<std::string>());
+      if (!id)
+        fail(m.file, lp,
+             "unknown node '" + l.get<std::string>() + "'; " +
+                 config::suggest(l.get<std::string>(), r.node_labels(), "node"));
+      ids.push_back(*id);
+    }
+    m.node_sets[it.key()] = std::move(ids);
+  }
+}
+
+void create_instance(Model& m, const Registry& registry, const json& obj,
+                     const std::string& ptr, const InstanceSection& sec,
+                     std::size_t index_in_section) {
+  if (!obj.is_object()) fail(m.file, ptr, "expected an object with a \"type\"");
+  const json& t = member_or_null(obj, "type");
+  if (!t.is_string()) fail(m.file, ptr, "missing \"type\" (a registered type name)");
+  const std::string type = t.get<std::string>();
+  const TypeEntry* entry = registry.find(type);
+  if (entry == nullptr)
+    fail(m.file, ptr + "/type",
+         "unknown type '" + type + "'; " +
+             config::suggest(type, registry.names(), "type") +
+             " (`alula plugins` lists the known types)");
+  if (entry->decl->kind != sec.kind)
+    fail(m.file, ptr + "/type",
+         "type '" + type + "' is a " + kind_name(entry->decl->kind) + ", but \"" +
+             sec.name + "\" holds " + kind_name(sec.kind) + "s");
+
+  std::string label;
+  const json& l = member_or_null(obj, "label");
+  if (l.is_null()) {
+    label = type + "_" + std::to_string(index_in_section);
+  } else if (l.is_string() && !l.get<std::string>().empty()) {
+    label = l.get<std::string>();
+  } else {
+    fail(m.file, ptr + "/label", "expected a non-empty string");
+  }
+  add_instance(m, *entry, obj, ptr, sec.name, label);
+}
+
+}  // namespace
+
+Instance& add_instance(Model& m, const TypeEntry& entry, const json& obj,
+                       const std::string& ptr, const std::string& section,
+                       const std::string& label) {
+  ModelResolver resolver(m);
+  const std::string type = entry.decl->name;
+  auto inst = std::make_unique<Instance>();
+  inst->section = section;
+  inst->pointer = ptr;
+  inst->type = &entry;
+  inst->model = &m;
+  inst->label = label;
+  if (Instance* other = m.find_instance(inst->label))
+    fail(m.file, ptr + "/label",
+         "duplicate label '" + inst->label + "' (first at " + other->pointer + ")");
+
+  const alula_type_decl& d = *entry.decl;
+  const auto params =
+      config::validate_params(d.params, d.n_params, obj, m.file, ptr, m.constants,
+                              resolver, instance_reserved_keys());
+  install_host_services(*inst);
+  alula_message msg{};
+  void* self = nullptr;
+  alula_instance_info info{};
+  const alula_status s = d.vtable->create(
+      &inst->host, params.values().data(),
+      static_cast<alula_index>(params.values().size()), &self, &info, &msg);
+  if (s != ALULA_OK || self == nullptr) {
+    fail(m.file, ptr,
+         std::string(kind_name(d.kind)) + " '" + inst->label + "' of type " + type +
+             " (plugin " + entry.plugin->path + ") refused its parameters: " +
+             (msg.text[0] != '\0' ? msg.text : "no message"));
+  }
+  inst->self = self;
+  inst->info = info;
+  Instance* raw = inst.get();
+  m.by_label[raw->label] = raw;
+  m.instances.push_back(std::move(inst));
+
+  // What the instance declared must make sense before anything uses it.
+  auto bad = [&](const std::string& what) {
+    fail(m.file, ptr, raw->describe() + " declared " + what);
+  };
+  if (info.n_nodes < 0 || (info.n_nodes > 0 && info.nodes == nullptr))
+    bad("a malformed node list");
+  for (alula_index k = 0; k < info.n_nodes; ++k)
+    if (info.nodes[k] < 0 || static_cast<std::size_t>(info.nodes[k]) >= m.nodes.size())
+      bad("node id " + std::to_string(info.nodes[k]) + ", which does not exist");
+  if (info.n_internal < 0) bad("a negative number of internal unknowns");
+  if (d.kind == ALULA_KIND_CONSTRAINT && info.n_internal == 0)
+    bad("no constraint equations");
+  if (info.n_outputs < 0 || (info.n_outputs > 0 && info.outputs == nullptr))
+    bad("a malformed output field list");
+  if (info.n_pattern > 0 &&
+      (info.pattern_rows == nullptr || info.pattern_cols == nullptr))
+    bad("a malformed sparsity pattern");
+  return *raw;
+}
+
+namespace {
+
+void read_instances(const json& root, Model& m, const Registry& registry) {
+  for (const auto& sec : kInstanceSections) {
+    const json& j = member_or_null(root, sec.name);
+    if (j.is_null()) continue;
+    const std::string sp = std::string("/") + sec.name;
+    if (!j.is_array()) fail(m.file, sp, "expected an array of objects with a \"type\"");
+    for (std::size_t i = 0; i < j.size(); ++i)
+      create_instance(m, registry, j[i], sp + "/" + std::to_string(i), sec, i);
+  }
+}
+
+AnalysisSettings read_analysis(const json& root, Model& m, ModelResolver& resolver) {
+  AnalysisSettings a;
+  const json& j = member_or_null(root, "analysis");
+  if (j.is_null())
+    fail(m.file, "/analysis", "missing section \"analysis\" ({\"type\": ...})");
+  if (!j.is_object()) fail(m.file, "/analysis", "expected an object with a \"type\"");
+  const json& t = member_or_null(j, "type");
+  std::vector<std::string> names;
+  for (const auto& at : analysis_types()) names.push_back(at.name);
+  if (!t.is_string())
+    fail(m.file, "/analysis", "missing \"type\" (one of the analysis types)");
+  for (const auto& at : analysis_types()) {
+    if (at.name != t.get<std::string>()) continue;
+    const auto& decls = at.spec.decls();
+    const auto p = config::validate_params(
+        decls.data(), static_cast<alula_index>(decls.size()), j, m.file, "/analysis",
+        m.constants, resolver, {"type", "comment"});
+    a.type = at.name;
+    for (const auto& v : p.values()) {
+      switch (v.type) {
+        case ALULA_PARAM_REAL:
+          a.params[v.name] = v.real;
+          break;
+        case ALULA_PARAM_INTEGER:
+          a.params[v.name] = v.integer;
+          break;
+        case ALULA_PARAM_BOOL:
+          a.params[v.name] = v.integer != 0;
+          break;
+        default:
+          a.params[v.name] = v.text != nullptr ? v.text : "";
+          break;
+      }
+    }
+    return a;
+  }
+  fail(m.file, "/analysis/type",
+       "unknown analysis type '" + t.get<std::string>() + "'; " +
+           config::suggest(t.get<std::string>(), names, "analysis type"));
+}
+
+OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver) {
+  OutputSettings o;
+  const json& j = member_or_null(root, "output");
+  if (j.is_null()) return o;
+  const auto& decls = output_section_spec().decls();
+  const auto p =
+      config::validate_params(decls.data(), static_cast<alula_index>(decls.size()), j,
+                              m.file, "/output", m.constants, resolver, {});
+  o.interval = value_named(p, "interval").real;
+  o.vtu = value_named(p, "vtu").integer != 0;
+  const json& probes = member_or_null(j, "probes");
+  if (probes.is_null()) return o;
+  if (!probes.is_array())
+    fail(m.file, "/output/probes", "expected an array of probe objects");
+  const auto& pd = probe_spec().decls();
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    const std::string ptr = "/output/probes/" + std::to_string(i);
+    const auto q =
+        config::validate_params(pd.data(), static_cast<alula_index>(pd.size()), probes[i],
+                                m.file, ptr, m.constants, resolver, {});
+    Probe pr;
+    pr.name = value_named(q, "name").text;
+    pr.node = value_named(q, "node").integer;
+    pr.quantity = value_named(q, "quantity").text;
+    pr.component = value_named(q, "component").text;
+    if (!seen.insert(pr.name).second)
+      fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");
+    o.probes.push_back(std::move(pr));
+  }
+  return o;
+}
+
+}  // namespace
+
+void load_plugins(const config::Source& src, Loader& loader, Registry& registry) {
+  const json& j = member_or_null(src.root, "plugins");
+  if (!j.is_null()) {
+    if (!j.is_array())
+      fail(src.file, "/plugins", "expected an array of plugin names or paths");
+    const fs::path base = fs::path(src.file).parent_path();
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string ptr = "/plugins/" + std::to_string(i);
+      if (!j[i].is_string())
+        fail(src.file, ptr, "expected a plugin name or path (string)");
+      try {
+        registry.add(loader.load(resolve_plugin(j[i].get<std::string>(), base)));
+      } catch (const KernelError& e) {
+        fail(src.file, ptr, e.what());
+      }
+    }
+  }
+  for (const auto& problem : loader.load_search_path())
+    log().warn("skipped a plugin on the search path: {}", problem);
+  for (const auto& p : loader.plugins()) registry.add(*p);
+}
+
+BuiltModel build_model(const config::Source& src, const Registry& registry) {
+  BuiltModel b;
+  b.model = std::make_unique<Model>();
+  Model& m = *b.model;
+  m.file = src.file;
+  const json& root = src.root;
+
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    bool known = false;
+    for (const char* s : kSections) known = known || it.key() == s;
+    if (!known) {
+      std::vector<std::string> names(std::begin(kSections), std::end(kSections));
+      fail(m.file, "/" + it.key(),
+           "unknown section '" + it.key() + "'; " +
+               config::suggest(it.key(), names, "section"));
+    }
+  }
+  const json& version = member_or_null(root, "alula");
+  if (!version.is_number_integer() || version.get<long long>() != 1)
+    fail(m.file, "/alula", "expected the config schema version: \"alula\": 1");
+
+  ModelResolver resolver(m);
+  read_constants(root, m);
+  read_drives(root, m);
+  read_nodes(root, m, resolver);
+  read_node_sets(root, m);
+  m.reset_state_to_reference();
+  read_instances(root, m, registry);
+  b.analysis = read_analysis(root, m, resolver);
+  b.output = read_output(root, m, resolver);
+  return b;
+}
+
+}  // namespace alula::kernel

@@ -1,0 +1,135 @@
+#include "alula/kernel/model.hpp"
+
+#include <cstring>
+
+#include "alula/kernel/log.hpp"
+
+namespace alula::kernel {
+
+std::string Instance::describe() const {
+  std::string k = kind_name(kind());
+  return k + " '" + label + "' (type " + type_name() + ", plugin " + type->plugin->path +
+         ")";
+}
+
+Model::~Model() {
+  for (auto it = instances.rbegin(); it != instances.rend(); ++it) {
+    Instance& inst = **it;
+    if (inst.self != nullptr) inst.vt().destroy(inst.self);
+    inst.self = nullptr;
+  }
+}
+
+void Model::reset_state_to_reference() {
+  state.assign(nodes.size(), alula_node_state{});
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const NodeRecord& n = nodes[i];
+    alula_node_state& s = state[i];
+    Eigen::Map<Eigen::Vector3d>(s.x) = n.x0;
+    Eigen::Map<Eigen::Matrix3d>(s.R) = n.R0;
+    Eigen::Map<Eigen::Vector3d>(s.v) = n.v0;
+    Eigen::Map<Eigen::Vector3d>(s.w) = n.w0;
+  }
+}
+
+Instance* Model::find_instance(const std::string& label) const {
+  auto it = by_label.find(label);
+  return it == by_label.end() ? nullptr : it->second;
+}
+
+namespace {
+
+Instance& self_of(void* ctx) {
+  return *static_cast<Instance*>(ctx);
+}
+
+void host_log(void* ctx, int32_t level, const char* message) {
+  const Instance& i = self_of(ctx);
+  const char* m = message != nullptr ? message : "";
+  switch (level) {
+    case ALULA_LOG_TRACE:
+      log().trace("{}: {}", i.label, m);
+      break;
+    case ALULA_LOG_DEBUG:
+      log().debug("{}: {}", i.label, m);
+      break;
+    case ALULA_LOG_INFO:
+      log().info("{}: {}", i.label, m);
+      break;
+    case ALULA_LOG_WARN:
+      log().warn("{}: {}", i.label, m);
+      break;
+    default:
+      log().error("{}: {}", i.label, m);
+      break;
+  }
+}
+
+alula_status host_node_state(void* ctx, alula_index node, alula_node_state* out) {
+  const Model& m = *self_of(ctx).model;
+  if (node < 0 || static_cast<std::size_t>(node) >= m.state.size() || out == nullptr)
+    return ALULA_FATAL;
+  *out = m.state[static_cast<std::size_t>(node)];
+  return ALULA_OK;
+}
+
+alula_status host_node_reference(void* ctx, alula_index node, alula_real x0[3],
+                                 alula_real R0[9]) {
+  const Model& m = *self_of(ctx).model;
+  if (node < 0 || static_cast<std::size_t>(node) >= m.nodes.size()) return ALULA_FATAL;
+  const NodeRecord& n = m.nodes[static_cast<std::size_t>(node)];
+  if (x0 != nullptr) Eigen::Map<Eigen::Vector3d>{x0} = n.x0;
+  if (R0 != nullptr) Eigen::Map<Eigen::Matrix3d>{R0} = n.R0;
+  return ALULA_OK;
+}
+
+alula_real host_time(void* ctx) {
+  return self_of(ctx).model->time;
+}
+alula_real host_lambda(void* ctx) {
+  return self_of(ctx).model->lambda;
+}
+
+alula_status host_drive(void* ctx, alula_index drive, alula_real t, alula_real lambda,
+                        alula_real out[3]) {
+  const Model& m = *self_of(ctx).model;
+  if (!m.drives || drive < 0 || drive >= m.drives->size() || out == nullptr)
+    return ALULA_FATAL;
+  m.drives->eval(drive, t, lambda, out);
+  return ALULA_OK;
+}
+
+alula_status host_find(void* ctx, const char* label, int32_t kind,
+                       alula_instance_ref* out) {
+  const Model& m = *self_of(ctx).model;
+  if (label == nullptr || out == nullptr) return ALULA_FATAL;
+  const Instance* i = m.find_instance(label);
+  if (i == nullptr || i->self == nullptr || (kind != 0 && i->kind() != kind))
+    return ALULA_FATAL;
+  out->self = i->self;
+  out->vtable = &i->vt();
+  out->info = &i->info;
+  out->kind = i->kind();
+  out->type_name = i->type->decl->name;
+  return ALULA_OK;
+}
+
+const char* host_label(void* ctx) {
+  return self_of(ctx).label.c_str();
+}
+
+}  // namespace
+
+void install_host_services(Instance& inst) {
+  inst.host.ctx = &inst;
+  inst.host.log = &host_log;
+  inst.host.node_state = &host_node_state;
+  inst.host.node_reference = &host_node_reference;
+  inst.host.time = &host_time;
+  inst.host.load_parameter = &host_lambda;
+  inst.host.drive = &host_drive;
+  inst.host.find_instance = &host_find;
+  inst.host.instance_label = &host_label;
+}
+
+}  // namespace alula::kernel

@@ -1,0 +1,118 @@
+#include "alula/kernel/output.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iomanip>
+#include <sstream>
+
+#include "alula/kernel/error.hpp"
+#include "alula/rotation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace alula::kernel {
+
+void prepare_output_directory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw KernelError("output directory " + dir.string() +
+                      " cannot be created: " + ec.message());
+  const fs::path probe = dir / ".alula_write_test";
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (f == nullptr)
+    throw KernelError("output directory " + dir.string() +
+                      " cannot be written: " + std::strerror(errno));
+  std::fclose(f);
+  fs::remove(probe, ec);
+}
+
+void write_summary(const fs::path& dir, const nlohmann::json& summary) {
+  const fs::path tmp = dir / "summary.json.tmp";
+  {
+    std::ofstream o(tmp);
+    if (!o) throw KernelError("cannot write " + tmp.string());
+    o << summary.dump(2) << "\n";
+  }
+  std::error_code ec;
+  fs::rename(tmp, dir / "summary.json", ec);
+  if (ec)
+    throw KernelError("cannot write " + (dir / "summary.json").string() + ": " +
+                      ec.message());
+}
+
+std::vector<std::string> probe_columns(const std::vector<Probe>& probes) {
+  std::vector<std::string> c;
+  for (const auto& p : probes) {
+    if (p.component == "all") {
+      for (const char* s : {"_x", "_y", "_z"}) c.push_back(p.name + s);
+    } else {
+      c.push_back(p.name);
+    }
+  }
+  return c;
+}
+
+namespace {
+
+Eigen::Vector3d probe_vector(const Probe& p, const Model& m) {
+  const alula_node_state& s = m.state[static_cast<std::size_t>(p.node)];
+  const NodeRecord& n = m.nodes[static_cast<std::size_t>(p.node)];
+  const Eigen::Map<const Eigen::Vector3d> x(s.x), v(s.v), w(s.w);
+  const Eigen::Map<const Eigen::Matrix3d> R(s.R);
+  if (p.quantity == "position") return x;
+  if (p.quantity == "displacement") return x - n.x0;
+  if (p.quantity == "rotation_vector")
+    return so3::log(Eigen::Matrix3d(R * n.R0.transpose()));
+  if (p.quantity == "velocity") return v;
+  if (p.quantity == "angular_velocity") return w;
+  throw KernelError("internal: unknown probe quantity " + p.quantity);
+}
+
+}  // namespace
+
+std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m) {
+  std::vector<double> out;
+  for (const auto& p : probes) {
+    const Eigen::Vector3d v = probe_vector(p, m);
+    if (p.component == "all") {
+      out.insert(out.end(), {v[0], v[1], v[2]});
+    } else if (p.component == "norm") {
+      out.push_back(v.norm());
+    } else {
+      out.push_back(v[p.component[0] - 'x']);
+    }
+  }
+  return out;
+}
+
+ProbeWriter::ProbeWriter(const fs::path& file, const std::string& abscissa,
+                         const std::vector<Probe>& probes)
+    : out_(file), probes_(&probes) {
+  if (!out_) throw KernelError("cannot write " + file.string());
+  out_ << abscissa;
+  for (const auto& c : probe_columns(probes)) out_ << "," << c;
+  out_ << "\n";
+  out_ << std::setprecision(12);
+}
+
+void ProbeWriter::row(double abscissa, const Model& m) {
+  out_ << abscissa;
+  for (double v : probe_values(*probes_, m)) out_ << "," << v;
+  out_ << "\n";
+  ++rows_;
+}
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  std::ostringstream o;
+  o << std::hex << std::setw(16) << std::setfill('0') << h;
+  return o.str();
+}
+
+}  // namespace alula::kernel

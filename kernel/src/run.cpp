@@ -1,0 +1,235 @@
+#include "alula/kernel/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "alula/config/error.hpp"
+#include "alula/config/names.hpp"
+#include "alula/config/overrides.hpp"
+#include "alula/config/source.hpp"
+#include "alula/kernel/analysis.hpp"
+#include "alula/kernel/builder.hpp"
+#include "alula/kernel/conformance.hpp"
+#include "alula/kernel/error.hpp"
+#include "alula/kernel/log.hpp"
+#include "alula/kernel/output.hpp"
+#include "alula/kernel/schema_document.hpp"
+#include "alula/version.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace alula::kernel {
+namespace {
+
+config::Source load_config(const RunOptions& o, std::vector<std::string>& applied) {
+  config::Source src = config::load_file(o.config);
+  for (const auto& s : o.overrides) {
+    config::apply_override(src, s);
+    applied.push_back(s);
+  }
+  return src;
+}
+
+// Every error the tool reports ends here: one line, non-zero exit.
+template <class Fn>
+int guarded(Fn&& fn) {
+  try {
+    return fn();
+  } catch (const config::ConfigError& e) {
+    log().error("{}", e.what());
+  } catch (const KernelError& e) {
+    log().error("{}", e.what());
+  } catch (const std::exception& e) {
+    log().error("{}", e.what());
+  }
+  return 1;
+}
+
+}  // namespace
+
+int command_run(const RunOptions& o) {
+  return guarded([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<std::string> applied;
+    config::Source src = load_config(o, applied);
+    const fs::path dir =
+        o.output_dir.empty() ? fs::path("out") / fs::path(o.config).stem() : o.output_dir;
+    prepare_output_directory(dir);
+
+    json summary;
+    summary["alula_version"] = ALULA_SDK_VERSION;
+    summary["config"] = o.config;
+    summary["config_hash"] = fnv1a_hex(src.root.dump());
+    summary["overrides"] = applied;
+    summary["status"] = "running";
+    auto finish = [&](const std::string& status) {
+      summary["status"] = status;
+      summary["wall_time_s"] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      write_summary(dir, summary);
+    };
+    try {
+      Loader loader;
+      Registry registry;
+      load_plugins(src, loader, registry);
+      json plugins = json::array();
+      for (const auto& p : loader.plugins())
+        plugins.push_back({{"name", p->manifest->plugin_name},
+                           {"version", p->manifest->plugin_version},
+                           {"path", p->path}});
+      summary["plugins"] = plugins;
+      BuiltModel b = build_model(src, registry);
+      summary["analysis"] = b.analysis.type;
+      summary["model"] = {{"nodes", b.model->nodes.size()},
+                          {"instances", b.model->instances.size()}};
+      const AnalysisResult r = run_analysis(b, dir);
+      summary["statistics"] = r.statistics;
+      summary["probes"] = r.final_probes;
+      if (!r.details.is_null()) summary[b.analysis.type] = r.details;
+      if (!r.ok) {
+        summary["reason"] = r.reason;
+        summary["where"] = r.where;
+        finish("failed");
+        log().error("{}", r.reason);
+        return 1;
+      }
+      finish("ok");
+      log().info("{} analysis finished; output in {}", b.analysis.type, dir.string());
+      return 0;
+    } catch (const std::exception& e) {
+      summary["reason"] = e.what();
+      finish("failed");
+      throw;
+    }
+  });
+}
+
+int command_validate(const RunOptions& o) {
+  return guarded([&] {
+    std::vector<std::string> applied;
+    config::Source src = load_config(o, applied);
+    Loader loader;
+    Registry registry;
+    load_plugins(src, loader, registry);
+    BuiltModel b = build_model(src, registry);
+    std::cout << o.config << ": valid (" << b.model->nodes.size() << " nodes, "
+              << b.model->instances.size() << " instances, analysis " << b.analysis.type
+              << ")\n";
+    return 0;
+  });
+}
+
+namespace {
+
+void load_all(Loader& loader, Registry& registry) {
+  for (const auto& problem : loader.load_search_path())
+    log().warn("skipped a plugin on the search path: {}", problem);
+  for (const auto& p : loader.plugins()) registry.add(*p);
+}
+
+const char* param_type_name(int t) {
+  switch (t) {
+    case ALULA_PARAM_REAL:
+      return "real";
+    case ALULA_PARAM_INTEGER:
+      return "integer";
+    case ALULA_PARAM_BOOL:
+      return "bool";
+    case ALULA_PARAM_STRING:
+      return "string";
+    case ALULA_PARAM_ENUM:
+      return "choice";
+    case ALULA_PARAM_REAL_ARRAY:
+      return "reals";
+    case ALULA_PARAM_NODE:
+      return "node";
+    case ALULA_PARAM_NODE_LIST:
+      return "nodes";
+    case ALULA_PARAM_DRIVE:
+      return "drive";
+    case ALULA_PARAM_INSTANCE:
+      return "instance";
+    case ALULA_PARAM_JSON:
+      return "json";
+    default:
+      return "?";
+  }
+}
+
+}  // namespace
+
+int command_plugins() {
+  return guarded([&] {
+    Loader loader;
+    Registry registry;
+    load_all(loader, registry);
+    for (const auto& p : loader.plugins()) {
+      const alula_manifest& m = *p->manifest;
+      std::cout << m.plugin_name << " " << m.plugin_version << "  (" << p->path
+                << ", ABI " << m.abi_major << "." << m.abi_minor << ", SDK "
+                << m.sdk_version << ")\n";
+      for (alula_index i = 0; i < m.n_types; ++i)
+        std::cout << "  " << m.types[i].name << "  [" << kind_name(m.types[i].kind)
+                  << "]\n";
+    }
+    if (loader.plugins().empty()) std::cout << "no plugins found on the search path\n";
+    return 0;
+  });
+}
+
+int command_describe(const std::string& type) {
+  return guarded([&] {
+    Loader loader;
+    Registry registry;
+    load_all(loader, registry);
+    const TypeEntry* e = registry.find(type);
+    if (e == nullptr)
+      throw KernelError("unknown type '" + type + "'; " +
+                        config::suggest(type, registry.names(), "type"));
+    const alula_type_decl& d = *e->decl;
+    std::cout << d.name << " — " << kind_name(d.kind) << " (plugin " << e->plugin->path
+              << ")\n\n"
+              << d.doc << "\n\nParameters:\n";
+    for (alula_index i = 0; i < d.n_params; ++i) {
+      const alula_param_decl& p = d.params[i];
+      std::cout << "  " << p.name << " (" << param_type_name(p.type);
+      if (p.unit != nullptr && p.unit[0] != '\0' && std::string(p.unit) != "-")
+        std::cout << ", " << p.unit;
+      std::cout << ")";
+      if (p.required)
+        std::cout << " required";
+      else if (p.default_json != nullptr)
+        std::cout << " default " << p.default_json;
+      else
+        std::cout << " optional";
+      if (std::isfinite(p.min) || std::isfinite(p.max)) {
+        std::cout << " in " << (p.min_exclusive ? "(" : "[") << p.min << ", " << p.max
+                  << (p.max_exclusive ? ")" : "]");
+      }
+      if (p.choices != nullptr) std::cout << " one of " << p.choices;
+      if (p.length > 0) std::cout << " length " << p.length;
+      std::cout << "\n      " << p.doc << "\n";
+    }
+    if (d.example_json != nullptr)
+      std::cout << "\nExample:\n  " << d.example_json << "\n";
+    return 0;
+  });
+}
+
+int command_schema() {
+  return guarded([&] {
+    Loader loader;
+    Registry registry;
+    load_all(loader, registry);
+    std::cout << config_schema(registry).dump(2) << "\n";
+    return 0;
+  });
+}
+
+int command_conformance(const std::vector<std::string>& targets) {
+  return guarded([&] { return run_conformance(targets, std::cout); });
+}
+
+}  // namespace alula::kernel

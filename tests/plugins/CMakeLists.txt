@@ -1,0 +1,12 @@
+# Test plugins live in their own directory, off the default search path.
+set(TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
+alula_add_plugin(test_recording SOURCES recording.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+alula_add_plugin(test_throwing SOURCES throwing.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+foreach(bad BAD_MAJOR BAD_SIZES BAD_REAL)
+  string(TOLOWER ${bad} lower)
+  alula_add_plugin(test_${lower} SOURCES bad_manifest.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+  target_compile_definitions(test_${lower} PRIVATE ${bad})
+endforeach()
+add_library(test_not_a_plugin MODULE not_a_plugin.cpp)
+set_target_properties(test_not_a_plugin PROPERTIES PREFIX "lib" OUTPUT_NAME "alula_test_not_a_plugin"
+  LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_DIR})

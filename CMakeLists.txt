@@ -27,7 +27,12 @@ set(ALULA_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/alula/plugins")
 # Dependencies: Debian packages, found by CMake.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
-find_package(SuiteSparse QUIET)
+# SuiteSparse's KLU (Debian ships no CMake package for SuiteSparse 5): header + library.
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+add_library(SuiteSparse::KLU UNKNOWN IMPORTED)
+set_target_properties(SuiteSparse::KLU PROPERTIES IMPORTED_LOCATION ${KLU_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${KLU_INCLUDE_DIR})
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -10,14 +10,20 @@ add_library(alula_kernel STATIC
   src/model/builder.cpp
   src/model/evaluate.cpp
   src/model/schema_document.cpp
-  src/output/output.cpp
   src/analysis/check.cpp
-  src/conformance/harness.cpp
+  src/analysis/recorder.cpp
+  src/analysis/static_analysis.cpp
+  src/analysis/dynamic_analysis.cpp
   src/run.cpp)
+# Each area lists its own sources (so parallel work on them touches separate files).
+include(src/output/sources.cmake)
+include(src/conformance/sources.cmake)
+include(src/solver/sources.cmake)
 target_include_directories(alula_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(alula_kernel
   PUBLIC alula_config Alula::sdk Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json
-  PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+  PRIVATE SUNDIALS::ida_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::nvecserial_shared
+          SuiteSparse::KLU ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_options(alula_kernel PRIVATE ${ALULA_WARNINGS})
 
 add_executable(alula app/main.cpp)

@@ -4,9 +4,11 @@ add_subdirectory(plugins)
 
 set(ALULA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 
-# Every tests/unit/test_*.cpp is its own executable. test_config_* exercise the config
-# library alone (the fuzzer's view); the others may use the kernel.
-file(GLOB _unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+# Every tests/unit/test_*.cpp and plugins/<name>/tests/test_*.cpp is its own executable.
+# test_config_* exercise the config library alone (the fuzzer's view); the others may
+# use the kernel and tests/support.
+file(GLOB _unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp
+  ${CMAKE_SOURCE_DIR}/plugins/*/tests/test_*.cpp)
 foreach(_src ${_unit_tests})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
@@ -15,15 +17,22 @@ foreach(_src ${_unit_tests})
     target_link_libraries(${_name} PRIVATE alula_config GTest::gtest_main)
   else()
     target_link_libraries(${_name} PRIVATE alula_kernel GTest::gtest_main)
+    target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   endif()
   target_compile_definitions(${_name} PRIVATE
     ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
     ALULA_PLUGIN_BUILD_DIR="${ALULA_PLUGIN_OUTPUT_DIR}"
     ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${_name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  list(APPEND _test_executables ${_name})
 endforeach()
-add_dependencies(test_boundary test_recording test_throwing test_bad_major test_bad_sizes
-  test_bad_real test_not_a_plugin example)
+
+# Tests load plugins at run time: build every plugin (and the test plugins) first.
+get_property(_all_plugins GLOBAL PROPERTY ALULA_PLUGIN_TARGETS)
+add_custom_target(alula_all_plugins DEPENDS ${_all_plugins} test_not_a_plugin)
+foreach(_t ${_test_executables})
+  add_dependencies(${_t} alula_all_plugins)
+endforeach()
 
 # Command-line tests: run the `alula` binary as a user does.
 add_executable(test_cli cli/test_cli.cpp)
@@ -33,13 +42,28 @@ target_compile_definitions(test_cli PRIVATE
   ALULA_BIN="$<TARGET_FILE:alula>"
   ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
   ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli alula example test_recording test_throwing test_bad_major
-  test_bad_sizes test_bad_real test_not_a_plugin)
+add_dependencies(test_cli alula alula_all_plugins)
 gtest_discover_tests(test_cli PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Conformance: the same harness third parties run, on every in-tree plugin.
-add_test(NAME conformance.all_plugins COMMAND alula conformance)
-set_tests_properties(conformance.all_plugins PROPERTIES LABELS conformance)
+# The conformance harness itself, on the example and on test plugins that each break
+# one rule.
+add_executable(test_conformance cli/test_conformance.cpp)
+target_compile_options(test_conformance PRIVATE ${ALULA_WARNINGS})
+target_link_libraries(test_conformance PRIVATE GTest::gtest_main)
+target_compile_definitions(test_conformance PRIVATE
+  ALULA_BIN="$<TARGET_FILE:alula>"
+  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}")
+add_dependencies(test_conformance alula alula_all_plugins)
+gtest_discover_tests(test_conformance PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Conformance: the same harness third parties run, on every in-tree plugin (one test
+# each; the test_* plugins break rules on purpose and are exercised above).
+foreach(_p ${_all_plugins})
+  if(NOT _p MATCHES "^test_")
+    add_test(NAME conformance.${_p} COMMAND alula conformance $<TARGET_FILE:${_p}>)
+    set_tests_properties(conformance.${_p} PROPERTIES LABELS conformance)
+  endif()
+endforeach()
 
 # Every config under configs/ runs through `alula run`.
 file(GLOB_RECURSE _configs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.json)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "alula/kernel/conformance.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/run.hpp"
 #include "alula/version.hpp"
@@ -41,6 +42,16 @@ int main(int argc, char** argv) {
   auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
   conformance->add_option("targets", targets,
                           "plugin files or type names (default: all)");
+  // One conformance check in its own process, started by `conformance` (hidden).
+  ConformanceChildArgs child;
+  auto* conformance_child = app.add_subcommand("conformance-child", "");
+  conformance_child->group("");
+  conformance_child->add_option("--plugin", child.plugin)->required();
+  conformance_child->add_flag("--list", child.list);
+  conformance_child->add_option("--type", child.type);
+  conformance_child->add_option("--check", child.check);
+  conformance_child->add_option("--seed", child.seed);
+  conformance_child->add_option("--report-fd", child.report_fd);
 
   try {
     app.parse(argc, argv);
@@ -59,5 +70,6 @@ int main(int argc, char** argv) {
   if (*describe) return command_describe(type);
   if (*schema) return command_schema();
   if (*conformance) return command_conformance(targets);
+  if (*conformance_child) return run_conformance_child(child);
   return 2;
 }

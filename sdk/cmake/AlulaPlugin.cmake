@@ -4,6 +4,7 @@
 function(alula_add_plugin name)
   cmake_parse_arguments(P "" "OUTPUT_DIR" "SOURCES" ${ARGN})
   add_library(${name} MODULE ${P_SOURCES})
+  set_property(GLOBAL APPEND PROPERTY ALULA_PLUGIN_TARGETS ${name})
   target_link_libraries(${name} PRIVATE Alula::sdk)
   set_target_properties(${name} PROPERTIES
     PREFIX "lib"

@@ -10,3 +10,7 @@ endforeach()
 add_library(test_not_a_plugin MODULE not_a_plugin.cpp)
 set_target_properties(test_not_a_plugin PROPERTIES PREFIX "lib" OUTPUT_NAME "alula_test_not_a_plugin"
   LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_DIR})
+# Conformance-harness targets: each breaks one rule the harness must catch.
+alula_add_plugin(test_wrong_jacobian SOURCES wrong_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

@@ -27,6 +27,7 @@ class RecContribution {
     p.integer("count", "an integer").defaults(3.0).range(0.0, 100.0);
     p.boolean("flag", "a flag").defaults(false);
     p.reals("vector", "m", "three numbers", 3).defaults({1.0, 2.0, 3.0});
+    p.string("law", "a user expression of theta and theta_dot").optional();
   }
   RecContribution(const alula::Params& p, const alula::Host& h)
       : host_(h),
@@ -40,6 +41,13 @@ class RecContribution {
            " mode=" + p.choice("mode") + " node=" + std::to_string(node_) +
            fmt(" vector=%g,%g,%g", p.reals("vector")[0], p.reals("vector")[1],
                p.reals("vector")[2]));
+    if (p.given("law")) {
+      const alula::Expression law = h.expression(p.string("law"), {"theta", "theta_dot"});
+      const double vars[2] = {2.0, 3.0};
+      double grad[2] = {0, 0};
+      const double v = law(vars, grad);
+      h.info(fmt("law value=%.10g d_theta=%.10g d_theta_dot=%.10g", v, grad[0], grad[1]));
+    }
   }
   alula::InstanceInfo info() const {
     alula::InstanceInfo i;
@@ -301,6 +309,69 @@ class AdDistance {
   alula_index n1_, n2_, L_;
 };
 
+// An aerodynamic model drawing its own geometry: a strip of quads along x (panel c
+// spans [c, c+1] x [0, chord]), with cell fields gamma = gamma * (c + 1) and normal.
+class RecVisual {
+ public:
+  static constexpr const char* doc = "Visual-mesh aerodynamic model (tests only).";
+  static constexpr const char* example = R"({"gamma": 2.0})";
+  static void declare(alula::ParamSpec& p) {
+    p.real("gamma", "m^2/s", "circulation of the first panel").defaults(1.0);
+    p.real("chord", "m", "panel chord").defaults(0.5).min(0.0);
+    p.integer("panels", "number of quads").defaults(1.0).range(0.0, 1000.0);
+  }
+  RecVisual(const alula::Params& p, const alula::Host&)
+      : gamma_(p.real("gamma")),
+        chord_(p.real("chord")),
+        panels_(static_cast<alula_index>(p.integer("panels"))) {}
+  alula::InstanceInfo info() const {
+    alula::InstanceInfo i;
+    i.visual_fields = {{"gamma", "m^2/s", ALULA_OUTPUT_INSTANCE, 1},
+                       {"normal", "", ALULA_OUTPUT_INSTANCE, 3}};
+    return i;
+  }
+  std::size_t n_points() const { return 1; }
+  void reference_points(std::span<double> xyz) const {
+    for (double& x : xyz) x = 0.0;
+  }
+  void loads(double, std::span<const double>, std::span<const double>,
+             std::span<double> f) const {
+    for (double& x : f) x = 0.0;
+  }
+  alula::VisualSizes visual_size() const {
+    return {panels_ > 0 ? 2 * (panels_ + 1) : 0, panels_, 4 * panels_};
+  }
+  void visual_mesh(alula::VisualMesh& m) const {
+    for (alula_index k = 0; k <= panels_ && panels_ > 0; ++k) {
+      const auto j = static_cast<std::size_t>(6 * k);
+      m.points[j + 0] = static_cast<double>(k);  // leading edge point 2k
+      m.points[j + 1] = 0.0;
+      m.points[j + 2] = 0.0;
+      m.points[j + 3] = static_cast<double>(k);  // trailing edge point 2k+1
+      m.points[j + 4] = chord_;
+      m.points[j + 5] = 0.0;
+    }
+    const auto n = static_cast<std::size_t>(panels_);
+    for (std::size_t c = 0; c < n; ++c) {
+      const auto a = static_cast<alula_index>(2 * c);
+      m.offsets[c] = static_cast<alula_index>(4 * (c + 1));
+      m.connectivity[4 * c + 0] = a;
+      m.connectivity[4 * c + 1] = a + 2;
+      m.connectivity[4 * c + 2] = a + 3;
+      m.connectivity[4 * c + 3] = a + 1;
+      m.cell_types[c] = ALULA_CELL_QUAD;
+      m.cell_values[c] = gamma_ * static_cast<double>(c + 1);  // field gamma
+      m.cell_values[n + 3 * c + 0] = 0.0;                      // then field normal
+      m.cell_values[n + 3 * c + 1] = 0.0;
+      m.cell_values[n + 3 * c + 2] = 1.0;
+    }
+  }
+
+ private:
+  double gamma_, chord_;
+  alula_index panels_;
+};
+
 }  // namespace
 
 ALULA_REGISTER_CONTRIBUTION(RecContribution, "rec_contribution")
@@ -309,4 +380,5 @@ ALULA_REGISTER_AERO_MODEL(RecAero, "rec_aero")
 ALULA_REGISTER_MAPPER(RecMapper, "rec_mapper")
 ALULA_REGISTER_CONTRIBUTION(AdSpring, "rec_ad_spring")
 ALULA_REGISTER_CONSTRAINT(AdDistance, "rec_ad_distance")
+ALULA_REGISTER_AERO_MODEL(RecVisual, "rec_visual")
 ALULA_PLUGIN("recording", "0.0.1")

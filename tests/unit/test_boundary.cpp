@@ -80,7 +80,7 @@ TEST(Boundary, ManifestOfTheRecordingPlugin) {
   EXPECT_EQ(p.manifest->abi_major, ALULA_ABI_MAJOR);
   EXPECT_EQ(p.manifest->abi_minor, ALULA_ABI_MINOR);
   EXPECT_STREQ(p.manifest->plugin_name, "recording");
-  ASSERT_EQ(p.manifest->n_types, 6);
+  ASSERT_EQ(p.manifest->n_types, 7);
   EXPECT_EQ(p.manifest->types[0].kind, ALULA_KIND_CONTRIBUTION);
   EXPECT_EQ(p.manifest->types[1].kind, ALULA_KIND_CONSTRAINT);
   EXPECT_EQ(p.manifest->types[2].kind, ALULA_KIND_AERO_MODEL);
@@ -418,4 +418,27 @@ TEST(Boundary, AdConstraintLevelsAreTimeDerivativesAlongTheMotion) {
   // Central differences: truncation ~h^2 (1e-8), round-off ~1e-16/h^2 (1e-8) for d2.
   EXPECT_NEAR(r1[12], d1, 1e-7);
   EXPECT_NEAR(r2[12], d2, 1e-5);
+}
+
+TEST(Boundary, UserExpressionsThroughTheHost) {
+  Captured cap;
+  auto replace = [](std::string s, const std::string& from, const std::string& to) {
+    return s.replace(s.find(from), from.size(), to);
+  };
+  const std::string vec = "\"vector\": [4, 5, 6]";
+  std::string cfg = replace(kConfig, vec, vec + ", \"law\": \"k0*theta + theta_dot^3\"");
+  cfg = replace(cfg, "\"alula\": 1,", "\"alula\": 1, \"constants\": {\"k0\": 1.5},");
+  Fixture f(cfg.c_str());
+  // 1.5*2 + 27 = 30; gradient (1.5, 3*3^2 = 27) by accurate differencing (~1e-10).
+  EXPECT_NE(cap.all().find("law value=30 d_theta=1.5 d_theta_dot=27"), std::string::npos)
+      << cap.all();
+  // A malformed expression is refused at create with the instance's pointer.
+  const std::string bad = replace(kConfig, vec, vec + ", \"law\": \"theta +* 2\"");
+  try {
+    Fixture g(bad.c_str());
+    FAIL() << "accepted a malformed expression";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/contributions/0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("theta +* 2"), std::string::npos) << e.what();
+  }
 }

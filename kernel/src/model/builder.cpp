@@ -1,6 +1,7 @@
 #include "alula/kernel/builder.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -262,6 +263,8 @@ Instance& add_instance(Model& m, const TypeEntry& entry, const json& obj,
   }
   inst->self = self;
   inst->info = info;
+  inst->q.assign(static_cast<std::size_t>(std::max<alula_index>(info.n_internal, 0)), 0.0);
+  inst->q_dot = inst->q;
   Instance* raw = inst.get();
   m.by_label[raw->label] = raw;
   m.instances.push_back(std::move(inst));
@@ -365,7 +368,13 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver) 
     pr.name = value_named(q, "name").text;
     pr.node = value_named(q, "node").integer;
     pr.quantity = value_named(q, "quantity").text;
+    const bool node_quantity = pr.quantity == "position" || pr.quantity == "displacement" ||
+                               pr.quantity == "rotation_vector" || pr.quantity == "velocity" ||
+                               pr.quantity == "angular_velocity";
+    if (node_quantity && pr.node < 0)
+      fail(m.file, ptr, "probe of " + pr.quantity + " needs a \"node\"");
     pr.component = value_named(q, "component").text;
+    if (!node_quantity) pr.component = "norm";  // a scalar: one column
     if (!seen.insert(pr.name).second)
       fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");
     o.probes.push_back(std::move(pr));
@@ -414,6 +423,8 @@ BuiltModel build_model(const config::Source& src, const Registry& registry) {
                config::suggest(it.key(), names, "section"));
     }
   }
+  const json& title = member_or_null(root, "title");
+  if (!title.is_null() && !title.is_string()) fail(m.file, "/title", "expected a string");
   const json& version = member_or_null(root, "alula");
   if (!version.is_number_integer() || version.get<long long>() != 1)
     fail(m.file, "/alula", "expected the config schema version: \"alula\": 1");
@@ -421,6 +432,7 @@ BuiltModel build_model(const config::Source& src, const Registry& registry) {
   ModelResolver resolver(m);
   read_constants(root, m);
   read_drives(root, m);
+  m.expressions.emplace(m.constants);
   read_nodes(root, m, resolver);
   read_node_sets(root, m);
   m.reset_state_to_reference();

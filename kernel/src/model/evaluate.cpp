@@ -23,8 +23,8 @@ InstanceEvalInput gather(const Instance& inst, const Model& m) {
   InstanceEvalInput in;
   for (alula_index k = 0; k < inst.info.n_nodes; ++k)
     in.nodes.push_back(m.state[static_cast<std::size_t>(inst.info.nodes[k])]);
-  in.q.assign(static_cast<std::size_t>(inst.info.n_internal), 0.0);
-  in.q_dot.assign(static_cast<std::size_t>(inst.info.n_internal), 0.0);
+  in.q = inst.q;
+  in.q_dot = inst.q_dot;
   return in;
 }
 

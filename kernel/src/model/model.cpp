@@ -1,6 +1,9 @@
 #include "alula/kernel/model.hpp"
 
+#include <cstdio>
 #include <cstring>
+
+#include "alula/kernel/error.hpp"
 
 #include "alula/kernel/log.hpp"
 
@@ -118,6 +121,32 @@ const char* host_label(void* ctx) {
   return self_of(ctx).label.c_str();
 }
 
+alula_status host_expression_compile(void* ctx, const char* text, alula_index n_vars,
+                                     const char* const* var_names, alula_index* id,
+                                     alula_message* msg) {
+  Instance& i = self_of(ctx);
+  Model& m = *i.model;
+  try {
+    if (text == nullptr || id == nullptr || n_vars < 0 || (n_vars > 0 && var_names == nullptr))
+      throw KernelError("expression_compile called with malformed arguments");
+    if (!m.expressions) m.expressions.emplace(m.constants);
+    std::vector<std::string> vars;
+    for (alula_index k = 0; k < n_vars; ++k) vars.emplace_back(var_names[k]);
+    *id = m.expressions->compile(text, vars, config::Where{m.file, i.pointer});
+    return ALULA_OK;
+  } catch (const std::exception& e) {
+    if (msg != nullptr) std::snprintf(msg->text, ALULA_MESSAGE_CAPACITY, "%s", e.what());
+    return ALULA_FATAL;
+  }
+}
+
+alula_status host_expression_eval(void* ctx, alula_index id, const alula_real* vars,
+                                  alula_real* value, alula_real* gradient) {
+  const Model& m = *self_of(ctx).model;
+  if (!m.expressions) return ALULA_FATAL;
+  return m.expressions->eval(id, vars, value, gradient) ? ALULA_OK : ALULA_RECOVERABLE;
+}
+
 }  // namespace
 
 void install_host_services(Instance& inst) {
@@ -130,6 +159,8 @@ void install_host_services(Instance& inst) {
   inst.host.drive = &host_drive;
   inst.host.find_instance = &host_find;
   inst.host.instance_label = &host_label;
+  inst.host.expression_compile = &host_expression_compile;
+  inst.host.expression_eval = &host_expression_eval;
 }
 
 }  // namespace alula::kernel

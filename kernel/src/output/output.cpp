@@ -1,5 +1,6 @@
 #include "alula/kernel/output.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "alula/kernel/error.hpp"
+#include "alula/kernel/evaluate.hpp"
 #include "alula/rotation.hpp"
 
 namespace fs = std::filesystem;
@@ -72,9 +74,47 @@ Eigen::Vector3d probe_vector(const Probe& p, const Model& m) {
 
 }  // namespace
 
+bool is_scalar_quantity(const std::string& q) {
+  return q == "kinetic_energy" || q == "potential_energy" || q == "total_energy" ||
+         q == "constraint_violation";
+}
+
+double probe_scalar(const Probe& p, const Model& m) {
+  if (p.quantity == "constraint_violation") {
+    double worst = 0.0;
+    Eigen::VectorXd f;
+    for (const auto& inst : m.instances) {
+      if (inst->kind() != ALULA_KIND_CONSTRAINT) continue;
+      const InstanceEvalInput in = gather(*inst, m);
+      instance_residual(*inst, in.eval(m.time, m.lambda, ALULA_ANALYSIS_CHECK, 0), f);
+      worst = std::max(worst, f.tail(inst->info.n_internal).cwiseAbs().maxCoeff());
+    }
+    return worst;
+  }
+  double kinetic = 0.0, potential = 0.0;
+  for (const auto& inst : m.instances) {
+    if (inst->vt().energy == nullptr) continue;
+    const InstanceEvalInput in = gather(*inst, m);
+    const alula_eval ev = in.eval(m.time, m.lambda, ALULA_ANALYSIS_CHECK, 0);
+    double k = 0.0, u = 0.0;
+    alula_message msg{};
+    if (inst->vt().energy(inst->self, &ev, &k, &u, &msg) != ALULA_OK)
+      throw KernelError(inst->describe() + ": energy failed: " + msg.text);
+    kinetic += k;
+    potential += u;
+  }
+  if (p.quantity == "kinetic_energy") return kinetic;
+  if (p.quantity == "potential_energy") return potential;
+  return kinetic + potential;
+}
+
 std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m) {
   std::vector<double> out;
   for (const auto& p : probes) {
+    if (is_scalar_quantity(p.quantity)) {
+      out.push_back(probe_scalar(p, m));
+      continue;
+    }
     const Eigen::Vector3d v = probe_vector(p, m);
     if (p.component == "all") {
       out.insert(out.end(), {v[0], v[1], v[2]});

@@ -86,6 +86,8 @@ class Host {
   // Compiles a user expression of the named variables (and the config's constants).
   Expression expression(const std::string& text,
                         const std::vector<std::string>& vars) const {
+    if (h_ == nullptr || h_->expression_compile == nullptr)
+      throw Error("this host offers no expression service");
     std::vector<const char*> names;
     for (const auto& v : vars) names.push_back(v.c_str());
     alula_index id = -1;

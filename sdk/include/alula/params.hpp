@@ -57,6 +57,14 @@ class ParamBuilder {
 
 class ParamSpec {
  public:
+  // Declarations point into strings_: copying would leave them pointing into the
+  // original, so a spec is move-only (a deque's move keeps its elements in place).
+  ParamSpec() = default;
+  ParamSpec(const ParamSpec&) = delete;
+  ParamSpec& operator=(const ParamSpec&) = delete;
+  ParamSpec(ParamSpec&&) = default;
+  ParamSpec& operator=(ParamSpec&&) = default;
+
   ParamBuilder real(const char* name, const char* unit, const char* doc) {
     return add(name, ALULA_PARAM_REAL, unit, doc);
   }

@@ -24,7 +24,9 @@
 //   VisualSizes visual_size() const; void visual_mesh(VisualMesh&) const;  // own
 //   geometry
 // Instead of residual + jacobian a contribution or constraint may write only
-//   template <class S> void residual_t(const alula::EvalT<S>& e, S* f) const;
+//   template <class E, class S> void residual_t(const E& e, S* f) const;
+// (E is alula::ad::EvalAD<S>; read the time as alula::ad::time_of(e) so that explicit
+// time dependence reaches a constraint's level-1/2 rows)
 // and the SDK evaluates it in double for the residual and with dual numbers for an
 // exact Jacobian (alula/ad_jacobian.hpp).
 // Aerodynamic models implement

@@ -22,5 +22,9 @@ AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir);
 
 // "check": every residual and Jacobian once at the reference state.
 AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir);
+// "static": Newton with load stepping (static_analysis.cpp).
+AnalysisResult run_static(BuiltModel& b, const std::filesystem::path& dir);
+// "dynamic": IDA (dynamic_analysis.cpp).
+AnalysisResult run_dynamic(BuiltModel& b, const std::filesystem::path& dir);
 
 }  // namespace alula::kernel

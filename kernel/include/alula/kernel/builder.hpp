@@ -4,7 +4,7 @@
 //   alula        schema version of the config (1)
 //   title        free text
 //   plugins      extra plugins, by name or path (the search path is always loaded)
-//   constants    name -> number or expression of earlier constants
+//   constants    name -> number or expression of other constants (any order, no cycles)
 //   drives       name -> expression of t, lambda and the constants
 //   nodes        [{label, position, orientation, velocity, angular_velocity}]
 //   node_sets    name -> [labels]

@@ -1,8 +1,14 @@
 // The conformance harness: the checks every plugin type must pass, ours and third
-// parties'. Each check prints one report line: PASS/FAIL, type, check, the measured
-// figure and its limit (or the reason).
+// parties'. `alula conformance` (the parent) runs each check in its own child process
+// (fork and exec of its own binary with the hidden `conformance-child` subcommand), so
+// a plugin that crashes or hangs is reported as such. Each check prints one report
+// line: PASS/FAIL/SKIP, type, check, the measured figure and its limit (on failure the
+// block and DOF), then "N passed, M failed, K skipped". docs/conformance.md lists the
+// checks.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -12,9 +18,30 @@
 
 namespace alula::kernel {
 
+struct ConformanceOptions {
+  // The binary that understands `conformance-child` (normally this one).
+  std::string child_exe = "/proc/self/exe";
+  double timeout_seconds = 60.0;  // per child; ALULA_CONFORMANCE_TIMEOUT overrides
+  std::uint64_t seed = 1;         // random states; ALULA_CONFORMANCE_SEED overrides
+};
+
 // Targets: plugin files (.so or a path) or type names; none = every plugin on the
-// search path. Returns 0 if every check passed.
+// search path. Returns 0 if nothing failed and something passed.
 int run_conformance(const std::vector<std::string>& targets, std::ostream& out);
+int run_conformance(const std::vector<std::string>& targets,
+                    const ConformanceOptions& options, std::ostream& out);
+
+// What the parent hands a child (the hidden subcommand's options).
+struct ConformanceChildArgs {
+  std::string plugin;  // file
+  bool list = false;   // report the manifest and "TYPE <name> <kind>" lines
+  std::string type;    // else: run check on type
+  std::string check;
+  std::uint64_t seed = 1;
+  int report_fd = 1;  // where the report lines go
+};
+// Returns 0 for PASS/SKIP, 1 for FAIL.
+int run_conformance_child(const ConformanceChildArgs& args);
 
 // A model of nodes "n0".."n7" at fixed, distinct, generic positions and orientations,
 // the reference the example parameters of every type refer to.

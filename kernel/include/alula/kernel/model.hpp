@@ -14,6 +14,7 @@
 #include "alula/abi.h"
 #include "alula/config/drives.hpp"
 #include "alula/config/expressions.hpp"
+#include "alula/config/user_expressions.hpp"
 #include "alula/kernel/registry.hpp"
 
 namespace alula::kernel {
@@ -40,6 +41,9 @@ struct Instance {
   alula_instance_info info{};
   alula_host host{};
   Model* model = nullptr;
+  // Current internal unknowns (multipliers of a constraint) and their rates, kept up to
+  // date by the solvers like Model::state.
+  std::vector<double> q, q_dot;
 
   int kind() const { return type->decl->kind; }
   uint32_t flags() const { return type->decl->flags | info.flags; }
@@ -64,6 +68,7 @@ class Model {
   std::map<std::string, std::vector<alula_index>> node_sets;
   config::Constants constants;
   std::optional<config::DriveTable> drives;  // made once the constants are known
+  std::optional<config::ExpressionTable> expressions;  // plugins' user expressions
   std::vector<std::unique_ptr<Instance>> instances;
   std::unordered_map<std::string, Instance*> by_label;
 

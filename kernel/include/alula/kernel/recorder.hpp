@@ -1,0 +1,34 @@
+// What an analysis writes at its output points: probe rows (and, when present, VTU
+// frames), decimated by the output interval of the config.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "alula/kernel/builder.hpp"
+#include "alula/kernel/output.hpp"
+
+namespace alula::kernel {
+
+class Recorder {
+ public:
+  Recorder(const std::filesystem::path& dir, BuiltModel& b, const std::string& abscissa,
+           double start);
+  // Next abscissa at which output is due (interval 0: every call is due).
+  double next() const { return next_; }
+  bool due(double x) const { return interval_ <= 0.0 || x >= next_ - 1e-12 * (1.0 + std::abs(x)); }
+  // Writes the model's current state as the output point x and advances next().
+  void write(double x);
+  std::size_t rows() const { return probes_.rows(); }
+  // Final probe values, by column, for summary.json.
+  nlohmann::json final_values() const;
+
+ private:
+  BuiltModel& b_;
+  ProbeWriter probes_;
+  double interval_, next_;
+};
+
+}  // namespace alula::kernel

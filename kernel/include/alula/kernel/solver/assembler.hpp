@@ -1,0 +1,111 @@
+// Residual and Jacobian assembly of one analysis, through a sparsity pattern and a
+// scatter map computed once; no heap allocation per evaluation.
+//
+// Each instance contributes one block (a GGL constraint two: level 0 with its
+// multipliers lambda, level 1 with mu). A block evaluates the instance's local residual
+// and dense local Jacobian through the C boundary, then
+//   chains its columns to the analysis unknowns (rotation columns theta_delta ->
+//   quaternion columns by (2/|q|^2) E(q) in dynamics; velocity columns dropped in
+//   statics),
+//   transforms its rows (GGL level 1: moment rows -> quaternion kinematic rows by
+//   1/2 Xi(q); index 3: constraint rows times cj),
+// and adds the result at precomputed CSC slots. The kernel's own kinematic rows are
+// added the same way.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "alula/kernel/evaluate.hpp"
+#include "alula/kernel/model.hpp"
+#include "alula/kernel/solver/dof_map.hpp"
+
+namespace alula::kernel {
+
+struct EvalContext {
+  double t = 0.0;
+  double lambda = 1.0;
+  int analysis = ALULA_ANALYSIS_STATIC;
+  double cj = 1.0;              // index-3 row scale (IDA's current cj)
+  const double* y = nullptr;    // dynamic: unknowns (for mu and kinematic rows)
+  const double* yp = nullptr;   // dynamic: their derivatives
+  int constraint_level = 0;     // static layout: level of the constraints' rows
+};
+
+// Which blocks an assembler holds.
+enum class BlockFilter { All, ConstraintsOnly };
+
+struct AssemblyStats {
+  long residual_evaluations = 0;
+  long jacobian_evaluations = 0;
+};
+
+class Assembler {
+ public:
+  Assembler(Model& m, const DofMap& d, BlockFilter filter = BlockFilter::All);
+  Assembler(const Assembler&) = delete;
+  Assembler& operator=(const Assembler&) = delete;
+
+  alula_index n() const { return dofs_.n; }
+  alula_index nnz() const { return static_cast<alula_index>(row_idx_.size()); }
+  const std::vector<alula_index>& col_ptr() const { return col_ptr_; }
+  const std::vector<alula_index>& row_idx() const { return row_idx_; }
+  const DofMap& dofs() const { return dofs_; }
+
+  // F at the model's current state (Model::state, Instance::q/q_dot; dynamic: the
+  // kinematic rows and mu from ctx.y/yp). Throws HookError naming the instance, also
+  // for a non-finite residual.
+  void residual(const EvalContext& ctx, double* F);
+  // CSC values of alpha dF/dy + beta dF/dy' (nnz entries, overwritten).
+  void jacobian(const EvalContext& ctx, double alpha, double beta, double* values);
+  // Static layout, for consistent initial accelerations: the node columns are the
+  // accelerations (contributions' d/da, constraints' G), internal columns the
+  // multipliers, algebraic internals (d/dq) and differential internals' rates (d/dq').
+  void acceleration_jacobian(const EvalContext& ctx, double* values);
+  // CSC slot of the diagonal entry of each unknown.
+  const std::vector<alula_index>& diagonal_slots() const { return diagonal_; }
+
+  // What a global unknown is, for messages: "node 'tip' rotation z", "multiplier 2 of
+  // constraint 'c1'".
+  std::string describe_dof(alula_index i) const;
+  const AssemblyStats& stats() const { return stats_; }
+
+ private:
+  struct Block {
+    Instance* inst = nullptr;
+    std::size_t index = 0;  // instance index in the model
+    int level = 0;          // 0, or 1 for the GGL mu block
+    bool scale_internal_rows = false;  // index 3: constraint rows times cj
+    alula_index multiplier_first = -1;  // global index of the q the instance sees
+    std::vector<alula_index> row_target;  // per transformed row
+    std::vector<alula_index> col_target;  // per chained column
+    std::vector<alula_index> slot;        // transformed rows x chained cols, col-major
+    InstanceEvalInput in;
+    Eigen::MatrixXd J2;  // second Jacobian call (acceleration_jacobian)
+    Eigen::VectorXd f, f_tr;
+    Eigen::MatrixXd J, J_chain, J_tr;
+  };
+  void build_blocks(BlockFilter filter);
+  void build_pattern();
+  void load_inputs(Block& b, const EvalContext& ctx);
+  void chain_columns(Block& b, bool velocity_columns = false);
+  void call_jacobian(Block& b, const alula_eval& ev, double alpha, double beta,
+                     const EvalContext& ctx);
+  void scatter(const Block& b, double* values) const;
+  void transform_rows(Block& b, const EvalContext& ctx, bool jacobian);
+
+  Model& m_;
+  DofMap dofs_;
+  std::vector<Block> blocks_;
+  std::vector<alula_index> col_ptr_, row_idx_, diagonal_;
+  // Kernel kinematic entries (dynamic), per node: slots of the 3x3 (x,x), (x,v), the
+  // 4x4 (q,q) and 4x3 (q,w) blocks, col-major.
+  struct NodeSlots {
+    alula_index xx[9], xv[9], qq[16], qw[12];
+  };
+  std::vector<NodeSlots> node_slots_;
+  AssemblyStats stats_;
+};
+
+}  // namespace alula::kernel

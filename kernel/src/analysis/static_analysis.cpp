@@ -1,0 +1,271 @@
+// Statics: Newton on F(y, lambda) = 0 with load stepping on the kernel-owned load
+// parameter lambda (0 to 1), a tangent predictor, and cut-back on failure. Rotations are
+// updated multiplicatively (R <- exp(dtheta) R); every accepted step is committed and is
+// an output point.
+//
+// Convergence (both must hold):
+//   |F|_inf <= residual_tolerance * F_scale,
+//       F_scale = max(|dF/dlambda|_inf, |F(y0, 0)|_inf, 1e-300)  (the load scale)
+//   |dx|_inf <= increment_tolerance * L, L = size of the reference model (or 1),
+//   |dtheta|_inf <= increment_tolerance, multipliers |dl_k| <= tol (|l_k| + F_scale),
+//   internal unknowns |dq_k| <= tol (|q_k| + scale_k).
+#include <chrono>
+#include <cmath>
+
+#include "alula/kernel/analysis.hpp"
+#include "alula/kernel/log.hpp"
+#include "alula/kernel/recorder.hpp"
+#include "alula/kernel/solver/assembler.hpp"
+#include "alula/kernel/solver/sparse_lu.hpp"
+#include "alula/kernel/solver/state_io.hpp"
+
+namespace alula::kernel {
+namespace {
+
+struct Snapshot {
+  std::vector<alula_node_state> state;
+  std::vector<std::vector<double>> q;
+  void take(const Model& m) {
+    state = m.state;
+    q.clear();
+    for (const auto& i : m.instances) q.push_back(i->q);
+  }
+  void restore(Model& m) const {
+    m.state = state;
+    for (std::size_t k = 0; k < m.instances.size(); ++k) m.instances[k]->q = q[k];
+  }
+};
+
+double model_size(const Model& m) {
+  if (m.nodes.empty()) return 1.0;
+  Eigen::Vector3d lo = m.nodes[0].x0, hi = lo;
+  for (const auto& n : m.nodes) {
+    lo = lo.cwiseMin(n.x0);
+    hi = hi.cwiseMax(n.x0);
+  }
+  const double d = (hi - lo).norm();
+  return d > 0.0 ? d : 1.0;
+}
+
+class StaticSolver {
+ public:
+  StaticSolver(BuiltModel& b, const std::filesystem::path& dir)
+      : b_(b), m_(*b.model), dofs_(DofMap::build(m_, Layout::Static)), A_(m_, dofs_),
+        lu_(A_.n(), A_.col_ptr(), A_.row_idx()), F_(A_.n()), J_(A_.nnz()), dF_(A_.n()),
+        rec_(dir, b, "lambda", 0.0) {
+    const auto& p = b.analysis.params;
+    steps_ = p.value("steps", 10);
+    max_it_ = p.value("max_iterations", 25);
+    max_cut_ = p.value("max_cutbacks", 10);
+    tol_r_ = p.value("residual_tolerance", 1e-9);
+    tol_i_ = p.value("increment_tolerance", 1e-9);
+    predictor_ = p.value("predictor", true);
+    log_it_ = p.value("log_iterations", false);
+    L_ = model_size(m_);
+  }
+
+  AnalysisResult run() {
+    AnalysisResult r;
+    const auto t0 = std::chrono::steady_clock::now();
+    m_.reset_state_to_reference();
+    m_.time = 0.0;
+    try {
+      load_scale(0.0);
+      if (!newton(0.0)) return fail(r, "no equilibrium at lambda = 0", 0.0);
+      accept(0.0);
+      double lambda = 0.0, dl = 1.0 / steps_, dl_max = dl;
+      int cutbacks = 0;
+      while (lambda < 1.0) {
+        const double target = (lambda + dl >= 1.0 - 1e-12) ? 1.0 : lambda + dl;
+        Snapshot snap;
+        snap.take(m_);
+        if (predictor_ && have_factor_) predict(lambda, target);
+        if (newton(target)) {
+          lambda = target;
+          accept(lambda);
+          ++steps_done_;
+          if (cutbacks_in_row_ == 0 && last_iterations_ <= 4) dl = std::min(2.0 * dl, dl_max);
+          cutbacks_in_row_ = 0;
+        } else {
+          snap.restore(m_);
+          have_factor_ = false;
+          ++cutbacks;
+          ++cutbacks_in_row_;
+          dl *= 0.5;
+          log().debug("static: no convergence from lambda {} to {}; cut back to {}", lambda,
+                      target, dl);
+          if (cutbacks_in_row_ > max_cut_)
+            return fail(r, "Newton failed to converge after " + std::to_string(max_cut_) +
+                               " cut-backs: " + last_failure_,
+                        lambda);
+        }
+      }
+      r.statistics = statistics(cutbacks, t0);
+    } catch (const HookError& e) {
+      return fail(r, e.what(), m_.lambda);
+    }
+    r.final_probes = rec_.final_values();
+    return r;
+  }
+
+ private:
+  AnalysisResult& fail(AnalysisResult& r, const std::string& why, double lambda) {
+    r.ok = false;
+    r.reason = "static analysis failed at lambda = " + std::to_string(lambda) + ": " + why;
+    r.where = {{"lambda", lambda}, {"load_steps", steps_done_}};
+    r.statistics = statistics(0, std::chrono::steady_clock::now());
+    r.final_probes = rec_.final_values();
+    return r;
+  }
+
+  nlohmann::json statistics(int cutbacks, std::chrono::steady_clock::time_point) const {
+    return {{"load_steps", steps_done_},
+            {"newton_iterations", iterations_},
+            {"cutbacks", cutbacks},
+            {"residual_evaluations", A_.stats().residual_evaluations},
+            {"jacobian_evaluations", A_.stats().jacobian_evaluations},
+            {"factorizations", lu_.factorisations()},
+            {"unknowns", A_.n()},
+            {"nonzeros", A_.nnz()}};
+  }
+
+  EvalContext ctx(double lambda) const {
+    EvalContext c;
+    c.t = 0.0;
+    c.lambda = lambda;
+    c.analysis = ALULA_ANALYSIS_STATIC;
+    return c;
+  }
+
+  // dF/dlambda by a central residual difference (the kernel's, so no plugin has to).
+  void dF_dlambda(double lambda) {
+    const double h = 1e-6;
+    Eigen::VectorXd Fp(A_.n()), Fm(A_.n());
+    m_.lambda = lambda + h;
+    A_.residual(ctx(lambda + h), Fp.data());
+    m_.lambda = lambda - h;
+    A_.residual(ctx(lambda - h), Fm.data());
+    m_.lambda = lambda;
+    dF_ = (Fp - Fm) / (2.0 * h);
+  }
+
+  void load_scale(double lambda) {
+    dF_dlambda(lambda);
+    m_.lambda = lambda;
+    A_.residual(ctx(lambda), F_.data());
+    F_scale_ = std::max({dF_.lpNorm<Eigen::Infinity>(), F_.lpNorm<Eigen::Infinity>(), 1e-300});
+  }
+
+  bool factor() {
+    A_.jacobian(ctx(m_.lambda), 1.0, 0.0, J_.data());
+    if (!lu_.factor(J_.data())) {
+      last_failure_ = "singular Jacobian (zero pivot at " +
+                      A_.describe_dof(lu_.singular_column()) +
+                      ": nothing resists that unknown, or the model is at a limit point)";
+      have_factor_ = false;
+      return false;
+    }
+    have_factor_ = true;
+    return true;
+  }
+
+  // Euler predictor along the tangent: J dy = -dF/dlambda (target - lambda).
+  void predict(double lambda, double target) {
+    dF_dlambda(lambda);
+    Eigen::VectorXd d = -(target - lambda) * dF_;
+    lu_.solve(d.data());
+    if (d.allFinite()) apply_static_increment(dofs_, d.data(), 1.0, m_);
+  }
+
+  bool converged_increment(const Eigen::VectorXd& d) const {
+    for (alula_index i = 0; i < dofs_.n; ++i) {
+      const double di = std::abs(d[i]);
+      switch (dofs_.kind[static_cast<std::size_t>(i)]) {
+        case DofKind::Position:
+          if (di > tol_i_ * L_) return false;
+          break;
+        case DofKind::Rotation:
+          if (di > tol_i_) return false;
+          break;
+        case DofKind::Multiplier:  // a force: relative to itself and the load scale
+          if (di > tol_i_ * (std::abs(internal_value(i)) + F_scale_)) return false;
+          break;
+        default:  // internal unknowns: relative to themselves and their declared scale
+          if (di > tol_i_ * (std::abs(internal_value(i)) + dofs_.scale[static_cast<std::size_t>(i)]))
+            return false;
+      }
+    }
+    return true;
+  }
+
+  double internal_value(alula_index g) const {
+    for (std::size_t k = 0; k < m_.instances.size(); ++k) {
+      const alula_index f = dofs_.first_internal[k];
+      if (f >= 0 && g >= f && g < f + m_.instances[k]->info.n_internal)
+        return m_.instances[k]->q[static_cast<std::size_t>(g - f)];
+    }
+    return 0.0;
+  }
+
+  bool newton(double lambda) {
+    m_.lambda = lambda;
+    Eigen::VectorXd d(A_.n());
+    for (int it = 1; it <= max_it_; ++it) {
+      A_.residual(ctx(lambda), F_.data());
+      const double rn = F_.lpNorm<Eigen::Infinity>();
+      if (!factor()) return false;
+      d = -F_;
+      lu_.solve(d.data());
+      if (!d.allFinite()) {
+        last_failure_ = "non-finite Newton increment";
+        return false;
+      }
+      apply_static_increment(dofs_, d.data(), 1.0, m_);
+      ++iterations_;
+      const double dn = d.lpNorm<Eigen::Infinity>();
+      if (log_it_)
+        log().info("static lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
+                   "|dy|_inf = {:.3e}",
+                   lambda, it, rn, F_scale_, dn);
+      if (rn <= tol_r_ * F_scale_ && converged_increment(d)) {
+        last_iterations_ = it;
+        return true;
+      }
+      if (rn > 1e12 * F_scale_) {
+        last_failure_ = "residual diverged";
+        return false;
+      }
+    }
+    last_failure_ = "no convergence in " + std::to_string(max_it_) + " iterations";
+    return false;
+  }
+
+  void accept(double lambda) {
+    m_.lambda = lambda;
+    commit_instances(m_, 0.0, lambda, ALULA_ANALYSIS_STATIC);
+    if (rec_.due(lambda) || lambda >= 1.0) rec_.write(lambda);
+  }
+
+  BuiltModel& b_;
+  Model& m_;
+  DofMap dofs_;
+  Assembler A_;
+  SparseLU lu_;
+  Eigen::VectorXd F_, J_, dF_;
+  Recorder rec_;
+  int steps_ = 10, max_it_ = 25, max_cut_ = 10;
+  double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0;
+  bool predictor_ = true, log_it_ = false, have_factor_ = false;
+  long iterations_ = 0, steps_done_ = 0;
+  int last_iterations_ = 0, cutbacks_in_row_ = 0;
+  std::string last_failure_;
+};
+
+}  // namespace
+
+AnalysisResult run_static(BuiltModel& b, const std::filesystem::path& dir) {
+  StaticSolver s(b, dir);
+  return s.run();
+}
+
+}  // namespace alula::kernel

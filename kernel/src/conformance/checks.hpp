@@ -1,0 +1,59 @@
+// The conformance checks. Each runs in its own child process on a fresh instance made
+// from the type's example parameters, and returns PASS / FAIL / SKIP with the measured
+// figure and its limit (docs/conformance.md says what each measures and why the limit).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "alula/kernel/model.hpp"
+#include "alula/kernel/registry.hpp"
+#include "report.hpp"
+#include "states.hpp"
+
+namespace alula::kernel::conformance {
+
+using CheckFn = Outcome (*)(const TypeEntry& e, std::uint64_t seed);
+
+struct CheckInfo {
+  const char* name;
+  bool equations_only;  // contributions and constraints only
+  CheckFn fn;
+};
+
+// In the order the parent runs them; declarations and create come first (the others
+// are not run when one of those fails).
+const std::vector<CheckInfo>& all_checks();
+const CheckInfo* find_check(const std::string& name);
+
+// Limits (see docs/conformance.md).
+inline constexpr double kJacobianLimit = 1e-6;    // relative, central differences
+inline constexpr double kTaylorLimit = 3.0;       // remainder ratio per halving of eps
+inline constexpr double kLinearityLimit = 1e-12;  // relative
+inline constexpr double kRigidLimit = 1e-10;      // relative to a stressed state
+inline constexpr double kObjectivityLimit = 1e-10;
+inline constexpr double kBalanceLimit = 1e-10;
+
+// Constraint levels the Jacobian exists at (0, 1), and those the residual has (0..2);
+// a contribution has level 0 only.
+std::vector<int> jacobian_levels(const Instance& inst);
+std::vector<int> residual_levels(const Instance& inst);
+// " (state 2, level 1)" / " (state 2)" for contributions.
+std::string where_text(const Instance& inst, int state, int level);
+// "%.17g", for values that must match bit for bit.
+std::string exact(double v);
+
+Outcome check_declarations(const TypeEntry& e, std::uint64_t seed);
+Outcome check_create(const TypeEntry& e, std::uint64_t seed);
+Outcome check_invalid_parameters(const TypeEntry& e, std::uint64_t seed);
+Outcome check_jacobian(const TypeEntry& e, std::uint64_t seed);
+Outcome check_taylor(const TypeEntry& e, std::uint64_t seed);
+Outcome check_linearity(const TypeEntry& e, std::uint64_t seed);
+Outcome check_rigid_invariance(const TypeEntry& e, std::uint64_t seed);
+Outcome check_objectivity(const TypeEntry& e, std::uint64_t seed);
+Outcome check_balance(const TypeEntry& e, std::uint64_t seed);
+Outcome check_side_effects(const TypeEntry& e, std::uint64_t seed);
+Outcome check_save_load(const TypeEntry& e, std::uint64_t seed);
+
+}  // namespace alula::kernel::conformance

@@ -1,0 +1,205 @@
+#include "fixture.hpp"
+
+#include "alula/kernel/builder.hpp"
+#include "alula/kernel/conformance.hpp"
+#include "alula/kernel/error.hpp"
+#include "alula/kernel/evaluate.hpp"
+
+namespace alula::kernel::conformance {
+
+nlohmann::json example_params(const TypeEntry& e) {
+  const alula_type_decl& d = *e.decl;
+  if (d.example_json == nullptr)
+    throw KernelError("the type declares no example parameters");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(d.example_json);
+  } catch (const std::exception& ex) {
+    throw KernelError(std::string("the example parameters are not JSON: ") + ex.what());
+  }
+  if (!j.is_object())
+    throw KernelError("the example parameters are not a JSON object: " +
+                      std::string(d.example_json));
+  return j;
+}
+
+Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params) {
+  Fixture f;
+  f.model = conformance_model();
+  f.model->time = kTime;
+  f.model->lambda = 1.0;
+  f.inst = &add_instance(*f.model, e, params, "/example", "conformance", "example");
+  return f;
+}
+
+Fixture make_fixture(const TypeEntry& e) {
+  return make_fixture(e, example_params(e));
+}
+
+bool has_equations(const Instance& inst) {
+  return inst.kind() == ALULA_KIND_CONTRIBUTION || inst.kind() == ALULA_KIND_CONSTRAINT;
+}
+
+bool has_state_hooks(const Instance& inst) {
+  const alula_type_vtable& v = inst.vt();
+  return v.state_size != nullptr && v.save_state != nullptr && v.load_state != nullptr;
+}
+
+std::string flag_names(uint32_t flags) {
+  std::string s;
+  auto add = [&](uint32_t f, const char* name) {
+    if ((flags & f) == 0) return;
+    if (!s.empty()) s += "|";
+    s += name;
+  };
+  add(ALULA_FLAG_APPROXIMATE_JACOBIAN, "APPROXIMATE_JACOBIAN");
+  add(ALULA_FLAG_RIGID_INVARIANT, "RIGID_INVARIANT");
+  add(ALULA_FLAG_OBJECTIVE, "OBJECTIVE");
+  add(ALULA_FLAG_BALANCED, "BALANCED");
+  return s.empty() ? "none" : s;
+}
+
+alula_eval bind(Instance& inst, const Probe& p) {
+  Model& m = *inst.model;
+  for (alula_index k = 0; k < inst.info.n_nodes; ++k)
+    m.state[static_cast<std::size_t>(inst.info.nodes[k])] =
+        p.nodes[static_cast<std::size_t>(k)];
+  m.time = p.t;
+  m.lambda = 1.0;
+  alula_eval e{};
+  e.t = p.t;
+  e.lambda = 1.0;
+  e.analysis = ALULA_ANALYSIS_DYNAMIC;
+  e.level = inst.kind() == ALULA_KIND_CONSTRAINT ? p.level : 0;
+  e.n_nodes = static_cast<alula_index>(p.nodes.size());
+  e.nodes = p.nodes.data();
+  e.n_internal = static_cast<alula_index>(p.q.size());
+  e.q = p.q.empty() ? nullptr : p.q.data();
+  e.q_dot = p.q_dot.empty() ? nullptr : p.q_dot.data();
+  return e;
+}
+
+Eigen::VectorXd residual(Instance& inst, const Probe& p) {
+  Eigen::VectorXd f;
+  instance_residual(inst, bind(inst, p), f);
+  return f;
+}
+
+Eigen::MatrixXd jacobian(Instance& inst, const Probe& p, double alpha, double beta) {
+  Eigen::MatrixXd J;
+  instance_jacobian(inst, bind(inst, p), alpha, beta, J);
+  return J;
+}
+
+void check_status(const Instance& inst, alula_status s, const alula_message& msg,
+                  const char* hook) {
+  if (s == ALULA_OK) return;
+  throw HookError(s, inst.describe() + ": " + hook + " returned " +
+                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + ": " +
+                         (msg.text[0] != '\0' ? msg.text : "no message"));
+}
+
+std::vector<double> output(Instance& inst, const Probe& p) {
+  if (inst.vt().output == nullptr) return {};
+  std::size_t n = 0;
+  for (alula_index k = 0; k < inst.info.n_outputs; ++k) {
+    const alula_output_decl& o = inst.info.outputs[k];
+    n += static_cast<std::size_t>(o.n_components) *
+         (o.location == ALULA_OUTPUT_NODE ? static_cast<std::size_t>(inst.info.n_nodes)
+                                          : 1u);
+  }
+  std::vector<double> v(n, 0.0);
+  alula_message msg{};
+  const alula_eval e = bind(inst, p);
+  check_status(inst, inst.vt().output(inst.self, &e, v.data(), &msg), msg, "output");
+  return v;
+}
+
+std::vector<double> energy(Instance& inst, const Probe& p) {
+  if (inst.vt().energy == nullptr) return {};
+  std::vector<double> v(2, 0.0);
+  alula_message msg{};
+  const alula_eval e = bind(inst, p);
+  check_status(inst, inst.vt().energy(inst.self, &e, &v[0], &v[1], &msg), msg, "energy");
+  return v;
+}
+
+std::vector<double> mass(Instance& inst, const Probe& p) {
+  if (inst.vt().mass == nullptr) return {};
+  std::vector<double> v(13, 0.0);
+  alula_message msg{};
+  const alula_eval e = bind(inst, p);
+  check_status(inst, inst.vt().mass(inst.self, &e, &v[0], &v[1], &v[4], &msg), msg,
+               "mass");
+  return v;
+}
+
+void commit(Instance& inst, const Probe& p) {
+  if (inst.vt().commit == nullptr) return;
+  alula_message msg{};
+  const alula_eval e = bind(inst, p);
+  check_status(inst, inst.vt().commit(inst.self, &e, &msg), msg, "commit");
+}
+
+std::vector<std::byte> save(Instance& inst) {
+  alula_message msg{};
+  alula_index n = 0;
+  check_status(inst, inst.vt().state_size(inst.self, &n, &msg), msg, "state_size");
+  if (n < 0)
+    throw HookError(ALULA_FATAL, inst.describe() + ": state_size returned " +
+                                     std::to_string(n) + " bytes");
+  std::vector<std::byte> b(static_cast<std::size_t>(n));
+  check_status(inst, inst.vt().save_state(inst.self, b.data(), n, &msg), msg,
+               "save_state");
+  return b;
+}
+
+void load(Instance& inst, const std::vector<std::byte>& bytes) {
+  alula_message msg{};
+  check_status(inst,
+               inst.vt().load_state(inst.self, bytes.data(),
+                                    static_cast<alula_index>(bytes.size()), &msg),
+               msg, "load_state");
+}
+
+namespace {
+const char* const kXyz[] = {"x", "y", "z"};
+const char* const kRowKinds[] = {"force", "moment"};
+const char* const kColKinds[] = {"position", "rotation", "velocity", "angular velocity"};
+const char* const kRateKinds[] = {"position", "rotation", "acceleration",
+                                  "angular acceleration"};
+}  // namespace
+
+std::string row_block(const Instance& inst, alula_index r) {
+  if (r >= 6 * inst.info.n_nodes) return "internal";
+  return "node " + std::to_string(r / 6) + " " + kRowKinds[(r % 6) / 3];
+}
+
+std::string row_name(const Instance& inst, alula_index r) {
+  if (r >= 6 * inst.info.n_nodes)
+    return "internal " + std::to_string(r - 6 * inst.info.n_nodes);
+  return row_block(inst, r) + " " + kXyz[r % 3];
+}
+
+std::string col_block(const Instance& inst, alula_index c, bool rate) {
+  if (c >= 12 * inst.info.n_nodes) return rate ? "internal q_dot" : "internal q";
+  return "node " + std::to_string(c / 12) + " " +
+         (rate ? kRateKinds : kColKinds)[(c % 12) / 3];
+}
+
+std::string col_name(const Instance& inst, alula_index c, bool rate) {
+  if (c >= 12 * inst.info.n_nodes)
+    return std::string(rate ? "q_dot " : "q ") +
+           std::to_string(c - 12 * inst.info.n_nodes);
+  return col_block(inst, c, rate) + " " + kXyz[c % 3];
+}
+
+int row_block_index(const Instance& inst, alula_index r) {
+  return static_cast<int>(std::min<alula_index>(r, 6 * inst.info.n_nodes) / 3);
+}
+
+int col_block_index(const Instance& inst, alula_index c) {
+  return static_cast<int>(std::min<alula_index>(c, 12 * inst.info.n_nodes) / 3);
+}
+
+}  // namespace alula::kernel::conformance

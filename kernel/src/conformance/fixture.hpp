@@ -1,0 +1,66 @@
+// One instance of the type under test on the conformance model, made from the type's
+// example parameters, and its hooks called at a Probe. Binding a probe also writes its
+// node states into the model, so the host's node_state service reports the state the
+// instance is evaluated at.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "alula/kernel/model.hpp"
+#include "alula/kernel/registry.hpp"
+#include "states.hpp"
+
+namespace alula::kernel::conformance {
+
+struct Fixture {
+  std::unique_ptr<Model> model;
+  Instance* inst = nullptr;
+};
+
+// The example parameter object of a type; KernelError if it has none or it is not a
+// JSON object.
+nlohmann::json example_params(const TypeEntry& e);
+
+// A fresh conformance model with one instance ("example") made from params; any
+// refusal propagates (config::ConfigError from validation or create).
+Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params);
+Fixture make_fixture(const TypeEntry& e);  // from the example
+
+bool has_equations(const Instance& inst);  // contribution or constraint
+bool has_state_hooks(const Instance& inst);
+std::string flag_names(uint32_t flags);  // "RIGID_INVARIANT|BALANCED", "none"
+
+alula_eval bind(Instance& inst, const Probe& p);
+
+Eigen::VectorXd residual(Instance& inst, const Probe& p);
+Eigen::MatrixXd jacobian(Instance& inst, const Probe& p, double alpha, double beta);
+
+// The optional hooks; each throws HookError naming the hook on a non-OK status.
+std::vector<double> output(Instance& inst, const Probe& p);  // declared fields
+std::vector<double> energy(Instance& inst, const Probe& p);  // kinetic, potential
+std::vector<double> mass(Instance& inst, const Probe& p);    // 1 + 3 + 9 values
+void commit(Instance& inst, const Probe& p);
+std::vector<std::byte> save(Instance& inst);
+void load(Instance& inst, const std::vector<std::byte>& bytes);
+
+// Throws HookError "<instance>: <hook> returned fatal: <message>" unless s is OK.
+void check_status(const Instance& inst, alula_status s, const alula_message& msg,
+                  const char* hook);
+
+// Local row and column names: "node 1 force y", "node 0 rotation x", "internal 2".
+// rate: the column of d/dy' (velocity columns are accelerations there).
+std::string row_name(const Instance& inst, alula_index r);
+std::string col_name(const Instance& inst, alula_index c, bool rate);
+// The 3-row / 3-column block an entry lies in: "node 1 moment", "node 0 rotation",
+// "internal" (all internal rows, or all internal columns, form one block).
+std::string row_block(const Instance& inst, alula_index r);
+std::string col_block(const Instance& inst, alula_index c, bool rate);
+int row_block_index(const Instance& inst, alula_index r);
+int col_block_index(const Instance& inst, alula_index c);
+
+}  // namespace alula::kernel::conformance

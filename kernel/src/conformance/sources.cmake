@@ -1,0 +1,15 @@
+# The conformance harness (docs/conformance.md): parent, child, process runner, report,
+# states, fixture, finite differences, and the checks by family.
+target_sources(alula_kernel PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/harness.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/child.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/process.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/report.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/states.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/fixture.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/finite_diff.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_params.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_jacobian.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_physics.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_hooks.cpp)

@@ -1,0 +1,3 @@
+target_sources(alula_kernel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/output/output.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/output/vtu_series.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/output/progress.cpp)

@@ -1,0 +1,125 @@
+// Consistent initial conditions, computed by the kernel before the first IDA step
+// (IDA's own initial-condition solver covers only semi-explicit index 1):
+//   1. positions projected onto g(x, R, t0) = 0: the smallest correction (Newton on
+//      [I G^T; G 0] [d; nu] = -[0; g]), rotations multiplicatively;
+//   2. velocities projected onto dg/dt = G u + g_t = 0 the same way;
+//   3. accelerations, multipliers, algebraic internal unknowns and the rates of
+//      differential ones from the dynamic equations together with d2g/dt2 = 0
+//      (Newton; one step when they are affine, as in mechanics).
+#include "alula/kernel/solver/initial_conditions.hpp"
+
+#include <cmath>
+
+#include "alula/kernel/log.hpp"
+#include "alula/kernel/solver/assembler.hpp"
+#include "alula/kernel/solver/sparse_lu.hpp"
+#include "alula/kernel/solver/state_io.hpp"
+
+namespace alula::kernel {
+namespace {
+
+EvalContext context(double t, int level) {
+  EvalContext c;
+  c.t = t;
+  c.lambda = 1.0;
+  c.analysis = ALULA_ANALYSIS_DYNAMIC;
+  c.constraint_level = level;
+  return c;
+}
+
+double constraint_norm(const DofMap& d, const Eigen::VectorXd& F) {
+  double n = 0.0;
+  for (alula_index i = 0; i < d.n; ++i)
+    if (d.kind[static_cast<std::size_t>(i)] == DofKind::Multiplier) n = std::max(n, std::abs(F[i]));
+  return n;
+}
+
+// Newton step of the weighted projection at the given constraint level.
+void project(Model& m, double t, int level, double tolerance, int max_iterations,
+             InitialConditionReport& rep) {
+  const DofMap d = DofMap::build(m, Layout::Static);
+  Assembler A(m, d, BlockFilter::ConstraintsOnly);
+  SparseLU lu(A.n(), A.col_ptr(), A.row_idx());
+  Eigen::VectorXd F(A.n()), J(A.nnz()), dx(A.n());
+  for (auto& inst : m.instances)
+    if (inst->kind() == ALULA_KIND_CONSTRAINT) std::fill(inst->q.begin(), inst->q.end(), 0.0);
+  double& before = level == 0 ? rep.position_violation_before : rep.velocity_violation_before;
+  double& after = level == 0 ? rep.position_violation_after : rep.velocity_violation_after;
+  for (int it = 0; it <= max_iterations; ++it) {
+    A.residual(context(t, level), F.data());
+    const double g = constraint_norm(d, F);
+    if (it == 0) before = g;
+    after = g;
+    if (g <= tolerance) return;
+    if (it == max_iterations) break;
+    A.jacobian(context(t, 0), 1.0, 0.0, J.data());
+    for (alula_index i = 0; i < d.n; ++i) {
+      const DofKind k = d.kind[static_cast<std::size_t>(i)];
+      if (k == DofKind::Position || k == DofKind::Rotation)
+        J[A.diagonal_slots()[static_cast<std::size_t>(i)]] += 1.0;
+    }
+    if (!lu.factor(J.data()))
+      throw KernelError("initial conditions: the constraints are redundant or singular at " +
+                        A.describe_dof(lu.singular_column()));
+    dx = -F;
+    lu.solve(dx.data());
+    for (alula_index i = 0; i < d.n; ++i)
+      if (d.kind[static_cast<std::size_t>(i)] == DofKind::Multiplier) dx[i] = 0.0;
+    if (level == 0)
+      apply_static_increment(d, dx.data(), 1.0, m);
+    else
+      apply_velocity_increment(d, dx.data(), m);
+    ++rep.iterations;
+  }
+  throw KernelError("initial conditions: cannot satisfy the constraints at level " +
+                    std::to_string(level) + " (largest |g| = " + std::to_string(after) + ")");
+}
+
+}  // namespace
+
+InitialConditionReport consistent_initial_conditions(Model& m, double t0, double length_scale) {
+  InitialConditionReport rep;
+  bool constrained = false;
+  for (const auto& inst : m.instances) constrained = constrained || inst->kind() == ALULA_KIND_CONSTRAINT;
+  for (auto& s : m.state)
+    for (int c = 0; c < 3; ++c) s.a[c] = s.w_dot[c] = 0.0;
+  if (constrained) {
+    project(m, t0, 0, 1e-13 * length_scale, 30, rep);
+    project(m, t0, 1, 1e-13 * length_scale, 3, rep);
+  }
+
+  // Accelerations and multipliers.
+  const DofMap d = DofMap::build(m, Layout::Static);
+  Assembler A(m, d);
+  SparseLU lu(A.n(), A.col_ptr(), A.row_idx());
+  Eigen::VectorXd F(A.n()), J(A.nnz()), dz(A.n());
+  for (auto& inst : m.instances) {
+    std::fill(inst->q_dot.begin(), inst->q_dot.end(), 0.0);
+    if (inst->kind() == ALULA_KIND_CONSTRAINT) std::fill(inst->q.begin(), inst->q.end(), 0.0);
+  }
+  double scale = 0.0;
+  for (int it = 0; it < 12; ++it) {
+    A.residual(context(t0, 2), F.data());
+    const double r = F.lpNorm<Eigen::Infinity>();
+    if (it == 0) scale = std::max(r, 1e-300);
+    rep.acceleration_residual = r;
+    if (r <= 1e-12 * scale || r == 0.0) break;
+    A.acceleration_jacobian(context(t0, 2), J.data());
+    if (!lu.factor(J.data()))
+      throw KernelError("initial accelerations: singular at " +
+                        A.describe_dof(lu.singular_column()) +
+                        " (a node without inertia or support, or redundant constraints)");
+    dz = -F;
+    lu.solve(dz.data());
+    apply_acceleration_increment(d, dz.data(), m);
+    ++rep.iterations;
+  }
+  log().debug("initial conditions: |g| {:.3e} -> {:.3e}, |dg/dt| {:.3e} -> {:.3e}, "
+              "acceleration residual {:.3e}, {} iterations",
+              rep.position_violation_before, rep.position_violation_after,
+              rep.velocity_violation_before, rep.velocity_violation_after,
+              rep.acceleration_residual, rep.iterations);
+  return rep;
+}
+
+}  // namespace alula::kernel

@@ -1,0 +1,1 @@
+alula_add_plugin(clamp SOURCES clamp.cpp)

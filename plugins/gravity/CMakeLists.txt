@@ -1,0 +1,1 @@
+alula_add_plugin(gravity SOURCES gravity.cpp)

@@ -1,0 +1,1 @@
+alula_add_plugin(nodal_force SOURCES nodal_force.cpp)

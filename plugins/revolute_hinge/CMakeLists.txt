@@ -1,0 +1,1 @@
+alula_add_plugin(revolute_hinge SOURCES revolute_hinge.cpp)

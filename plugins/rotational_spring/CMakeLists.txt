@@ -1,0 +1,1 @@
+alula_add_plugin(rotational_spring SOURCES rotational_spring.cpp)

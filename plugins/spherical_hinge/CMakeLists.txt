@@ -1,0 +1,1 @@
+alula_add_plugin(spherical_hinge SOURCES spherical_hinge.cpp)

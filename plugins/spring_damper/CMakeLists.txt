@@ -1,0 +1,1 @@
+alula_add_plugin(spring_damper SOURCES spring_damper.cpp)

@@ -1,0 +1,1 @@
+alula_add_plugin(total_joint SOURCES total_joint.cpp)

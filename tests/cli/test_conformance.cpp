@@ -1,0 +1,206 @@
+// The conformance harness as third parties run it: `alula conformance` on the example
+// plugin (every check passes) and on test plugins that each break one rule (the report
+// names the check, the block and the DOF, or says the child crashed).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  bool signalled = false;
+  std::string out, err;
+  // The report line of one check ("" if none).
+  std::string line(const std::string& type, const std::string& check) const {
+    const std::string key = "  " + type + "  " + check + "  ";
+    const std::size_t p = out.find(key);
+    if (p == std::string::npos || p < 4) return "";
+    const std::size_t begin = out.rfind('\n', p);
+    const std::size_t b = begin == std::string::npos ? 0 : begin + 1;
+    return out.substr(b, out.find('\n', p) - b);
+  }
+};
+
+fs::path scratch() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("alula_conf_" + std::to_string(getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+// Runs `alula args` with the test plugins on the search path (env: extra variables).
+Result alula(const std::string& args, const std::string& env = "") {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const std::string cmd = std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR +
+                          " " + env + " " + ALULA_BIN + " " + args + " >" + out.string() +
+                          " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  r.signalled = WIFSIGNALED(status);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream i(p);
+    return std::string(std::istreambuf_iterator<char>(i), {});
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string test_plugin(const std::string& name) {
+  return std::string(ALULA_TEST_PLUGIN_DIR) + "/libalula_test_" + name + ".so";
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+const std::vector<std::string> kEquationChecks = {
+    "declarations", "create",       "invalid_parameters", "jacobian",
+    "taylor",       "linearity",    "rigid_invariance",   "objectivity",
+    "balance",      "side_effects", "save_load"};
+
+}  // namespace
+
+TEST(Conformance, ExamplePassesEveryCheck) {
+  const Result r = alula("conformance example_spring");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(has(r.out, "PASS  example  manifest  ABI 1.0")) << r.out;
+  for (const auto& c : kEquationChecks) {
+    const std::string l = r.line("example_spring", c);
+    EXPECT_EQ(l.rfind("PASS", 0), 0u) << c << ": " << l << "\n" << r.out;
+  }
+  // Each line states its measure and its limit.
+  EXPECT_TRUE(has(r.line("example_spring", "jacobian"), "(limit 1.0e-06)")) << r.out;
+  EXPECT_TRUE(has(r.line("example_spring", "taylor"), "(limit > 3)")) << r.out;
+  EXPECT_TRUE(has(r.line("example_spring", "linearity"), "(limit 1.0e-12)")) << r.out;
+  EXPECT_TRUE(has(r.out, "\n12 passed, 0 failed, 0 skipped\n")) << r.out;
+}
+
+TEST(Conformance, WrongJacobianNamesBlockAndDof) {
+  const Result r = alula("conformance " + test_plugin("wrong_jacobian"));
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(r.signalled);
+  const std::string j = r.line("wrong_jacobian_spring", "jacobian");
+  EXPECT_EQ(j.rfind("FAIL", 0), 0u) << r.out;
+  EXPECT_TRUE(has(j, "> limit 1.0e-06")) << j;
+  EXPECT_TRUE(has(j, "in 1 of 32 blocks")) << j;
+  EXPECT_TRUE(has(j, "worst block: rows node 1 force, cols node 0 position")) << j;
+  EXPECT_TRUE(has(j, "DOF: row 7 (node 1 force y), col 0 (node 0 position x)")) << j;
+  const std::string t = r.line("wrong_jacobian_spring", "taylor");
+  EXPECT_EQ(t.rfind("FAIL", 0), 0u) << r.out;
+  EXPECT_TRUE(has(t, "first-order remainder")) << t;
+  EXPECT_TRUE(has(t, "failing directions: every column kind, node 0 position;")) << t;
+  // The rest of the spring is right.
+  for (const auto& c :
+       {"linearity", "rigid_invariance", "objectivity", "balance", "side_effects"})
+    EXPECT_EQ(r.line("wrong_jacobian_spring", c).rfind("PASS", 0), 0u) << c << r.out;
+  EXPECT_TRUE(has(r.out, "\n9 passed, 2 failed, 1 skipped\n")) << r.out;
+}
+
+TEST(Conformance, NonObjectiveForceIsCaught) {
+  const Result r = alula("conformance " + test_plugin("non_objective"));
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  const std::string o = r.line("non_objective_spring", "objectivity");
+  EXPECT_EQ(o.rfind("FAIL", 0), 0u) << r.out;
+  EXPECT_TRUE(has(o, "> limit 1.0e-10")) << o;
+  EXPECT_TRUE(has(o, "(node 0 force")) << o;
+  EXPECT_TRUE(has(o, "(Q times the unrotated value)")) << o;
+  // Exact Jacobian, zero force when moved rigidly, balance not declared.
+  EXPECT_EQ(r.line("non_objective_spring", "jacobian").rfind("PASS", 0), 0u) << r.out;
+  EXPECT_EQ(r.line("non_objective_spring", "rigid_invariance").rfind("PASS", 0), 0u)
+      << r.out;
+  EXPECT_EQ(r.line("non_objective_spring", "balance"),
+            "SKIP  non_objective_spring  balance  does not declare BALANCED");
+}
+
+TEST(Conformance, CrashingResidualIsReportedPerCheck) {
+  const Result r = alula("conformance " + test_plugin("segfault"));
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(r.signalled) << "the harness itself must survive";
+  for (const auto& c : {"jacobian", "taylor", "side_effects"})
+    EXPECT_EQ(r.line("segfault_spring", c),
+              std::string("FAIL  segfault_spring  ") + c +
+                  "  crashed (signal 11, Segmentation fault)")
+        << r.out;
+  // Checks that never evaluate the residual still run and pass.
+  for (const auto& c : {"declarations", "create", "invalid_parameters", "linearity"})
+    EXPECT_EQ(r.line("segfault_spring", c).rfind("PASS", 0), 0u) << c << r.out;
+  EXPECT_TRUE(has(r.out, " failed, ")) << r.out;
+}
+
+TEST(Conformance, CreateFailureSkipsTheRest) {
+  const Result r = alula("conformance thrower");
+  EXPECT_NE(r.exit_code, 0);
+  const std::string c = r.line("thrower", "create");
+  EXPECT_EQ(c.rfind("FAIL", 0), 0u) << r.out;
+  EXPECT_TRUE(has(c, "deliberate failure in the constructor")) << c;
+  EXPECT_EQ(r.line("thrower", "jacobian"),
+            "SKIP  thrower  jacobian  not run: create failed");
+}
+
+TEST(Conformance, BadManifestAndUnknownTargets) {
+  const Result bad = alula("conformance " + test_plugin("bad_sizes"));
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_TRUE(has(bad.out, "manifest  plugin ")) << bad.out;
+  EXPECT_TRUE(has(bad.out, "struct sizes differ")) << bad.out;
+  EXPECT_TRUE(has(bad.out, "\n0 passed, 1 failed, 0 skipped\n")) << bad.out;
+  const Result missing = alula("conformance /no/such/libalula_x.so");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_TRUE(has(missing.out, "FAIL  /no/such/libalula_x.so  manifest  plugin file"))
+      << missing.out;
+  const Result typo = alula("conformance exampel_spring");
+  EXPECT_NE(typo.exit_code, 0);
+  EXPECT_TRUE(has(typo.out,
+                  "FAIL  exampel_spring  lookup  unknown type; did you mean "
+                  "'example_spring'?"))
+      << typo.out;
+}
+
+TEST(Conformance, HangingChildTimesOut) {
+  const Result r = alula("conformance example_spring", "ALULA_CONFORMANCE_TIMEOUT=0.001");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(has(r.out, "timed out (no result within 0.001 s; killed)")) << r.out;
+  const Result bad = alula("conformance example_spring", "ALULA_CONFORMANCE_TIMEOUT=x");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_TRUE(has(bad.err, "ALULA_CONFORMANCE_TIMEOUT")) << bad.err;
+}
+
+TEST(Conformance, OtherSeedsPassToo) {
+  for (const char* seed : {"2", "12345"}) {
+    const Result r = alula("conformance example_spring",
+                           std::string("ALULA_CONFORMANCE_SEED=") + seed);
+    EXPECT_EQ(r.exit_code, 0) << seed << r.out;
+  }
+}
+
+TEST(Conformance, DefaultRunsEveryPluginOnTheSearchPath) {
+  const Result r = alula("conformance");
+  EXPECT_NE(r.exit_code, 0);  // the test plugins fail on purpose
+  for (const auto& p :
+       {"test_wrong_jacobian", "test_non_objective", "test_segfault", "example"})
+    EXPECT_TRUE(has(r.out, std::string("PASS  ") + p + "  manifest")) << p << r.out;
+  EXPECT_TRUE(has(r.out, "libalula_test_bad_major.so  manifest")) << r.out;
+}
+
+TEST(Conformance, ChildSubcommandIsHidden) {
+  const Result r = alula("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(has(r.out, "conformance")) << r.out;
+  EXPECT_FALSE(has(r.out, "conformance-child")) << r.out;
+  // It still runs one check when asked directly (the report goes to stdout).
+  const Result c = alula("conformance-child --plugin " + test_plugin("wrong_jacobian") +
+                         " --type wrong_jacobian_spring --check balance");
+  EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
+  EXPECT_EQ(c.out.rfind("PASS  wrong_jacobian_spring  balance  ", 0), 0u) << c.out;
+}

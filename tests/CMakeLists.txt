@@ -75,3 +75,19 @@ foreach(_cfg ${_configs})
     COMMAND alula run ${_cfg} -o ${CMAKE_BINARY_DIR}/test_output/${_tname})
   set_tests_properties(config.${_tname} PROPERTIES LABELS validation)
 endforeach()
+
+# Validation: published or analytic results of configs run through `alula run`.
+file(GLOB _validation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/test_*.cpp)
+foreach(_src ${_validation_tests})
+  get_filename_component(_name ${_src} NAME_WE)
+  add_executable(${_name} ${_src})
+  target_compile_options(${_name} PRIVATE ${ALULA_WARNINGS})
+  target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${_name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${_name} PRIVATE
+    ALULA_BIN="$<TARGET_FILE:alula>"
+    ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
+    ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${_name} alula alula_all_plugins)
+  gtest_discover_tests(${_name} PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -146,7 +146,8 @@ alula_index DriveTable::add_inline(const json& value, const Where& where) {
   return add(std::string(), value, where);
 }
 
-alula_index DriveTable::add(std::string name, const json& definition, const Where& where) {
+alula_index DriveTable::add(std::string name, const json& definition,
+                            const Where& where) {
   auto drive = std::make_unique<Drive>();
   drive->name = std::move(name);
   if (definition.is_number()) {
@@ -158,7 +159,8 @@ alula_index DriveTable::add(std::string name, const json& definition, const Wher
     check_expression_text(text, where);
     mu::Parser& p = drive->parser;
     try {
-      for (const auto& [constant, value] : constants_.values()) p.DefineConst(constant, value);
+      for (const auto& [constant, value] : constants_.values())
+        p.DefineConst(constant, value);
       p.DefineVar("t", &drive->t);
       p.DefineVar("lambda", &drive->lambda);
       p.SetExpr(text);
@@ -173,8 +175,8 @@ alula_index DriveTable::add(std::string name, const json& definition, const Wher
         where.fail("expression " + quote(text) + " uses drive " + quote(e.GetToken()) +
                    "; a drive may use t, lambda and constants, not other drives");
       }
-      throw_expression_error(text, where, e.GetMsg(), e.GetCode(), e.GetToken(), e.GetPos(),
-                             known_names(constants_));
+      throw_expression_error(text, where, e.GetMsg(), e.GetCode(), e.GetToken(),
+                             e.GetPos(), known_names(constants_));
     } catch (const std::exception& e) {
       where.fail("cannot evaluate expression " + quote(text) + ": " + e.what());
     }
@@ -196,8 +198,9 @@ alula_index DriveTable::add(std::string name, const json& definition, const Wher
 
 const DriveTable::Drive& DriveTable::at(alula_index id) const {
   if (id < 0 || id >= size()) {
-    throw ConfigError("drives", "", "no drive with id " + std::to_string(id) + " (there are " +
-                                        std::to_string(drives_.size()) + ")");
+    throw ConfigError("drives", "",
+                      "no drive with id " + std::to_string(id) + " (there are " +
+                          std::to_string(drives_.size()) + ")");
   }
   return *drives_[static_cast<std::size_t>(id)];
 }
@@ -260,10 +263,18 @@ std::optional<alula_index> DriveTable::find(const std::string& name) const {
   return it->second;
 }
 
-const std::string& DriveTable::name(alula_index id) const { return at(id).name; }
-const std::string& DriveTable::text(alula_index id) const { return at(id).text; }
-bool DriveTable::depends_on_t(alula_index id) const { return at(id).uses_t; }
-bool DriveTable::depends_on_lambda(alula_index id) const { return at(id).uses_lambda; }
+const std::string& DriveTable::name(alula_index id) const {
+  return at(id).name;
+}
+const std::string& DriveTable::text(alula_index id) const {
+  return at(id).text;
+}
+bool DriveTable::depends_on_t(alula_index id) const {
+  return at(id).uses_t;
+}
+bool DriveTable::depends_on_lambda(alula_index id) const {
+  return at(id).uses_lambda;
+}
 
 std::vector<std::string> DriveTable::names() const {
   std::vector<std::string> out;

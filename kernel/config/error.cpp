@@ -57,6 +57,8 @@ Where Where::child(std::size_t index) const {
   return Where{file, pointer + "/" + std::to_string(index)};
 }
 
-void Where::fail(std::string message) const { throw ConfigError(file, pointer, std::move(message)); }
+void Where::fail(std::string message) const {
+  throw ConfigError(file, pointer, std::move(message));
+}
 
 }  // namespace alula::config

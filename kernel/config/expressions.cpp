@@ -19,10 +19,9 @@ constexpr std::size_t kMaxExpressionLength = 4000;
 constexpr std::size_t kMaxIdentifierLength = 100;
 
 constexpr std::string_view kReserved[] = {
-    "t",     "lambda", "_pi",  "_e",   "sin",  "cos",   "tan",   "asin",
-    "acos",  "atan",   "atan2", "sinh", "cosh", "tanh",  "asinh", "acosh",
-    "atanh", "log2",   "log10", "log",  "ln",   "exp",   "sqrt",  "sign",
-    "rint",  "abs",    "sum",   "avg",  "min",  "max"};
+    "t",     "lambda", "_pi",  "_e",   "sin",   "cos",   "tan",   "asin", "acos",  "atan",
+    "atan2", "sinh",   "cosh", "tanh", "asinh", "acosh", "atanh", "log2", "log10", "log",
+    "ln",    "exp",    "sqrt", "sign", "rint",  "abs",   "sum",   "avg",  "min",   "max"};
 
 bool is_identifier_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
@@ -50,15 +49,15 @@ bool is_identifier(std::string_view name) {
 void check_expression_text(std::string_view text, const Where& where) {
   if (text.size() > kMaxExpressionLength) {
     where.fail("expression of " + std::to_string(text.size()) +
-               " characters is too long (at most " + std::to_string(kMaxExpressionLength) +
-               ")");
+               " characters is too long (at most " +
+               std::to_string(kMaxExpressionLength) + ")");
   }
   for (std::size_t k = 0; k < text.size(); ++k) {
     if (text[k] != '=') continue;
     const char before = k > 0 ? text[k - 1] : '\0';
     const char after = k + 1 < text.size() ? text[k + 1] : '\0';
-    const bool comparison = before == '<' || before == '>' || before == '!' ||
-                            before == '=' || after == '=';
+    const bool comparison =
+        before == '<' || before == '>' || before == '!' || before == '=' || after == '=';
     if (!comparison) {
       where.fail("assignment ('=' at position " + std::to_string(k) +
                  ") is not allowed in expression " + quote(text) +
@@ -72,8 +71,8 @@ void throw_expression_error(std::string_view text, const Where& where,
                             const std::string& mu_token, int mu_position,
                             const std::vector<std::string>& known_names) {
   if (mu_code == mu::ecUNASSIGNABLE_TOKEN && is_identifier(mu_token)) {
-    where.fail("unknown name " + quote(mu_token) + " in expression " + quote(text) + "; " +
-               suggest(mu_token, known_names, "constant"));
+    where.fail("unknown name " + quote(mu_token) + " in expression " + quote(text) +
+               "; " + suggest(mu_token, known_names, "constant"));
   }
   std::string message = "cannot evaluate expression " + quote(text) + ": " + mu_message;
   if (mu_position >= 0 && mu_message.find("position") == std::string::npos) {
@@ -126,7 +125,8 @@ void Constants::define(const std::string& name, double value, const Where& where
                format_number(values_.find(name)->second) + ")");
   }
   if (!std::isfinite(value)) {
-    where.fail("constant " + quote(name) + " must be finite, got " + format_number(value));
+    where.fail("constant " + quote(name) + " must be finite, got " +
+               format_number(value));
   }
   values_.emplace(name, value);
   if (parser_) {
@@ -155,8 +155,8 @@ void Constants::define_all(const json& object, const Where& where) {
       }
       pending.insert(name);
     } else {
-      at.fail("expected a number or an expression for constant " + quote(name) + ", got " +
-              describe(value));
+      at.fail("expected a number or an expression for constant " + quote(name) +
+              ", got " + describe(value));
     }
   }
   while (!pending.empty()) {
@@ -199,7 +199,9 @@ void Constants::define_all(const json& object, const Where& where) {
   }
 }
 
-bool Constants::contains(std::string_view name) const { return values_.find(name) != values_.end(); }
+bool Constants::contains(std::string_view name) const {
+  return values_.find(name) != values_.end();
+}
 
 std::optional<double> Constants::find(std::string_view name) const {
   const auto it = values_.find(name);

@@ -25,7 +25,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     current[0] = i;
     for (std::size_t j = 1; j <= m; ++j) {
       const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, previous[j - 1] + cost});
+      current[j] =
+          std::min({previous[j] + 1, current[j - 1] + 1, previous[j - 1] + cost});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
         current[j] = std::min(current[j], before[j - 2] + 1);
       }
@@ -53,8 +54,9 @@ std::vector<std::string> closest_names(std::string_view word,
                         (candidate.starts_with(word) || word.starts_with(candidate));
     if (d <= limit || prefix) scored.push_back({prefix ? std::min(d, limit) : d, k});
   }
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const Scored& x, const Scored& y) { return x.distance < y.distance; });
+  std::stable_sort(scored.begin(), scored.end(), [](const Scored& x, const Scored& y) {
+    return x.distance < y.distance;
+  });
   std::vector<std::string> out;
   for (const Scored& s : scored) {
     if (out.size() >= max_count) break;

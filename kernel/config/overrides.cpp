@@ -15,11 +15,12 @@ std::vector<std::string> split_pointer(std::string_view pointer, const std::stri
                                        const std::string& intro) {
   std::vector<std::string> tokens;
   if (pointer.empty()) {
-    throw ConfigError(file, "", intro + "needs a JSON pointer before '=', e.g. /solver/tol=1e-8");
+    throw ConfigError(file, "",
+                      intro + "needs a JSON pointer before '=', e.g. /solver/tol=1e-8");
   }
   if (pointer.front() != '/') {
-    throw ConfigError(file, "", intro + "the JSON pointer must start with '/', got " +
-                                    quote(pointer));
+    throw ConfigError(
+        file, "", intro + "the JSON pointer must start with '/', got " + quote(pointer));
   }
   std::string prefix;
   std::size_t k = 1;
@@ -30,8 +31,9 @@ std::vector<std::string> split_pointer(std::string_view pointer, const std::stri
         const char next = k + 1 < pointer.size() ? pointer[k + 1] : '\0';
         if (next != '0' && next != '1') {
           throw ConfigError(file, prefix,
-                            intro + "bad JSON pointer: '~' must be followed by 0 (for '~') "
-                                    "or 1 (for '/')");
+                            intro +
+                                "bad JSON pointer: '~' must be followed by 0 (for '~') "
+                                "or 1 (for '/')");
         }
         token += next == '0' ? '~' : '/';
         k += 2;
@@ -89,18 +91,18 @@ void apply_override(Source& source, std::string_view override_text) {
         }
         if (index > node->size()) {
           throw ConfigError(source.file, where,
-                            intro + "index " + token + " is past the end of an array of " +
-                                std::to_string(node->size()) +
-                                " elements (use '-' or " + std::to_string(node->size()) +
-                                " to append)");
+                            intro + "index " + token +
+                                " is past the end of an array of " +
+                                std::to_string(node->size()) + " elements (use '-' or " +
+                                std::to_string(node->size()) + " to append)");
         }
       }
       if (index == node->size()) node->push_back(json());
       node = &(*node)[index];
     } else {
-      throw ConfigError(source.file, where,
-                        intro + "cannot descend into " + describe(*node) + " with " +
-                            quote(token));
+      throw ConfigError(
+          source.file, where,
+          intro + "cannot descend into " + describe(*node) + " with " + quote(token));
     }
     where += '/';
     where += escape_pointer_token(token);

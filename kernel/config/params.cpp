@@ -15,7 +15,9 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string text_of(const char* p) { return p != nullptr ? std::string(p) : std::string(); }
+std::string text_of(const char* p) {
+  return p != nullptr ? std::string(p) : std::string();
+}
 
 std::string unit_suffix(const alula_param_decl& d) {
   const std::string unit = text_of(d.unit);
@@ -72,7 +74,8 @@ std::string expected(const alula_param_decl& d) {
   }
 }
 
-[[noreturn]] void mistyped(const alula_param_decl& d, const json& value, const Where& at) {
+[[noreturn]] void mistyped(const alula_param_decl& d, const json& value,
+                           const Where& at) {
   at.fail("expected " + expected(d) + " for " + quote(text_of(d.name)) + ", got " +
           describe(value));
 }
@@ -122,16 +125,18 @@ int64_t integer_value(const alula_param_decl& d, const json& value, const Where&
   } else if (value.is_number_unsigned()) {
     const auto u = value.get<uint64_t>();
     if (u > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
-      at.fail("value " + dump_json(value) + " for " + name + " is too large for an integer");
+      at.fail("value " + dump_json(value) + " for " + name +
+              " is too large for an integer");
     }
     result = static_cast<int64_t>(u);
   } else if (value.is_number_float() || value.is_string()) {
     const double x = constants.number(value, at);
     // 2^63 is exactly representable; every double in [-2^63, 2^63) fits int64.
     if (std::floor(x) != x || x < -9223372036854775808.0 || x >= 9223372036854775808.0) {
-      at.fail("expected an integer" + unit_suffix(d) + " for " + name + ", got " +
-              (value.is_string() ? quote(value.get_ref<const std::string&>()) + " = " : "") +
-              format_number(x));
+      at.fail(
+          "expected an integer" + unit_suffix(d) + " for " + name + ", got " +
+          (value.is_string() ? quote(value.get_ref<const std::string&>()) + " = " : "") +
+          format_number(x));
     }
     result = static_cast<int64_t>(x);
   } else {
@@ -181,7 +186,8 @@ void convert(const alula_param_decl& d, const json& value, const Where& at,
       if (!value.is_array()) mistyped(d, value, at);
       if (d.length > 0 && value.size() != static_cast<std::size_t>(d.length)) {
         at.fail("expected " + expected(d) + " for " + name + ", got " +
-                std::to_string(value.size()) + (value.size() == 1 ? " number" : " numbers"));
+                std::to_string(value.size()) +
+                (value.size() == 1 ? " number" : " numbers"));
       }
       for (std::size_t k = 0; k < value.size(); ++k) {
         slot.reals.push_back(real_value(d, value[k], at.child(k), constants,
@@ -210,8 +216,9 @@ void convert(const alula_param_decl& d, const json& value, const Where& at,
         auto ids = resolver->node_set(set);
         if (!ids) {
           if (resolver->node(set)) {
-            at.fail("unknown node set " + quote(set) + " for " + name + "; " + quote(set) +
-                    " is a node: write [" + dump_json(value) + "] for a list of one node");
+            at.fail("unknown node set " + quote(set) + " for " + name + "; " +
+                    quote(set) + " is a node: write [" + dump_json(value) +
+                    "] for a list of one node");
           }
           at.fail("unknown node set " + quote(set) + " for " + name + "; " +
                   suggest(set, resolver->node_set_names(), "node set"));
@@ -222,8 +229,8 @@ void convert(const alula_param_decl& d, const json& value, const Where& at,
           const json& item = value[k];
           const Where item_at = at.child(k);
           if (!item.is_string()) {
-            item_at.fail("expected a node label (a string) for item " + std::to_string(k) +
-                         " of " + name + ", got " + describe(item));
+            item_at.fail("expected a node label (a string) for item " +
+                         std::to_string(k) + " of " + name + ", got " + describe(item));
           }
           if (resolver == nullptr) continue;
           const std::string& label = item.get_ref<const std::string&>();
@@ -290,7 +297,9 @@ bool is_param_name(std::string_view name) {
 }  // namespace
 
 Resolver::~Resolver() = default;
-std::vector<std::string> Resolver::node_set_names() const { return {}; }
+std::vector<std::string> Resolver::node_set_names() const {
+  return {};
+}
 
 const std::vector<std::string>& default_reserved_keys() {
   static const std::vector<std::string> keys = {"type", "label"};
@@ -299,18 +308,30 @@ const std::vector<std::string>& default_reserved_keys() {
 
 const char* param_type_name(int32_t type) {
   switch (type) {
-    case ALULA_PARAM_REAL: return "number";
-    case ALULA_PARAM_INTEGER: return "integer";
-    case ALULA_PARAM_BOOL: return "boolean";
-    case ALULA_PARAM_STRING: return "string";
-    case ALULA_PARAM_ENUM: return "enum";
-    case ALULA_PARAM_REAL_ARRAY: return "array of numbers";
-    case ALULA_PARAM_NODE: return "node label";
-    case ALULA_PARAM_NODE_LIST: return "node list";
-    case ALULA_PARAM_DRIVE: return "drive";
-    case ALULA_PARAM_INSTANCE: return "instance label";
-    case ALULA_PARAM_JSON: return "JSON value";
-    default: return "unknown";
+    case ALULA_PARAM_REAL:
+      return "number";
+    case ALULA_PARAM_INTEGER:
+      return "integer";
+    case ALULA_PARAM_BOOL:
+      return "boolean";
+    case ALULA_PARAM_STRING:
+      return "string";
+    case ALULA_PARAM_ENUM:
+      return "enum";
+    case ALULA_PARAM_REAL_ARRAY:
+      return "array of numbers";
+    case ALULA_PARAM_NODE:
+      return "node label";
+    case ALULA_PARAM_NODE_LIST:
+      return "node list";
+    case ALULA_PARAM_DRIVE:
+      return "drive";
+    case ALULA_PARAM_INSTANCE:
+      return "instance label";
+    case ALULA_PARAM_JSON:
+      return "JSON value";
+    default:
+      return "unknown";
   }
 }
 
@@ -414,7 +435,8 @@ ResolvedParams validate_params(const alula_param_decl* decls, alula_index n,
 
   for (const auto& [key, value] : object.items()) {
     (void)value;
-    if (std::find(reserved_keys.begin(), reserved_keys.end(), key) != reserved_keys.end()) {
+    if (std::find(reserved_keys.begin(), reserved_keys.end(), key) !=
+        reserved_keys.end()) {
       continue;
     }
     if (std::find(names.begin(), names.end(), key) == names.end()) {
@@ -435,12 +457,13 @@ ResolvedParams validate_params(const alula_param_decl* decls, alula_index n,
       v.given = 1;
       convert(d, *it, where.child(name), constants, &resolver, v, slot);
     } else if (d.required != 0) {
-      where.fail("missing required parameter " + quote(name) + " (" + describe_decl(d) + ")");
+      where.fail("missing required parameter " + quote(name) + " (" + describe_decl(d) +
+                 ")");
     } else if (d.default_json != nullptr) {
       const json value = json::parse(d.default_json, nullptr, false);
       if (value.is_discarded()) {
-        where.fail("plugin declares a malformed default for parameter " + quote(name) + ": " +
-                   quote(d.default_json) + " is not JSON");
+        where.fail("plugin declares a malformed default for parameter " + quote(name) +
+                   ": " + quote(d.default_json) + " is not JSON");
       }
       try {
         convert(d, value, where.child(name), constants, &resolver, v, slot);
@@ -459,9 +482,9 @@ void check_declarations(const alula_param_decl* decls, alula_index n,
                         const std::vector<std::string>& reserved_keys) {
   const std::string file = "type " + quote(type_name);
   if (n < 0 || (n > 0 && decls == nullptr)) {
-    throw ConfigError(file, "/params", "invalid parameter array: " + std::to_string(n) +
-                                           " parameters" +
-                                           (decls == nullptr ? " at NULL" : ""));
+    throw ConfigError(file, "/params",
+                      "invalid parameter array: " + std::to_string(n) + " parameters" +
+                          (decls == nullptr ? " at NULL" : ""));
   }
   std::set<std::string> seen;
   const Constants constants;
@@ -471,8 +494,10 @@ void check_declarations(const alula_param_decl* decls, alula_index n,
     if (d.name == nullptr) at.fail("parameter name is NULL");
     const std::string name = d.name;
     const std::string called = "parameter " + quote(name);
-    if (!is_param_name(name)) at.fail(called + ": name is not of the form [a-z][a-z0-9_]*");
-    if (std::find(reserved_keys.begin(), reserved_keys.end(), name) != reserved_keys.end()) {
+    if (!is_param_name(name))
+      at.fail(called + ": name is not of the form [a-z][a-z0-9_]*");
+    if (std::find(reserved_keys.begin(), reserved_keys.end(), name) !=
+        reserved_keys.end()) {
       at.fail(called + ": name is reserved for the config (" +
               choices_text(reserved_keys) + ")");
     }
@@ -485,11 +510,13 @@ void check_declarations(const alula_param_decl* decls, alula_index n,
         (d.max_exclusive != 0 && d.max_exclusive != 1)) {
       at.fail(called + ": required, min_exclusive and max_exclusive must be 0 or 1");
     }
-    if (d.doc != nullptr && std::string_view(d.doc).find('\n') != std::string_view::npos) {
+    if (d.doc != nullptr &&
+        std::string_view(d.doc).find('\n') != std::string_view::npos) {
       at.fail(called + ": doc must be one line");
     }
     if (d.type == ALULA_PARAM_ENUM) {
-      if (d.choices == nullptr || *d.choices == '\0') at.fail(called + ": enum without choices");
+      if (d.choices == nullptr || *d.choices == '\0')
+        at.fail(called + ": enum without choices");
       std::set<std::string> unique;
       for (const std::string& choice : split_choices(d.choices)) {
         if (choice.empty()) at.fail(called + ": empty choice in " + quote(d.choices));
@@ -512,7 +539,8 @@ void check_declarations(const alula_param_decl* decls, alula_index n,
     if (d.required == 0 && d.default_json != nullptr) {
       const json value = json::parse(d.default_json, nullptr, false);
       if (value.is_discarded()) {
-        at.fail(called + ": plugin declares a malformed default " + quote(d.default_json));
+        at.fail(called + ": plugin declares a malformed default " +
+                quote(d.default_json));
       }
       alula_param_value v = blank(d);
       ResolvedParams::Slot slot;
@@ -520,7 +548,8 @@ void check_declarations(const alula_param_decl* decls, alula_index n,
         convert(d, value, at, constants, nullptr, v, slot);
         if (d.type == ALULA_PARAM_DRIVE) DriveTable(constants).add_inline(value, at);
       } catch (const ConfigError& e) {
-        at.fail(called + ": invalid default " + quote(d.default_json) + ": " + e.message());
+        at.fail(called + ": invalid default " + quote(d.default_json) + ": " +
+                e.message());
       }
     }
   }

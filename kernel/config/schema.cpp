@@ -9,20 +9,25 @@ namespace {
 
 using json = nlohmann::json;
 
-std::string text_of(const char* p) { return p != nullptr ? std::string(p) : std::string(); }
+std::string text_of(const char* p) {
+  return p != nullptr ? std::string(p) : std::string();
+}
 
 void add_bounds(json& schema, const alula_param_decl& d) {
-  if (std::isfinite(d.min)) schema[d.min_exclusive != 0 ? "exclusiveMinimum" : "minimum"] = d.min;
-  if (std::isfinite(d.max)) schema[d.max_exclusive != 0 ? "exclusiveMaximum" : "maximum"] = d.max;
+  if (std::isfinite(d.min))
+    schema[d.min_exclusive != 0 ? "exclusiveMinimum" : "minimum"] = d.min;
+  if (std::isfinite(d.max))
+    schema[d.max_exclusive != 0 ? "exclusiveMaximum" : "maximum"] = d.max;
 }
 
 // A number within the bounds, or a string holding an expression of constants.
 json real_schema(const alula_param_decl& d) {
   json number = {{"type", "number"}};
   add_bounds(number, d);
-  return {{"anyOf",
-           json::array({number, {{"type", "string"},
-                                 {"description", "an expression of named constants"}}})}};
+  return {
+      {"anyOf", json::array({number,
+                             {{"type", "string"},
+                              {"description", "an expression of named constants"}}})}};
 }
 
 void add_length(json& schema, const alula_param_decl& d) {
@@ -41,9 +46,10 @@ json param_schema(const alula_param_decl& d) {
     case ALULA_PARAM_INTEGER: {
       json integer = {{"type", "integer"}};
       add_bounds(integer, d);
-      s = {{"anyOf", json::array({integer, {{"type", "string"},
-                                             {"description",
-                                              "an expression of named constants"}}})}};
+      s = {{"anyOf",
+            json::array({integer,
+                         {{"type", "string"},
+                          {"description", "an expression of named constants"}}})}};
       break;
     }
     case ALULA_PARAM_BOOL:
@@ -64,8 +70,9 @@ json param_schema(const alula_param_decl& d) {
     case ALULA_PARAM_NODE_LIST: {
       json list = {{"type", "array"}, {"items", {{"type", "string"}}}};
       add_length(list, d);
-      s = {{"anyOf", json::array({list, {{"type", "string"},
-                                          {"description", "a node-set name"}}})}};
+      s = {{"anyOf",
+            json::array(
+                {list, {{"type", "string"}, {"description", "a node-set name"}}})}};
       break;
     }
     case ALULA_PARAM_DRIVE:

@@ -68,8 +68,8 @@ class Tracker {
         const std::string& key = parsed.get_ref<const std::string&>();
         top.key = key;
         if (!top.keys.insert(key).second) {
-          throw ConfigError(file_, pointer(), "key " + quote(key) +
-                                                  " appears twice in the same object");
+          throw ConfigError(file_, pointer(),
+                            "key " + quote(key) + " appears twice in the same object");
         }
         break;
       }
@@ -117,10 +117,11 @@ Source parse_text(std::string_view text, const std::string& name) {
   source.file = name;
   Tracker tracker(name);
   try {
-    source.root = json::parse(text.begin(), text.end(),
-                              [&tracker](int depth, json::parse_event_t event, json& parsed) {
-                                return tracker(depth, event, parsed);
-                              });
+    source.root =
+        json::parse(text.begin(), text.end(),
+                    [&tracker](int depth, json::parse_event_t event, json& parsed) {
+                      return tracker(depth, event, parsed);
+                    });
   } catch (const json::parse_error& e) {
     std::size_t line = 0;
     std::size_t column = 0;
@@ -130,8 +131,8 @@ Source parse_text(std::string_view text, const std::string& name) {
     throw ConfigError(name, "", parse_reason(e.what()));
   }
   if (!source.root.is_object()) {
-    throw ConfigError(name, "", "expected a JSON object at the root, got " +
-                                    describe(source.root));
+    throw ConfigError(name, "",
+                      "expected a JSON object at the root, got " + describe(source.root));
   }
   return source;
 }
@@ -146,8 +147,9 @@ Source load_file(const std::string& path) {
                                                        &std::fclose);
   if (!file) {
     const int error = errno;
-    throw ConfigError(path, "", std::string("cannot open the file: ") +
-                                    (error != 0 ? std::strerror(error) : "unknown error"));
+    throw ConfigError(path, "",
+                      std::string("cannot open the file: ") +
+                          (error != 0 ? std::strerror(error) : "unknown error"));
   }
   std::string text;
   char buffer[1 << 16];
@@ -157,8 +159,9 @@ Source load_file(const std::string& path) {
     if (n < sizeof buffer) {
       if (std::ferror(file.get()) != 0) {
         const int error = errno;
-        throw ConfigError(path, "", std::string("cannot read the file: ") +
-                                        (error != 0 ? std::strerror(error) : "read error"));
+        throw ConfigError(path, "",
+                          std::string("cannot read the file: ") +
+                              (error != 0 ? std::strerror(error) : "read error"));
       }
       break;
     }

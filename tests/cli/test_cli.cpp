@@ -261,9 +261,7 @@ TEST(Cli, PluginsDescribeSchema) {
 TEST(Cli, ConformanceLoadsChecksManifestsAndExamples) {
   const Result ok = alula("conformance example_spring");
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
-  EXPECT_NE(ok.out.find("PASS  example_spring  create"),
-            std::string::npos)
-      << ok.out;
+  EXPECT_NE(ok.out.find("PASS  example_spring  create"), std::string::npos) << ok.out;
   const Result bad = alula(std::string("conformance ") + ALULA_TEST_PLUGIN_DIR +
                            "/libalula_test_bad_sizes.so");
   EXPECT_NE(bad.exit_code, 0);

@@ -14,3 +14,4 @@ set_target_properties(test_not_a_plugin PROPERTIES PREFIX "lib" OUTPUT_NAME "alu
 alula_add_plugin(test_wrong_jacobian SOURCES wrong_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

@@ -15,7 +15,8 @@
 namespace alula::test {
 
 inline std::filesystem::path plugin_file(const std::string& name) {
-  const std::filesystem::path build = ALULA_PLUGIN_BUILD_DIR, tests = ALULA_TEST_PLUGIN_DIR;
+  const std::filesystem::path build = ALULA_PLUGIN_BUILD_DIR,
+                              tests = ALULA_TEST_PLUGIN_DIR;
   const std::string file = "libalula_" + name + ".so";
   return std::filesystem::exists(build / file) ? build / file : tests / file;
 }
@@ -51,8 +52,8 @@ struct ModelFixture {
                            double alpha, double beta, double t = 0.0, double lambda = 1.0,
                            int analysis = ALULA_ANALYSIS_DYNAMIC, int level = 0) {
     Eigen::MatrixXd J;
-    kernel::instance_jacobian(instance(label), in.eval(t, lambda, analysis, level), alpha, beta,
-                              J);
+    kernel::instance_jacobian(instance(label), in.eval(t, lambda, analysis, level), alpha,
+                              beta, J);
     return J;
   }
 };

@@ -438,7 +438,8 @@ TEST(Boundary, UserExpressionsThroughTheHost) {
     Fixture g(bad.c_str());
     FAIL() << "accepted a malformed expression";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("/contributions/0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/contributions/0"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("theta +* 2"), std::string::npos) << e.what();
   }
 }

@@ -43,11 +43,14 @@ double model_size(const Model& m) {
 class DynamicSolver {
  public:
   DynamicSolver(BuiltModel& b, const std::filesystem::path& dir)
-      : b_(b), m_(*b.model),
+      : b_(b),
+        m_(*b.model),
         layout_(b.analysis.params.value("formulation", std::string("ggl")) == "index3"
                     ? Layout::DynamicIndex3
                     : Layout::DynamicGGL),
-        dofs_(DofMap::build(m_, layout_)), A_(m_, dofs_), rec_(dir, b, "t", 0.0) {}
+        dofs_(DofMap::build(m_, layout_)),
+        A_(m_, dofs_),
+        rec_(dir, b, "t", 0.0, b.analysis.params.value("t_end", 1.0)) {}
 
   ~DynamicSolver() {
     if (ida_ != nullptr) IDAFree(&ida_);
@@ -66,7 +69,8 @@ class DynamicSolver {
     m_.time = 0.0;
     m_.lambda = 1.0;
     try {
-      const InitialConditionReport ic = consistent_initial_conditions(m_, 0.0, model_size(m_));
+      const InitialConditionReport ic =
+          consistent_initial_conditions(m_, 0.0, model_size(m_));
       ic_ = {{"position_violation_before", ic.position_violation_before},
              {"position_violation_after", ic.position_violation_after},
              {"velocity_violation_before", ic.velocity_violation_before},
@@ -76,17 +80,26 @@ class DynamicSolver {
       setup(p, t_end);
       rec_.write(0.0);
       double t = 0.0;
+      const long max_steps = static_cast<long>(p.value("max_steps", 10000000.0));
+      long steps = 0;
       while (t < t_end) {
+        if (steps >= max_steps)
+          return fail(
+              r, "reached max_steps (" + std::to_string(max_steps) + ") before t_end", t);
         const int flag = IDASolve(ida_, t_end, &t, y_, yp_, IDA_ONE_STEP);
+        ++steps;
         if (flag < 0) {
           std::string why = hook_error_.empty() ? last_ida_message_ : hook_error_;
-          return fail(r, std::string("IDA ") + IDAGetReturnFlagName(flag) + ": " + why, t);
+          return fail(r, std::string("IDA ") + IDAGetReturnFlagName(flag) + ": " + why,
+                      t);
         }
         output_until(t);
         load_dynamic(dofs_, NV_DATA_S(y_), NV_DATA_S(yp_), m_);
         m_.time = t;
         commit_instances(m_, t, 1.0, ALULA_ANALYSIS_DYNAMIC);
+        rec_.progress(t, steps);
       }
+      rec_.done();
       if (rec_.rows() == 0 || last_output_ < t_end - 1e-12 * (1.0 + t_end)) {
         m_.time = t_end;
         rec_.write(t_end);
@@ -143,7 +156,8 @@ class DynamicSolver {
   }
 
   void setup(const nlohmann::json& p, double t_end) {
-    if (SUNContext_Create(nullptr, &sun_) != 0) throw KernelError("SUNContext_Create failed");
+    if (SUNContext_Create(nullptr, &sun_) != 0)
+      throw KernelError("SUNContext_Create failed");
     const sunindextype n = A_.n();
     y_ = N_VNew_Serial(n, sun_);
     yp_ = N_VNew_Serial(n, sun_);
@@ -153,11 +167,13 @@ class DynamicSolver {
     yptmp_ = N_VNew_Serial(n, sun_);
 
     std::vector<Eigen::Vector4d> quats;
-    for (const auto& s : m_.state) quats.push_back(quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(s.R)));
+    for (const auto& s : m_.state)
+      quats.push_back(quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(s.R)));
     store_dynamic(dofs_, m_, quats, NV_DATA_S(y_), NV_DATA_S(yp_));
 
     const double ax = p.value("atol_position", 1e-8), ar = p.value("atol_rotation", 1e-8),
-                 av = p.value("atol_velocity", 1e-6), aw = p.value("atol_angular_velocity", 1e-6),
+                 av = p.value("atol_velocity", 1e-6),
+                 aw = p.value("atol_angular_velocity", 1e-6),
                  ai = p.value("atol_internal", 1e-8);
     const bool index3 = layout_ == Layout::DynamicIndex3;
     double* id = NV_DATA_S(id_);
@@ -165,26 +181,47 @@ class DynamicSolver {
     for (sunindextype i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       switch (dofs_.kind[k]) {
-        case DofKind::Position: id[i] = 1; at[i] = ax; break;
-        case DofKind::Quaternion: id[i] = 1; at[i] = ar; break;
-        case DofKind::Velocity: id[i] = index3 ? 0 : 1; at[i] = av; break;
-        case DofKind::AngularVelocity: id[i] = index3 ? 0 : 1; at[i] = aw; break;
-        case DofKind::InternalDifferential: id[i] = 1; at[i] = ai * dofs_.scale[k]; break;
-        case DofKind::InternalAlgebraic: id[i] = 0; at[i] = ai * dofs_.scale[k]; break;
-        default: id[i] = 0; at[i] = 1.0; break;  // multipliers: excluded from the test
+        case DofKind::Position:
+          id[i] = 1;
+          at[i] = ax;
+          break;
+        case DofKind::Quaternion:
+          id[i] = 1;
+          at[i] = ar;
+          break;
+        case DofKind::Velocity:
+          id[i] = index3 ? 0 : 1;
+          at[i] = av;
+          break;
+        case DofKind::AngularVelocity:
+          id[i] = index3 ? 0 : 1;
+          at[i] = aw;
+          break;
+        case DofKind::InternalDifferential:
+          id[i] = 1;
+          at[i] = ai * dofs_.scale[k];
+          break;
+        case DofKind::InternalAlgebraic:
+          id[i] = 0;
+          at[i] = ai * dofs_.scale[k];
+          break;
+        default:
+          id[i] = 0;
+          at[i] = 1.0;
+          break;  // multipliers: excluded from the test
       }
     }
 
     ida_ = IDACreate(sun_);
     if (ida_ == nullptr) throw KernelError("IDACreate failed");
-    check(IDASetErrHandlerFn(ida_, &DynamicSolver::on_ida_error, this), "IDASetErrHandlerFn");
+    check(IDASetErrHandlerFn(ida_, &DynamicSolver::on_ida_error, this),
+          "IDASetErrHandlerFn");
     check(IDAInit(ida_, &DynamicSolver::residual, 0.0, y_, yp_), "IDAInit");
     check(IDASetUserData(ida_, this), "IDASetUserData");
     check(IDASVtolerances(ida_, p.value("rtol", 1e-6), atol_), "IDASVtolerances");
     check(IDASetId(ida_, id_), "IDASetId");
     check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     check(IDASetMaxOrd(ida_, p.value("max_order", 2)), "IDASetMaxOrd");
-    check(IDASetMaxNumSteps(ida_, static_cast<long>(p.value("max_steps", 10000000.0))), "IDASetMaxNumSteps");
     check(IDASetStopTime(ida_, t_end), "IDASetStopTime");
     const double h0 = p.value("initial_step", 0.0), hmax = p.value("max_step", 0.0);
     if (h0 > 0.0) check(IDASetInitStep(ida_, h0), "IDASetInitStep");
@@ -285,7 +322,8 @@ class DynamicSolver {
   static void on_ida_error(int code, const char* module, const char* function, char* msg,
                            void* user) {
     auto* self = static_cast<DynamicSolver*>(user);
-    self->last_ida_message_ = std::string(function ? function : "") + ": " + (msg ? msg : "");
+    self->last_ida_message_ =
+        std::string(function ? function : "") + ": " + (msg ? msg : "");
     log().debug("IDA {} ({}): {}", code, module ? module : "", self->last_ida_message_);
   }
 

@@ -4,15 +4,25 @@
 
 namespace alula::kernel {
 
-Recorder::Recorder(const std::filesystem::path& dir, BuiltModel& b, const std::string& abscissa,
-                   double start)
+Recorder::Recorder(const std::filesystem::path& dir, BuiltModel& b,
+                   const std::string& abscissa, double start, double end)
     : b_(b),
       probes_(dir / "probes.csv", abscissa, b.output.probes),
+      progress_(abscissa, start, end),
       interval_(b.output.interval),
-      next_(start) {}
+      next_(start),
+      vtu_next_(start) {
+  if (b.output.vtu) vtu_ = std::make_unique<VtuSeries>(dir, *b.model, abscissa);
+}
 
 void Recorder::write(double x) {
   probes_.row(x, *b_.model);
+  const double vi = b_.output.vtu_interval;
+  if (vtu_ && (vi <= 0.0 || x >= vtu_next_ - 1e-12 * (1.0 + std::abs(x)))) {
+    vtu_->write(*b_.model, x);
+    if (vi > 0.0)
+      while (vtu_next_ <= x + 1e-12 * (1.0 + std::abs(x))) vtu_next_ += vi;
+  }
   if (probes_.rows() % 64 == 0) probes_.flush();
   if (interval_ > 0.0) {
     while (next_ <= x + 1e-12 * (1.0 + std::abs(x))) next_ += interval_;

@@ -50,9 +50,15 @@ double model_size(const Model& m) {
 class StaticSolver {
  public:
   StaticSolver(BuiltModel& b, const std::filesystem::path& dir)
-      : b_(b), m_(*b.model), dofs_(DofMap::build(m_, Layout::Static)), A_(m_, dofs_),
-        lu_(A_.n(), A_.col_ptr(), A_.row_idx()), F_(A_.n()), J_(A_.nnz()), dF_(A_.n()),
-        rec_(dir, b, "lambda", 0.0) {
+      : b_(b),
+        m_(*b.model),
+        dofs_(DofMap::build(m_, Layout::Static)),
+        A_(m_, dofs_),
+        lu_(A_.n(), A_.col_ptr(), A_.row_idx()),
+        F_(A_.n()),
+        J_(A_.nnz()),
+        dF_(A_.n()),
+        rec_(dir, b, "lambda", 0.0, 1.0) {
     const auto& p = b.analysis.params;
     steps_ = p.value("steps", 10);
     max_it_ = p.value("max_iterations", 25);
@@ -84,7 +90,9 @@ class StaticSolver {
           lambda = target;
           accept(lambda);
           ++steps_done_;
-          if (cutbacks_in_row_ == 0 && last_iterations_ <= 4) dl = std::min(2.0 * dl, dl_max);
+          rec_.progress(lambda, steps_done_);
+          if (cutbacks_in_row_ == 0 && last_iterations_ <= 4)
+            dl = std::min(2.0 * dl, dl_max);
           cutbacks_in_row_ = 0;
         } else {
           snap.restore(m_);
@@ -92,15 +100,17 @@ class StaticSolver {
           ++cutbacks;
           ++cutbacks_in_row_;
           dl *= 0.5;
-          log().debug("static: no convergence from lambda {} to {}; cut back to {}", lambda,
-                      target, dl);
+          log().debug("static: no convergence from lambda {} to {}; cut back to {}",
+                      lambda, target, dl);
           if (cutbacks_in_row_ > max_cut_)
-            return fail(r, "Newton failed to converge after " + std::to_string(max_cut_) +
-                               " cut-backs: " + last_failure_,
+            return fail(r,
+                        "Newton failed to converge after " + std::to_string(max_cut_) +
+                            " cut-backs: " + last_failure_,
                         lambda);
         }
       }
       r.statistics = statistics(cutbacks, t0);
+      rec_.done();
     } catch (const HookError& e) {
       return fail(r, e.what(), m_.lambda);
     }
@@ -111,7 +121,8 @@ class StaticSolver {
  private:
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double lambda) {
     r.ok = false;
-    r.reason = "static analysis failed at lambda = " + std::to_string(lambda) + ": " + why;
+    r.reason =
+        "static analysis failed at lambda = " + std::to_string(lambda) + ": " + why;
     r.where = {{"lambda", lambda}, {"load_steps", steps_done_}};
     r.statistics = statistics(0, std::chrono::steady_clock::now());
     r.final_probes = rec_.final_values();
@@ -153,7 +164,8 @@ class StaticSolver {
     dF_dlambda(lambda);
     m_.lambda = lambda;
     A_.residual(ctx(lambda), F_.data());
-    F_scale_ = std::max({dF_.lpNorm<Eigen::Infinity>(), F_.lpNorm<Eigen::Infinity>(), 1e-300});
+    F_scale_ =
+        std::max({dF_.lpNorm<Eigen::Infinity>(), F_.lpNorm<Eigen::Infinity>(), 1e-300});
   }
 
   bool factor() {
@@ -191,7 +203,8 @@ class StaticSolver {
           if (di > tol_i_ * (std::abs(internal_value(i)) + F_scale_)) return false;
           break;
         default:  // internal unknowns: relative to themselves and their declared scale
-          if (di > tol_i_ * (std::abs(internal_value(i)) + dofs_.scale[static_cast<std::size_t>(i)]))
+          if (di > tol_i_ * (std::abs(internal_value(i)) +
+                             dofs_.scale[static_cast<std::size_t>(i)]))
             return false;
       }
     }
@@ -224,9 +237,10 @@ class StaticSolver {
       ++iterations_;
       const double dn = d.lpNorm<Eigen::Infinity>();
       if (log_it_)
-        log().info("static lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
-                   "|dy|_inf = {:.3e}",
-                   lambda, it, rn, F_scale_, dn);
+        log().info(
+            "static lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
+            "|dy|_inf = {:.3e}",
+            lambda, it, rn, F_scale_, dn);
       if (rn <= tol_r_ * F_scale_ && converged_increment(d)) {
         last_iterations_ = it;
         return true;

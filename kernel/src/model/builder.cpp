@@ -263,7 +263,8 @@ Instance& add_instance(Model& m, const TypeEntry& entry, const json& obj,
   }
   inst->self = self;
   inst->info = info;
-  inst->q.assign(static_cast<std::size_t>(std::max<alula_index>(info.n_internal, 0)), 0.0);
+  inst->q.assign(static_cast<std::size_t>(std::max<alula_index>(info.n_internal, 0)),
+                 0.0);
   inst->q_dot = inst->q;
   Instance* raw = inst.get();
   m.by_label[raw->label] = raw;
@@ -353,6 +354,7 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver) 
                               m.file, "/output", m.constants, resolver, {});
   o.interval = value_named(p, "interval").real;
   o.vtu = value_named(p, "vtu").integer != 0;
+  o.vtu_interval = value_named(p, "vtu_interval").real;
   const json& probes = member_or_null(j, "probes");
   if (probes.is_null()) return o;
   if (!probes.is_array())
@@ -368,9 +370,10 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver) 
     pr.name = value_named(q, "name").text;
     pr.node = value_named(q, "node").integer;
     pr.quantity = value_named(q, "quantity").text;
-    const bool node_quantity = pr.quantity == "position" || pr.quantity == "displacement" ||
-                               pr.quantity == "rotation_vector" || pr.quantity == "velocity" ||
-                               pr.quantity == "angular_velocity";
+    const bool node_quantity =
+        pr.quantity == "position" || pr.quantity == "displacement" ||
+        pr.quantity == "rotation_vector" || pr.quantity == "velocity" ||
+        pr.quantity == "angular_velocity";
     if (node_quantity && pr.node < 0)
       fail(m.file, ptr, "probe of " + pr.quantity + " needs a \"node\"");
     pr.component = value_named(q, "component").text;

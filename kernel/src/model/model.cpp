@@ -127,7 +127,8 @@ alula_status host_expression_compile(void* ctx, const char* text, alula_index n_
   Instance& i = self_of(ctx);
   Model& m = *i.model;
   try {
-    if (text == nullptr || id == nullptr || n_vars < 0 || (n_vars > 0 && var_names == nullptr))
+    if (text == nullptr || id == nullptr || n_vars < 0 ||
+        (n_vars > 0 && var_names == nullptr))
       throw KernelError("expression_compile called with malformed arguments");
     if (!m.expressions) m.expressions.emplace(m.constants);
     std::vector<std::string> vars;

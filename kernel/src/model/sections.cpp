@@ -43,20 +43,28 @@ const std::vector<AnalysisType>& analysis_types() {
     {
       AnalysisType a;
       a.name = "static";
-      a.doc = "Newton with load stepping on lambda from 0 to 1 (equilibrium first solved at "
-              "lambda = 0), cut-back on failure; rotations updated multiplicatively.";
-      a.spec.integer("steps", "initial number of equal load increments").defaults(10.0).range(1, 1e6);
-      a.spec.integer("max_iterations", "Newton iterations per load step").defaults(25.0).range(1, 1000);
+      a.doc =
+          "Newton with load stepping on lambda from 0 to 1 (equilibrium first solved at "
+          "lambda = 0), cut-back on failure; rotations updated multiplicatively.";
+      a.spec.integer("steps", "initial number of equal load increments")
+          .defaults(10.0)
+          .range(1, 1e6);
+      a.spec.integer("max_iterations", "Newton iterations per load step")
+          .defaults(25.0)
+          .range(1, 1000);
       a.spec.integer("max_cutbacks", "halvings of a failed increment before giving up")
           .defaults(10.0)
           .range(0, 60);
-      a.spec.real("residual_tolerance", "",
-                  "converged when |F|_inf <= this * max(|dF/dlambda|_inf, |F(lambda=0)|_inf)")
+      a.spec
+          .real(
+              "residual_tolerance", "",
+              "converged when |F|_inf <= this * max(|dF/dlambda|_inf, |F(lambda=0)|_inf)")
           .defaults(1e-9)
           .positive();
-      a.spec.real("increment_tolerance", "",
-                  "and |dx|_inf <= this * model size, |dtheta|_inf <= this, "
-                  "|dq_k| <= this * (|q_k| + scale_k)")
+      a.spec
+          .real("increment_tolerance", "",
+                "and |dx|_inf <= this * model size, |dtheta|_inf <= this, "
+                "|dq_k| <= this * (|q_k| + scale_k)")
           .defaults(1e-9)
           .positive();
       a.spec.boolean("predictor", "tangent (Euler) predictor at each new load increment")
@@ -68,29 +76,42 @@ const std::vector<AnalysisType>& analysis_types() {
     {
       AnalysisType a;
       a.name = "dynamic";
-      a.doc = "Time integration with SUNDIALS IDA (variable-order, variable-step BDF) and "
-              "KLU; consistent initial conditions computed by the kernel.";
+      a.doc =
+          "Time integration with SUNDIALS IDA (variable-order, variable-step BDF) and "
+          "KLU; consistent initial conditions computed by the kernel.";
       a.spec.real("t_end", "s", "final time").positive();
-      a.spec.choice("formulation", "ggl|index3",
-                    "constraints: stabilised index 2 (GGL) or direct index 3 (rows scaled by cj)")
+      a.spec
+          .choice("formulation", "ggl|index3",
+                  "constraints: stabilised index 2 (GGL) or direct index 3 (rows scaled "
+                  "by cj)")
           .defaults("ggl");
       a.spec.real("rtol", "", "relative tolerance").defaults(1e-6).positive();
-      a.spec.real("atol_position", "m", "absolute tolerance of positions").defaults(1e-8).positive();
+      a.spec.real("atol_position", "m", "absolute tolerance of positions")
+          .defaults(1e-8)
+          .positive();
       a.spec.real("atol_rotation", "", "absolute tolerance of orientations (quaternion)")
           .defaults(1e-8)
           .positive();
-      a.spec.real("atol_velocity", "m/s", "absolute tolerance of velocities").defaults(1e-6).positive();
-      a.spec.real("atol_angular_velocity", "rad/s", "absolute tolerance of angular velocities")
+      a.spec.real("atol_velocity", "m/s", "absolute tolerance of velocities")
           .defaults(1e-6)
           .positive();
-      a.spec.real("atol_internal", "", "absolute tolerance of internal unknowns (times their scale)")
+      a.spec
+          .real("atol_angular_velocity", "rad/s",
+                "absolute tolerance of angular velocities")
+          .defaults(1e-6)
+          .positive();
+      a.spec
+          .real("atol_internal", "",
+                "absolute tolerance of internal unknowns (times their scale)")
           .defaults(1e-8)
           .positive();
       a.spec.integer("max_order", "cap on the BDF order (above 2 not A-stable)")
           .defaults(2.0)
           .range(1, 5);
       a.spec.integer("max_steps", "step limit").defaults(1e7).range(1, 1e12);
-      a.spec.real("initial_step", "s", "first step (0: IDA chooses)").defaults(0.0).min(0.0);
+      a.spec.real("initial_step", "s", "first step (0: IDA chooses)")
+          .defaults(0.0)
+          .min(0.0);
       a.spec.real("max_step", "s", "largest step (0: unlimited)").defaults(0.0).min(0.0);
       t.push_back(std::move(a));
     }
@@ -107,6 +128,9 @@ const ParamSpec& output_section_spec() {
         .defaults(0.0)
         .min(0.0);
     p.boolean("vtu", "write VTU/PVD files for ParaView").defaults(true);
+    p.real("vtu_interval", "s", "interval of VTU frames (0: every output point)")
+        .defaults(0.0)
+        .min(0.0);
     p.json("probes", "probes: [{name, node, quantity, component}]").defaults_json("[]");
     return p;
   }();

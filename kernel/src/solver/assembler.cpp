@@ -38,11 +38,11 @@ struct LocalWriter {
 void check_status(const Instance& inst, alula_status s, const alula_message& msg,
                   const char* hook, const EvalContext& ctx) {
   if (s == ALULA_OK) return;
-  const std::string when = " (t = " + std::to_string(ctx.t) +
-                           ", lambda = " + std::to_string(ctx.lambda) + ")";
+  const std::string when =
+      " (t = " + std::to_string(ctx.t) + ", lambda = " + std::to_string(ctx.lambda) + ")";
   throw HookError(s, inst.describe() + ": " + hook + " returned " +
-                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + when + ": " +
-                         (msg.text[0] != '\0' ? msg.text : "no message"));
+                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + when +
+                         ": " + (msg.text[0] != '\0' ? msg.text : "no message"));
 }
 
 }  // namespace
@@ -59,7 +59,8 @@ void Assembler::build_blocks(BlockFilter filter) {
     const int kind = inst.kind();
     if (kind != ALULA_KIND_CONTRIBUTION && kind != ALULA_KIND_CONSTRAINT) continue;
     if (filter == BlockFilter::ConstraintsOnly && kind != ALULA_KIND_CONSTRAINT) continue;
-    const int levels = (kind == ALULA_KIND_CONSTRAINT && dofs_.layout == Layout::DynamicGGL) ? 2 : 1;
+    const int levels =
+        (kind == ALULA_KIND_CONSTRAINT && dofs_.layout == Layout::DynamicGGL) ? 2 : 1;
     for (int level = 0; level < levels; ++level) {
       Block b;
       b.inst = &inst;
@@ -132,7 +133,8 @@ void Assembler::build_pattern() {
     row_idx_[k] = entries[k].second;
     col_ptr_[static_cast<std::size_t>(entries[k].first) + 1]++;
   }
-  for (std::size_t c = 0; c < static_cast<std::size_t>(dofs_.n); ++c) col_ptr_[c + 1] += col_ptr_[c];
+  for (std::size_t c = 0; c < static_cast<std::size_t>(dofs_.n); ++c)
+    col_ptr_[c + 1] += col_ptr_[c];
 
   auto slot = [&](alula_index r, alula_index c) {
     const auto first = row_idx_.begin() + col_ptr_[static_cast<std::size_t>(c)];
@@ -141,7 +143,8 @@ void Assembler::build_pattern() {
     return static_cast<alula_index>(it - row_idx_.begin());
   };
   diagonal_.resize(static_cast<std::size_t>(dofs_.n));
-  for (alula_index i = 0; i < dofs_.n; ++i) diagonal_[static_cast<std::size_t>(i)] = slot(i, i);
+  for (alula_index i = 0; i < dofs_.n; ++i)
+    diagonal_[static_cast<std::size_t>(i)] = slot(i, i);
   for (Block& b : blocks_) {
     b.slot.resize(b.row_target.size() * b.col_target.size());
     std::size_t k = 0;
@@ -258,15 +261,16 @@ void Assembler::residual(const EvalContext& ctx, double* F) {
                  "residual", ctx);
     if (!b.f.allFinite())
       throw HookError(ALULA_FATAL, b.inst->describe() + ": residual is not finite (t = " +
-                                       std::to_string(ctx.t) + ", lambda = " +
-                                       std::to_string(ctx.lambda) + ")");
+                                       std::to_string(ctx.t) +
+                                       ", lambda = " + std::to_string(ctx.lambda) + ")");
     transform_rows(b, ctx, false);
     for (std::size_t r = 0; r < b.row_target.size(); ++r)
       F[b.row_target[r]] += b.f_tr[static_cast<alula_index>(r)];
   }
 }
 
-void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta, double* values) {
+void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta,
+                         double* values) {
   ++stats_.jacobian_evaluations;
   std::fill(values, values + nnz(), 0.0);
   const bool dyn = dofs_.dynamic();
@@ -281,7 +285,8 @@ void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta, doub
       for (alula_index k = 0; k < b.inst->info.n_nodes; ++k) {
         const NodeDofs& nd = dofs_.nodes[static_cast<std::size_t>(b.inst->info.nodes[k])];
         const Eigen::Vector4d q = Eigen::Map<const Eigen::Vector4d>(ctx.y + nd.rot);
-        b.J_chain.middleCols(13 * k + 3, 4) = b.J.middleCols(12 * k + 3, 3) * quat::tangent_of(q);
+        b.J_chain.middleCols(13 * k + 3, 4) =
+            b.J.middleCols(12 * k + 3, 3) * quat::tangent_of(q);
       }
     }
     chain_columns(b);
@@ -290,8 +295,8 @@ void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta, doub
       // d(1/2 Xi(q) m)/dq = 1/2 Omega_L(m), m the reaction moment of mu.
       b.f.setZero();
       alula_message msg2{};
-      check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg2), msg2,
-                   "residual", ctx);
+      check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg2),
+                   msg2, "residual", ctx);
       for (alula_index k = 0; k < b.inst->info.n_nodes; ++k)
         b.J_tr.block(7 * k + 3, 13 * k + 3, 4, 4) +=
             alpha * 0.5 * quat::omega_left(b.f.segment<3>(6 * k + 3));
@@ -308,7 +313,8 @@ void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta, doub
       }
       const Eigen::Vector4d q = Eigen::Map<const Eigen::Vector4d>(ctx.y + nd.rot);
       const Eigen::Vector3d w = Eigen::Map<const Eigen::Vector3d>(ctx.y + nd.w);
-      const Eigen::Matrix4d qq = beta * Eigen::Matrix4d::Identity() - alpha * 0.5 * quat::omega_left(w);
+      const Eigen::Matrix4d qq =
+          beta * Eigen::Matrix4d::Identity() - alpha * 0.5 * quat::omega_left(w);
       const Eigen::Matrix<double, 4, 3> qw = -alpha * 0.5 * quat::xi(q);
       for (int j = 0; j < 4; ++j)
         for (int i = 0; i < 4; ++i) values[s.qq[i + 4 * j]] += qq(i, j);
@@ -324,10 +330,11 @@ void Assembler::call_jacobian(Block& b, const alula_eval& ev, double alpha, doub
   LocalWriter w{&b.J};
   alula_jacobian_writer jw{&w, &LocalWriter::add, &LocalWriter::add_block};
   alula_message msg{};
-  check_status(*b.inst, b.inst->vt().jacobian(b.inst->self, &ev, alpha, beta, &jw, &msg), msg,
-               "jacobian", ctx);
+  check_status(*b.inst, b.inst->vt().jacobian(b.inst->self, &ev, alpha, beta, &jw, &msg),
+               msg, "jacobian", ctx);
   if (w.out_of_range)
-    throw HookError(ALULA_FATAL, b.inst->describe() + ": Jacobian entry outside its local range");
+    throw HookError(ALULA_FATAL,
+                    b.inst->describe() + ": Jacobian entry outside its local range");
 }
 
 void Assembler::scatter(const Block& b, double* values) const {
@@ -337,7 +344,8 @@ void Assembler::scatter(const Block& b, double* values) const {
 }
 
 void Assembler::acceleration_jacobian(const EvalContext& ctx, double* values) {
-  if (dofs_.dynamic()) throw KernelError("internal: acceleration_jacobian needs the static layout");
+  if (dofs_.dynamic())
+    throw KernelError("internal: acceleration_jacobian needs the static layout");
   ++stats_.jacobian_evaluations;
   std::fill(values, values + nnz(), 0.0);
   for (Block& b : blocks_) {
@@ -350,14 +358,16 @@ void Assembler::acceleration_jacobian(const EvalContext& ctx, double* values) {
       chain_columns(b, false);
     } else {
       call_jacobian(b, ev, 1.0, 0.0, ctx);  // d/dq of algebraic internals
-      if (b.J2.rows() != b.J.rows() || b.J2.cols() != b.J.cols()) b.J2.resize(b.J.rows(), b.J.cols());
+      if (b.J2.rows() != b.J.rows() || b.J2.cols() != b.J.cols())
+        b.J2.resize(b.J.rows(), b.J.cols());
       b.J2 = b.J;
       call_jacobian(b, ev, 0.0, 1.0, ctx);  // d/da, d/dq' of differential internals
       chain_columns(b, true);
       const int32_t* cls = b.inst->info.internal_class;
       for (alula_index k = 0; k < ni; ++k) {
         const bool differential = cls != nullptr && cls[k] == ALULA_INTERNAL_DIFFERENTIAL;
-        if (!differential) b.J_chain.col(b.J_chain.cols() - ni + k) = b.J2.col(b.J.cols() - ni + k);
+        if (!differential)
+          b.J_chain.col(b.J_chain.cols() - ni + k) = b.J2.col(b.J.cols() - ni + k);
       }
     }
     b.J_tr = b.J_chain;
@@ -375,7 +385,8 @@ std::string Assembler::describe_dof(alula_index i) const {
     if (i >= nd.rot && i < nd.rot + nr)
       return node + (dofs_.dynamic() ? "quaternion " + std::to_string(i - nd.rot)
                                      : std::string("rotation ") + xyz[i - nd.rot]);
-    if (dofs_.dynamic() && i >= nd.v && i < nd.v + 3) return node + "velocity " + xyz[i - nd.v];
+    if (dofs_.dynamic() && i >= nd.v && i < nd.v + 3)
+      return node + "velocity " + xyz[i - nd.v];
     if (dofs_.dynamic() && i >= nd.w && i < nd.w + 3)
       return node + "angular velocity " + xyz[i - nd.w];
   }
@@ -383,7 +394,8 @@ std::string Assembler::describe_dof(alula_index i) const {
     const Instance& inst = *m_.instances[k];
     const alula_index f = dofs_.first_internal[k], mu = dofs_.first_mu[k];
     const alula_index ni = inst.info.n_internal;
-    const char* what = inst.kind() == ALULA_KIND_CONSTRAINT ? "multiplier " : "internal unknown ";
+    const char* what =
+        inst.kind() == ALULA_KIND_CONSTRAINT ? "multiplier " : "internal unknown ";
     if (f >= 0 && i >= f && i < f + ni)
       return what + std::to_string(i - f) + " of " + inst.describe();
     if (mu >= 0 && i >= mu && i < mu + ni)

@@ -4,9 +4,12 @@ namespace alula::kernel {
 
 const char* layout_name(Layout l) {
   switch (l) {
-    case Layout::Static: return "static";
-    case Layout::DynamicGGL: return "ggl";
-    case Layout::DynamicIndex3: return "index3";
+    case Layout::Static:
+      return "static";
+    case Layout::DynamicGGL:
+      return "ggl";
+    case Layout::DynamicIndex3:
+      return "index3";
   }
   return "?";
 }
@@ -44,14 +47,16 @@ DofMap DofMap::build(const Model& m, Layout layout) {
     if (ni == 0) continue;
     d.first_internal[i] = d.n;
     for (alula_index k = 0; k < ni; ++k) {
-      DofKind dk = kind == ALULA_KIND_CONSTRAINT ? DofKind::Multiplier : DofKind::InternalAlgebraic;
+      DofKind dk = kind == ALULA_KIND_CONSTRAINT ? DofKind::Multiplier
+                                                 : DofKind::InternalAlgebraic;
       if (kind == ALULA_KIND_CONTRIBUTION && inst.info.internal_class != nullptr) {
         const int32_t c = inst.info.internal_class[k];
         dk = c == ALULA_INTERNAL_DIFFERENTIAL ? DofKind::InternalDifferential
              : c == ALULA_INTERNAL_MULTIPLIER ? DofKind::Multiplier
                                               : DofKind::InternalAlgebraic;
       }
-      const double s = inst.info.internal_scale != nullptr ? inst.info.internal_scale[k] : 1.0;
+      const double s =
+          inst.info.internal_scale != nullptr ? inst.info.internal_scale[k] : 1.0;
       add(1, dk, s);
     }
     if (kind == ALULA_KIND_CONSTRAINT && layout == Layout::DynamicGGL)

@@ -30,7 +30,8 @@ EvalContext context(double t, int level) {
 double constraint_norm(const DofMap& d, const Eigen::VectorXd& F) {
   double n = 0.0;
   for (alula_index i = 0; i < d.n; ++i)
-    if (d.kind[static_cast<std::size_t>(i)] == DofKind::Multiplier) n = std::max(n, std::abs(F[i]));
+    if (d.kind[static_cast<std::size_t>(i)] == DofKind::Multiplier)
+      n = std::max(n, std::abs(F[i]));
   return n;
 }
 
@@ -42,9 +43,12 @@ void project(Model& m, double t, int level, double tolerance, int max_iterations
   SparseLU lu(A.n(), A.col_ptr(), A.row_idx());
   Eigen::VectorXd F(A.n()), J(A.nnz()), dx(A.n());
   for (auto& inst : m.instances)
-    if (inst->kind() == ALULA_KIND_CONSTRAINT) std::fill(inst->q.begin(), inst->q.end(), 0.0);
-  double& before = level == 0 ? rep.position_violation_before : rep.velocity_violation_before;
-  double& after = level == 0 ? rep.position_violation_after : rep.velocity_violation_after;
+    if (inst->kind() == ALULA_KIND_CONSTRAINT)
+      std::fill(inst->q.begin(), inst->q.end(), 0.0);
+  double& before =
+      level == 0 ? rep.position_violation_before : rep.velocity_violation_before;
+  double& after =
+      level == 0 ? rep.position_violation_after : rep.velocity_violation_after;
   for (int it = 0; it <= max_iterations; ++it) {
     A.residual(context(t, level), F.data());
     const double g = constraint_norm(d, F);
@@ -59,8 +63,9 @@ void project(Model& m, double t, int level, double tolerance, int max_iterations
         J[A.diagonal_slots()[static_cast<std::size_t>(i)]] += 1.0;
     }
     if (!lu.factor(J.data()))
-      throw KernelError("initial conditions: the constraints are redundant or singular at " +
-                        A.describe_dof(lu.singular_column()));
+      throw KernelError(
+          "initial conditions: the constraints are redundant or singular at " +
+          A.describe_dof(lu.singular_column()));
     dx = -F;
     lu.solve(dx.data());
     for (alula_index i = 0; i < d.n; ++i)
@@ -72,15 +77,18 @@ void project(Model& m, double t, int level, double tolerance, int max_iterations
     ++rep.iterations;
   }
   throw KernelError("initial conditions: cannot satisfy the constraints at level " +
-                    std::to_string(level) + " (largest |g| = " + std::to_string(after) + ")");
+                    std::to_string(level) + " (largest |g| = " + std::to_string(after) +
+                    ")");
 }
 
 }  // namespace
 
-InitialConditionReport consistent_initial_conditions(Model& m, double t0, double length_scale) {
+InitialConditionReport consistent_initial_conditions(Model& m, double t0,
+                                                     double length_scale) {
   InitialConditionReport rep;
   bool constrained = false;
-  for (const auto& inst : m.instances) constrained = constrained || inst->kind() == ALULA_KIND_CONSTRAINT;
+  for (const auto& inst : m.instances)
+    constrained = constrained || inst->kind() == ALULA_KIND_CONSTRAINT;
   for (auto& s : m.state)
     for (int c = 0; c < 3; ++c) s.a[c] = s.w_dot[c] = 0.0;
   if (constrained) {
@@ -95,7 +103,8 @@ InitialConditionReport consistent_initial_conditions(Model& m, double t0, double
   Eigen::VectorXd F(A.n()), J(A.nnz()), dz(A.n());
   for (auto& inst : m.instances) {
     std::fill(inst->q_dot.begin(), inst->q_dot.end(), 0.0);
-    if (inst->kind() == ALULA_KIND_CONSTRAINT) std::fill(inst->q.begin(), inst->q.end(), 0.0);
+    if (inst->kind() == ALULA_KIND_CONSTRAINT)
+      std::fill(inst->q.begin(), inst->q.end(), 0.0);
   }
   double scale = 0.0;
   for (int it = 0; it < 12; ++it) {
@@ -114,11 +123,12 @@ InitialConditionReport consistent_initial_conditions(Model& m, double t0, double
     apply_acceleration_increment(d, dz.data(), m);
     ++rep.iterations;
   }
-  log().debug("initial conditions: |g| {:.3e} -> {:.3e}, |dg/dt| {:.3e} -> {:.3e}, "
-              "acceleration residual {:.3e}, {} iterations",
-              rep.position_violation_before, rep.position_violation_after,
-              rep.velocity_violation_before, rep.velocity_violation_after,
-              rep.acceleration_residual, rep.iterations);
+  log().debug(
+      "initial conditions: |g| {:.3e} -> {:.3e}, |dg/dt| {:.3e} -> {:.3e}, "
+      "acceleration residual {:.3e}, {} iterations",
+      rep.position_violation_before, rep.position_violation_after,
+      rep.velocity_violation_before, rep.velocity_violation_after,
+      rep.acceleration_residual, rep.iterations);
   return rep;
 }
 

@@ -6,9 +6,15 @@
 
 namespace alula::kernel {
 namespace {
-klu_l_common& common(void* p) { return *static_cast<klu_l_common*>(p); }
-klu_l_symbolic* sym(void* p) { return static_cast<klu_l_symbolic*>(p); }
-klu_l_numeric* num(void* p) { return static_cast<klu_l_numeric*>(p); }
+klu_l_common& common(void* p) {
+  return *static_cast<klu_l_common*>(p);
+}
+klu_l_symbolic* sym(void* p) {
+  return static_cast<klu_l_symbolic*>(p);
+}
+klu_l_numeric* num(void* p) {
+  return static_cast<klu_l_numeric*>(p);
+}
 void free_numeric(void*& p, klu_l_common* c) {
   auto* n = num(p);
   klu_l_free_numeric(&n, c);
@@ -40,8 +46,8 @@ bool SparseLU::factor(const double* values) {
   auto* vals = const_cast<double*>(values);  // KLU does not write the values
   if (numeric_ != nullptr) {
     // Same pattern: reuse the pivot order unless the new values make it poor.
-    if (klu_l_refactor(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_), num(numeric_),
-                       &c) == 1 &&
+    if (klu_l_refactor(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_),
+                       num(numeric_), &c) == 1 &&
         klu_l_rcond(sym(symbolic_), num(numeric_), &c) == 1 && c.rcond > 1e-12) {
       singular_col_ = -1;
       return true;
@@ -59,7 +65,8 @@ bool SparseLU::factor(const double* values) {
 }
 
 void SparseLU::solve(double* b) const {
-  if (numeric_ == nullptr) throw KernelError("sparse LU: solve before a successful factor");
+  if (numeric_ == nullptr)
+    throw KernelError("sparse LU: solve before a successful factor");
   klu_l_solve(sym(symbolic_), num(numeric_), n_, 1, b, &common(common_));
 }
 

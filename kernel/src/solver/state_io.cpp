@@ -13,13 +13,15 @@ void for_each_internal(const DofMap& d, Model& m, Fn&& fn) {
     const alula_index f = d.first_internal[i];
     if (f < 0) continue;
     Instance& inst = *m.instances[i];
-    for (alula_index k = 0; k < inst.info.n_internal; ++k) fn(inst, static_cast<std::size_t>(k), f + k);
+    for (alula_index k = 0; k < inst.info.n_internal; ++k)
+      fn(inst, static_cast<std::size_t>(k), f + k);
   }
 }
 
 }  // namespace
 
-void apply_static_increment(const DofMap& d, const double* delta, double scale, Model& m) {
+void apply_static_increment(const DofMap& d, const double* delta, double scale,
+                            Model& m) {
   for (std::size_t n = 0; n < d.nodes.size(); ++n) {
     alula_node_state& s = m.state[n];
     const NodeDofs& nd = d.nodes[n];
@@ -81,8 +83,8 @@ void load_dynamic(const DofMap& d, const double* y, const double* yp, Model& m) 
   });
 }
 
-void store_dynamic(const DofMap& d, const Model& m, const std::vector<Eigen::Vector4d>& quats,
-                   double* y, double* yp) {
+void store_dynamic(const DofMap& d, const Model& m,
+                   const std::vector<Eigen::Vector4d>& quats, double* y, double* yp) {
   std::fill(y, y + d.n, 0.0);
   std::fill(yp, yp + d.n, 0.0);
   for (std::size_t n = 0; n < d.nodes.size(); ++n) {

@@ -91,8 +91,9 @@ typedef enum alula_kind {
 
 /* Type flags (alula_type_decl.flags), also allowed per instance (alula_instance_info). */
 #define ALULA_FLAG_APPROXIMATE_JACOBIAN 0x1u /* skip only the exactness check */
-#define ALULA_FLAG_RIGID_INVARIANT 0x2u /* unstressed state moved rigidly: zero forces \
-                                         */
+#define ALULA_FLAG_RIGID_INVARIANT                                               \
+  0x2u                            /* unstressed state moved rigidly: zero forces \
+                                   */
 #define ALULA_FLAG_OBJECTIVE 0x4u /* forces rotate with a superposed rigid rotation */
 #define ALULA_FLAG_BALANCED 0x8u  /* internal forces and moments sum to zero */
 

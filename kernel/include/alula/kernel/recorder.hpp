@@ -9,26 +9,35 @@
 
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/output.hpp"
+#include "alula/kernel/progress.hpp"
+#include "alula/kernel/vtu_series.hpp"
 
 namespace alula::kernel {
 
 class Recorder {
  public:
   Recorder(const std::filesystem::path& dir, BuiltModel& b, const std::string& abscissa,
-           double start);
+           double start, double end);
   // Next abscissa at which output is due (interval 0: every call is due).
   double next() const { return next_; }
-  bool due(double x) const { return interval_ <= 0.0 || x >= next_ - 1e-12 * (1.0 + std::abs(x)); }
+  bool due(double x) const {
+    return interval_ <= 0.0 || x >= next_ - 1e-12 * (1.0 + std::abs(x));
+  }
   // Writes the model's current state as the output point x and advances next().
   void write(double x);
   std::size_t rows() const { return probes_.rows(); }
   // Final probe values, by column, for summary.json.
   nlohmann::json final_values() const;
+  // The progress line on stderr (simulated time or lambda, steps, rate, ETA).
+  void progress(double x, long steps) { progress_.update(x, steps); }
+  void done() { progress_.done(); }
 
  private:
   BuiltModel& b_;
   ProbeWriter probes_;
-  double interval_, next_;
+  std::unique_ptr<VtuSeries> vtu_;  // when output.vtu
+  Progress progress_;
+  double interval_, next_, vtu_next_;
 };
 
 }  // namespace alula::kernel

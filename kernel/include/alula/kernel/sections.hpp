@@ -38,6 +38,7 @@ struct AnalysisSettings {
 struct OutputSettings {
   double interval = 0.0;
   bool vtu = true;
+  double vtu_interval = 0.0;  // 0: every output point
   std::vector<Probe> probes;
 };
 

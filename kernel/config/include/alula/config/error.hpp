@@ -17,7 +17,8 @@ namespace alula::config {
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string file, std::string pointer, std::string message);
-  ConfigError(std::string file, std::size_t line, std::size_t column, std::string message);
+  ConfigError(std::string file, std::size_t line, std::size_t column,
+              std::string message);
 
   const std::string& file() const noexcept { return file_; }
   const std::string& pointer() const noexcept { return pointer_; }  // "" for the root

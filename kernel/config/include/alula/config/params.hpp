@@ -19,7 +19,8 @@ struct Resolver {
   virtual ~Resolver();
   virtual std::optional<alula_index> node(std::string_view label) const = 0;
   virtual std::vector<std::string> node_labels() const = 0;  // for suggestions
-  virtual std::optional<std::vector<alula_index>> node_set(std::string_view name) const = 0;
+  virtual std::optional<std::vector<alula_index>> node_set(
+      std::string_view name) const = 0;
   // A DRIVE parameter's value (number, drive name or expression) -> drive id; errors are
   // ConfigErrors at pointer (e.g. from DriveTable::add_inline).
   virtual alula_index drive(const nlohmann::json& value, const std::string& pointer) = 0;
@@ -65,25 +66,23 @@ class ResolvedParams {
   std::vector<alula_param_value> values_;
 };
 
-// Validates a parameter object against its declarations. file and pointer place the object
-// for messages; keys in reserved_keys are skipped. Every problem is a ConfigError whose
-// pointer is the offending member (or the object, for a missing parameter).
-ResolvedParams validate_params(const alula_param_decl* decls, alula_index n,
-                               const nlohmann::json& object, const std::string& file,
-                               const std::string& pointer, const Constants& constants,
-                               Resolver& resolver,
-                               const std::vector<std::string>& reserved_keys =
-                                   default_reserved_keys());
+// Validates a parameter object against its declarations. file and pointer place the
+// object for messages; keys in reserved_keys are skipped. Every problem is a ConfigError
+// whose pointer is the offending member (or the object, for a missing parameter).
+ResolvedParams validate_params(
+    const alula_param_decl* decls, alula_index n, const nlohmann::json& object,
+    const std::string& file, const std::string& pointer, const Constants& constants,
+    Resolver& resolver,
+    const std::vector<std::string>& reserved_keys = default_reserved_keys());
 
 // Checks a plugin's declaration array: names [a-z][a-z0-9_]*, unique, not reserved;
 // known types; required and the exclusive flags 0 or 1; ENUM choices present, non-empty
 // and unique; min <= max (no NaN); length >= 0; defaults that parse and, for the types
 // that need no resolver, are valid values. ConfigError file is "type '<type_name>'",
 // pointer "/params/<index>".
-void check_declarations(const alula_param_decl* decls, alula_index n,
-                        const std::string& type_name,
-                        const std::vector<std::string>& reserved_keys =
-                            default_reserved_keys());
+void check_declarations(
+    const alula_param_decl* decls, alula_index n, const std::string& type_name,
+    const std::vector<std::string>& reserved_keys = default_reserved_keys());
 
 // "number", "integer", "boolean", "string", "enum", "array of numbers", "node label",
 // "node list", "drive", "instance label", "JSON value"; "unknown" otherwise.

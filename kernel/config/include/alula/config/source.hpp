@@ -13,8 +13,8 @@ namespace alula::config {
 inline constexpr int kMaxNesting = 256;
 
 struct Source {
-  std::string file;    // as given to load_file / parse_text; used in every message
-  nlohmann::json root; // always an object
+  std::string file;     // as given to load_file / parse_text; used in every message
+  nlohmann::json root;  // always an object
   std::vector<std::string> overrides;  // "pointer=value" texts applied, in order
 };
 

@@ -27,10 +27,10 @@ struct EvalContext {
   double t = 0.0;
   double lambda = 1.0;
   int analysis = ALULA_ANALYSIS_STATIC;
-  double cj = 1.0;              // index-3 row scale (IDA's current cj)
-  const double* y = nullptr;    // dynamic: unknowns (for mu and kinematic rows)
-  const double* yp = nullptr;   // dynamic: their derivatives
-  int constraint_level = 0;     // static layout: level of the constraints' rows
+  double cj = 1.0;             // index-3 row scale (IDA's current cj)
+  const double* y = nullptr;   // dynamic: unknowns (for mu and kinematic rows)
+  const double* yp = nullptr;  // dynamic: their derivatives
+  int constraint_level = 0;    // static layout: level of the constraints' rows
 };
 
 // Which blocks an assembler holds.
@@ -74,10 +74,10 @@ class Assembler {
  private:
   struct Block {
     Instance* inst = nullptr;
-    std::size_t index = 0;  // instance index in the model
-    int level = 0;          // 0, or 1 for the GGL mu block
-    bool scale_internal_rows = false;  // index 3: constraint rows times cj
-    alula_index multiplier_first = -1;  // global index of the q the instance sees
+    std::size_t index = 0;                // instance index in the model
+    int level = 0;                        // 0, or 1 for the GGL mu block
+    bool scale_internal_rows = false;     // index 3: constraint rows times cj
+    alula_index multiplier_first = -1;    // global index of the q the instance sees
     std::vector<alula_index> row_target;  // per transformed row
     std::vector<alula_index> col_target;  // per chained column
     std::vector<alula_index> slot;        // transformed rows x chained cols, col-major

@@ -46,7 +46,7 @@ struct DofMap {
   std::vector<alula_index> first_internal;  // per instance (-1 if none)
   std::vector<alula_index> first_mu;        // per instance, GGL constraints only
   std::vector<DofKind> kind;                // per unknown
-  std::vector<double> scale;                // per unknown: tolerance scale (internal_scale)
+  std::vector<double> scale;  // per unknown: tolerance scale (internal_scale)
 
   bool dynamic() const { return layout != Layout::Static; }
   static DofMap build(const Model& m, Layout layout);

@@ -13,6 +13,7 @@ struct InitialConditionReport {
 };
 
 // Updates the model's node states (x, R, v, w, a, w_dot) and each instance's q, q_dot.
-InitialConditionReport consistent_initial_conditions(Model& m, double t0, double length_scale);
+InitialConditionReport consistent_initial_conditions(Model& m, double t0,
+                                                     double length_scale);
 
 }  // namespace alula::kernel

@@ -25,8 +25,8 @@ void load_dynamic(const DofMap& d, const double* y, const double* yp, Model& m);
 
 // Dynamic layout: model -> y, y' with the given quaternions (x' = v, q' = 1/2 Xi(q) w,
 // v' = a, w' = w_dot, internal q, q_dot; GGL mu = 0).
-void store_dynamic(const DofMap& d, const Model& m, const std::vector<Eigen::Vector4d>& quats,
-                   double* y, double* yp);
+void store_dynamic(const DofMap& d, const Model& m,
+                   const std::vector<Eigen::Vector4d>& quats, double* y, double* yp);
 
 // Instances that implement commit, at the model's current state.
 void commit_instances(Model& m, double t, double lambda, int analysis);

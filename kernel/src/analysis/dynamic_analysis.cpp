@@ -29,17 +29,6 @@
 namespace alula::kernel {
 namespace {
 
-double model_size(const Model& m) {
-  if (m.nodes.empty()) return 1.0;
-  Eigen::Vector3d lo = m.nodes[0].x0, hi = lo;
-  for (const auto& n : m.nodes) {
-    lo = lo.cwiseMin(n.x0);
-    hi = hi.cwiseMax(n.x0);
-  }
-  const double d = (hi - lo).norm();
-  return d > 0.0 ? d : 1.0;
-}
-
 class DynamicSolver {
  public:
   DynamicSolver(BuiltModel& b, const std::filesystem::path& dir)
@@ -70,7 +59,7 @@ class DynamicSolver {
     m_.lambda = 1.0;
     try {
       const InitialConditionReport ic =
-          consistent_initial_conditions(m_, 0.0, model_size(m_));
+          consistent_initial_conditions(m_, 0.0, m_.reference_size());
       ic_ = {{"position_violation_before", ic.position_violation_before},
              {"position_violation_after", ic.position_violation_after},
              {"velocity_violation_before", ic.velocity_violation_before},

@@ -36,17 +36,6 @@ struct Snapshot {
   }
 };
 
-double model_size(const Model& m) {
-  if (m.nodes.empty()) return 1.0;
-  Eigen::Vector3d lo = m.nodes[0].x0, hi = lo;
-  for (const auto& n : m.nodes) {
-    lo = lo.cwiseMin(n.x0);
-    hi = hi.cwiseMax(n.x0);
-  }
-  const double d = (hi - lo).norm();
-  return d > 0.0 ? d : 1.0;
-}
-
 class StaticSolver {
  public:
   StaticSolver(BuiltModel& b, const std::filesystem::path& dir)
@@ -67,7 +56,7 @@ class StaticSolver {
     tol_i_ = p.value("increment_tolerance", 1e-9);
     predictor_ = p.value("predictor", true);
     log_it_ = p.value("log_iterations", false);
-    L_ = model_size(m_);
+    L_ = m_.reference_size();
   }
 
   AnalysisResult run() {

@@ -35,6 +35,17 @@ void Model::reset_state_to_reference() {
   }
 }
 
+double Model::reference_size() const {
+  if (nodes.empty()) return 1.0;
+  Eigen::Vector3d lo = nodes[0].x0, hi = lo;
+  for (const auto& n : nodes) {
+    lo = lo.cwiseMin(n.x0);
+    hi = hi.cwiseMax(n.x0);
+  }
+  const double d = (hi - lo).norm();
+  return d > 0.0 ? d : 1.0;
+}
+
 Instance* Model::find_instance(const std::string& label) const {
   auto it = by_label.find(label);
   return it == by_label.end() ? nullptr : it->second;

@@ -80,6 +80,9 @@ class Model {
   // Node states at the reference configuration (x0, R0, v0, w0, zero accelerations).
   void reset_state_to_reference();
   Instance* find_instance(const std::string& label) const;
+  // Diagonal of the bounding box of the reference node positions (1 if degenerate): the
+  // length scale of position tolerances.
+  double reference_size() const;
 };
 
 // Fills the host-services table of an instance (ctx = the instance).

@@ -1,8 +1,8 @@
 // clamp: g = [x - x0; log(R R0^T)], reactions G^T lambda, levels 1 and 2 (README.md).
-// The generic checks and their tolerances are in constraint_checks.hpp.
+// The generic checks and their tolerances are in tests/support/constraint_checks.hpp.
 #include <gtest/gtest.h>
 
-#include "../../constraint_checks/constraint_checks.hpp"
+#include "constraint_checks.hpp"
 
 namespace {
 

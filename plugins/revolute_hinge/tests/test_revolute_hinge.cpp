@@ -1,11 +1,11 @@
 // revolute_hinge: spherical hinge + axis alignment (+ driven angle), reactions, levels
-// (README.md). The generic checks and their tolerances are in constraint_checks.hpp.
+// (README.md). The generic checks and their tolerances are in tests/support/constraint_checks.hpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "../../constraint_checks/constraint_checks.hpp"
+#include "constraint_checks.hpp"
 
 namespace {
 

@@ -1,8 +1,8 @@
 // spherical_hinge: g = x1 + R1 o1 - x2 - R2 o2, reactions, levels (README.md). The
-// generic checks and their tolerances are in constraint_checks.hpp.
+// generic checks and their tolerances are in tests/support/constraint_checks.hpp.
 #include <gtest/gtest.h>
 
-#include "../../constraint_checks/constraint_checks.hpp"
+#include "constraint_checks.hpp"
 
 namespace {
 

@@ -1,12 +1,12 @@
 // total_joint: selected relative position and rotation components held at drives,
 // node 1 or the ground (README.md). The generic checks and their tolerances are in
-// constraint_checks.hpp.
+// tests/support/constraint_checks.hpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "../../constraint_checks/constraint_checks.hpp"
+#include "constraint_checks.hpp"
 
 namespace {
 

@@ -38,6 +38,7 @@ endforeach()
 add_executable(test_cli cli/test_cli.cpp)
 target_compile_options(test_cli PRIVATE ${ALULA_WARNINGS})
 target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(test_cli PRIVATE
   ALULA_BIN="$<TARGET_FILE:alula>"
   ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
@@ -49,10 +50,12 @@ gtest_discover_tests(test_cli PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 # one rule.
 add_executable(test_conformance cli/test_conformance.cpp)
 target_compile_options(test_conformance PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_conformance PRIVATE GTest::gtest_main)
+target_link_libraries(test_conformance PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_conformance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(test_conformance PRIVATE
   ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}")
+  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
+  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_conformance alula alula_all_plugins)
 gtest_discover_tests(test_conformance PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

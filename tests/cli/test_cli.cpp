@@ -1,7 +1,9 @@
 // The `alula` command line as a user meets it: every bad input ends with a non-zero
 // exit and one clear error line saying where and what was expected; never a crash.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "run_alula.hpp"
 
 #include <array>
 #include <cstdio>
@@ -37,21 +39,14 @@ fs::path scratch() {
 }
 
 // Runs `alula args` with the test plugins on the search path.
-Result alula(const std::string& args) {
-  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string cmd = std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR +
-                          " " + ALULA_BIN + " " + args + " >" + out.string() + " 2>" +
-                          err.string();
-  const int status = std::system(cmd.c_str());
+Result run_cli(const std::string& args) {
+  const auto run = alula::test::run_alula(
+      args, std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   Result r;
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.signalled = WIFSIGNALED(status);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream i(p);
-    return std::string(std::istreambuf_iterator<char>(i), {});
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.exit_code = run.exit_code;
+  r.signalled = run.signalled;
+  r.out = run.out;
+  r.err = run.err;
   return r;
 }
 
@@ -89,12 +84,12 @@ void expect_error(const Result& r, std::initializer_list<std::string> fragments)
 
 TEST(Cli, ValidConfigValidatesAndRuns) {
   const fs::path cfg = write("ok.json", spring_config());
-  const Result v = alula("validate " + cfg.string());
+  const Result v = run_cli("validate " + cfg.string());
   EXPECT_EQ(v.exit_code, 0) << v.err;
   EXPECT_NE(v.out.find("valid (2 nodes, 1 instances, analysis check)"),
             std::string::npos);
   const fs::path out = scratch() / "ok_out";
-  const Result r = alula("run " + cfg.string() + " -o " + out.string());
+  const Result r = run_cli("run " + cfg.string() + " -o " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream s(out / "summary.json");
   const auto j = nlohmann::json::parse(s);
@@ -107,89 +102,89 @@ TEST(Cli, ValidConfigValidatesAndRuns) {
 TEST(Cli, MalformedJsonGivesLineAndColumn) {
   const fs::path cfg =
       write("malformed.json", "{\n  \"alula\": 1,\n  \"nodes\": [,]\n}\n");
-  expect_error(alula("validate " + cfg.string()), {"malformed.json:3:"});
+  expect_error(run_cli("validate " + cfg.string()), {"malformed.json:3:"});
 }
 
 TEST(Cli, MissingConfigFile) {
-  expect_error(alula("validate " + (scratch() / "nope.json").string()), {"nope.json"});
+  expect_error(run_cli("validate " + (scratch() / "nope.json").string()), {"nope.json"});
 }
 
 TEST(Cli, UnknownTypeSuggestsClosestNames) {
   std::string c = spring_config();
   c.replace(c.find("example_spring"), 14, "example_sprng");
   expect_error(
-      alula("validate " + write("unknown_type.json", c).string()),
+      run_cli("validate " + write("unknown_type.json", c).string()),
       {"/contributions/0/type", "unknown type 'example_sprng'", "example_spring"});
 }
 
 TEST(Cli, UnknownParameter) {
   expect_error(
-      alula("validate " +
-            write("unknown_param.json", spring_config(R"(, "stifness": 3)")).string()),
+      run_cli("validate " +
+              write("unknown_param.json", spring_config(R"(, "stifness": 3)")).string()),
       {"/contributions/0/stifness", "stiffness"});
 }
 
 TEST(Cli, MissingParameter) {
   std::string c = spring_config();
   c.replace(c.find(R"(, "node2": "b")"), 14, "");
-  expect_error(alula("validate " + write("missing_param.json", c).string()),
+  expect_error(run_cli("validate " + write("missing_param.json", c).string()),
                {"/contributions/0", "node2"});
 }
 
 TEST(Cli, MistypedParameter) {
   expect_error(
-      alula("validate " +
-            write("mistyped.json", spring_config(R"(, "damping": "lots")")).string()),
+      run_cli("validate " +
+              write("mistyped.json", spring_config(R"(, "damping": "lots")")).string()),
       {"/contributions/0/damping"});
   expect_error(
-      alula("validate " +
-            write("mistyped2.json", spring_config(R"(, "damping": [1])")).string()),
+      run_cli("validate " +
+              write("mistyped2.json", spring_config(R"(, "damping": [1])")).string()),
       {"/contributions/0/damping", "number"});
 }
 
 TEST(Cli, OutOfRangeParameter) {
-  expect_error(alula("validate " +
-                     write("range.json", spring_config(R"(, "damping": -1)")).string()),
+  expect_error(run_cli("validate " +
+                       write("range.json", spring_config(R"(, "damping": -1)")).string()),
                {"/contributions/0/damping", "-1"});
 }
 
 TEST(Cli, UnknownNode) {
   std::string c = spring_config();
   c.replace(c.find(R"("node2": "b")"), 12, R"("node2": "bb")");
-  expect_error(alula("validate " + write("unknown_node.json", c).string()),
+  expect_error(run_cli("validate " + write("unknown_node.json", c).string()),
                {"/contributions/0/node2", "'bb'"});
 }
 
 TEST(Cli, DuplicateLabels) {
   std::string c = spring_config();
   c.replace(c.find(R"("label": "b")"), 12, R"("label": "a")");
-  expect_error(alula("validate " + write("dup_node.json", c).string()),
+  expect_error(run_cli("validate " + write("dup_node.json", c).string()),
                {"/nodes/1/label", "duplicate node label 'a'", "/nodes/0"});
   std::string d = spring_config();
   const std::string spring =
       R"({"type": "example_spring", "label": "s", "node1": "a", "node2": "b", "stiffness": 1})";
   d.replace(d.find("\"contributions\": ["), 18, "\"contributions\": [" + spring + ",");
-  expect_error(alula("validate " + write("dup_inst.json", d).string()),
+  expect_error(run_cli("validate " + write("dup_inst.json", d).string()),
                {"/contributions/1/label", "duplicate label 's'", "/contributions/0"});
 }
 
 TEST(Cli, PluginFileMissingOrNotAPlugin) {
-  expect_error(alula("validate " +
-                     write("missing_plugin.json",
-                           spring_config("", R"( "plugins": ["./nowhere/libx.so"],)"))
-                         .string()),
+  expect_error(run_cli("validate " +
+                       write("missing_plugin.json",
+                             spring_config("", R"( "plugins": ["./nowhere/libx.so"],)"))
+                           .string()),
                {"/plugins/0", "does not exist"});
   const std::string notp =
       std::string(ALULA_TEST_PLUGIN_DIR) + "/libalula_test_not_a_plugin.so";
   expect_error(
-      alula("validate " + write("not_plugin.json",
-                                spring_config("", " \"plugins\": [\"" + notp + "\"],"))
-                              .string()),
+      run_cli("validate " + write("not_plugin.json",
+                                  spring_config("", " \"plugins\": [\"" + notp + "\"],"))
+                                .string()),
       {"/plugins/0", "not an Alula plugin"});
   expect_error(
-      alula("validate " + write("unknown_plugin.json",
-                                spring_config("", R"( "plugins": ["nonexistent"],)"))
-                              .string()),
+      run_cli("validate " + write("unknown_plugin.json",
+                                  spring_config("", R"( "plugins": ["nonexistent"],)"))
+                                .string()),
       {"/plugins/0", "libalula_nonexistent.so", "not found"});
 }
 
@@ -197,9 +192,9 @@ TEST(Cli, AbiMismatchNamesBothSides) {
   const std::string bad =
       std::string(ALULA_TEST_PLUGIN_DIR) + "/libalula_test_bad_major.so";
   expect_error(
-      alula("validate " +
-            write("abi.json", spring_config("", " \"plugins\": [\"" + bad + "\"],"))
-                .string()),
+      run_cli("validate " +
+              write("abi.json", spring_config("", " \"plugins\": [\"" + bad + "\"],"))
+                  .string()),
       {"/plugins/0", "ABI major 2", "kernel has ABI major 1"});
 }
 
@@ -207,48 +202,48 @@ TEST(Cli, PluginThatThrowsInItsConstructor) {
   std::string c = spring_config();
   c.replace(c.find("\"contributions\": ["), 18,
             R"("contributions": [{"type": "thrower", "label": "t", "node": "a"},)");
-  expect_error(alula("validate " + write("thrower.json", c).string()),
+  expect_error(run_cli("validate " + write("thrower.json", c).string()),
                {"/contributions/0", "thrower", "deliberate failure in the constructor"});
 }
 
 TEST(Cli, OutputDirectoryThatCannotBeWritten) {
   const fs::path cfg = write("ok2.json", spring_config());
   const fs::path file = write("a_file", "x");
-  expect_error(alula("run " + cfg.string() + " -o " + (file / "out").string()),
+  expect_error(run_cli("run " + cfg.string() + " -o " + (file / "out").string()),
                {"output directory", "cannot be created"});
 }
 
 TEST(Cli, SetOverridesAnyValue) {
   const fs::path cfg = write("set.json", spring_config());
   const Result ok =
-      alula("validate " + cfg.string() + " --set /contributions/0/damping=2.5");
+      run_cli("validate " + cfg.string() + " --set /contributions/0/damping=2.5");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  expect_error(alula("validate " + cfg.string() + " --set /contributions/0/damping=-3"),
+  expect_error(run_cli("validate " + cfg.string() + " --set /contributions/0/damping=-3"),
                {"/contributions/0/damping"});
 }
 
 TEST(Cli, UnknownSectionAndVersion) {
   expect_error(
-      alula("validate " +
-            write("section.json", spring_config("", R"( "node": [],)")).string()),
+      run_cli("validate " +
+              write("section.json", spring_config("", R"( "node": [],)")).string()),
       {"/node", "unknown section", "nodes"});
   std::string c = spring_config();
   c.replace(c.find("\"alula\": 1"), 10, "\"alula\": 7");
-  expect_error(alula("validate " + write("version.json", c).string()),
+  expect_error(run_cli("validate " + write("version.json", c).string()),
                {"/alula", "\"alula\": 1"});
 }
 
 TEST(Cli, PluginsDescribeSchema) {
-  const Result p = alula("plugins");
+  const Result p = run_cli("plugins");
   EXPECT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("example_spring"), std::string::npos) << p.out;
   EXPECT_NE(p.out.find("rec_mapper  [interface mapper]"), std::string::npos) << p.out;
-  const Result d = alula("describe example_spring");
+  const Result d = run_cli("describe example_spring");
   EXPECT_EQ(d.exit_code, 0) << d.err;
   EXPECT_NE(d.out.find("stiffness (real, N/m) required in [0, inf]"), std::string::npos)
       << d.out;
-  expect_error(alula("describe example_sprin"), {"example_spring"});
-  const Result s = alula("schema");
+  expect_error(run_cli("describe example_sprin"), {"example_spring"});
+  const Result s = run_cli("schema");
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const auto j = nlohmann::json::parse(s.out);
   EXPECT_EQ(j["properties"]["alula"]["const"], 1);
@@ -259,15 +254,15 @@ TEST(Cli, PluginsDescribeSchema) {
 }
 
 TEST(Cli, ConformanceLoadsChecksManifestsAndExamples) {
-  const Result ok = alula("conformance example_spring");
+  const Result ok = run_cli("conformance example_spring");
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
   EXPECT_NE(ok.out.find("PASS  example_spring  create"), std::string::npos) << ok.out;
-  const Result bad = alula(std::string("conformance ") + ALULA_TEST_PLUGIN_DIR +
-                           "/libalula_test_bad_sizes.so");
+  const Result bad = run_cli(std::string("conformance ") + ALULA_TEST_PLUGIN_DIR +
+                             "/libalula_test_bad_sizes.so");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.out.find("FAIL"), std::string::npos);
   EXPECT_NE(bad.out.find("struct sizes differ"), std::string::npos) << bad.out;
-  const Result thrower = alula("conformance thrower");
+  const Result thrower = run_cli("conformance thrower");
   EXPECT_NE(thrower.exit_code, 0);
   EXPECT_NE(thrower.out.find("deliberate failure"), std::string::npos) << thrower.out;
 }

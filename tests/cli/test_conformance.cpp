@@ -2,7 +2,9 @@
 // plugin (every check passes) and on test plugins that each break one rule (the report
 // names the check, the block and the DOF, or says the child crashed).
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "run_alula.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -29,31 +31,15 @@ struct Result {
   }
 };
 
-fs::path scratch() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("alula_conf_" + std::to_string(getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
-}
-
 // Runs `alula args` with the test plugins on the search path (env: extra variables).
-Result alula(const std::string& args, const std::string& env = "") {
-  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string cmd = std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR +
-                          " " + env + " " + ALULA_BIN + " " + args + " >" + out.string() +
-                          " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
+Result run_cli(const std::string& args, const std::string& env = "") {
+  const auto run = alula::test::run_alula(
+      args, std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR + " " + env);
   Result r;
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.signalled = WIFSIGNALED(status);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream i(p);
-    return std::string(std::istreambuf_iterator<char>(i), {});
-  };
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.exit_code = run.exit_code;
+  r.signalled = run.signalled;
+  r.out = run.out;
+  r.err = run.err;
   return r;
 }
 
@@ -73,7 +59,7 @@ const std::vector<std::string> kEquationChecks = {
 }  // namespace
 
 TEST(Conformance, ExamplePassesEveryCheck) {
-  const Result r = alula("conformance example_spring");
+  const Result r = run_cli("conformance example_spring");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_TRUE(has(r.out, "PASS  example  manifest  ABI 1.0")) << r.out;
   for (const auto& c : kEquationChecks) {
@@ -88,7 +74,7 @@ TEST(Conformance, ExamplePassesEveryCheck) {
 }
 
 TEST(Conformance, WrongJacobianNamesBlockAndDof) {
-  const Result r = alula("conformance " + test_plugin("wrong_jacobian"));
+  const Result r = run_cli("conformance " + test_plugin("wrong_jacobian"));
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_FALSE(r.signalled);
   const std::string j = r.line("wrong_jacobian_spring", "jacobian");
@@ -109,7 +95,7 @@ TEST(Conformance, WrongJacobianNamesBlockAndDof) {
 }
 
 TEST(Conformance, NonObjectiveForceIsCaught) {
-  const Result r = alula("conformance " + test_plugin("non_objective"));
+  const Result r = run_cli("conformance " + test_plugin("non_objective"));
   EXPECT_NE(r.exit_code, 0) << r.out;
   const std::string o = r.line("non_objective_spring", "objectivity");
   EXPECT_EQ(o.rfind("FAIL", 0), 0u) << r.out;
@@ -125,7 +111,7 @@ TEST(Conformance, NonObjectiveForceIsCaught) {
 }
 
 TEST(Conformance, CrashingResidualIsReportedPerCheck) {
-  const Result r = alula("conformance " + test_plugin("segfault"));
+  const Result r = run_cli("conformance " + test_plugin("segfault"));
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_FALSE(r.signalled) << "the harness itself must survive";
   for (const auto& c : {"jacobian", "taylor", "side_effects"})
@@ -140,7 +126,7 @@ TEST(Conformance, CrashingResidualIsReportedPerCheck) {
 }
 
 TEST(Conformance, CreateFailureSkipsTheRest) {
-  const Result r = alula("conformance thrower");
+  const Result r = run_cli("conformance thrower");
   EXPECT_NE(r.exit_code, 0);
   const std::string c = r.line("thrower", "create");
   EXPECT_EQ(c.rfind("FAIL", 0), 0u) << r.out;
@@ -150,16 +136,16 @@ TEST(Conformance, CreateFailureSkipsTheRest) {
 }
 
 TEST(Conformance, BadManifestAndUnknownTargets) {
-  const Result bad = alula("conformance " + test_plugin("bad_sizes"));
+  const Result bad = run_cli("conformance " + test_plugin("bad_sizes"));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_TRUE(has(bad.out, "manifest  plugin ")) << bad.out;
   EXPECT_TRUE(has(bad.out, "struct sizes differ")) << bad.out;
   EXPECT_TRUE(has(bad.out, "\n0 passed, 1 failed, 0 skipped\n")) << bad.out;
-  const Result missing = alula("conformance /no/such/libalula_x.so");
+  const Result missing = run_cli("conformance /no/such/libalula_x.so");
   EXPECT_NE(missing.exit_code, 0);
   EXPECT_TRUE(has(missing.out, "FAIL  /no/such/libalula_x.so  manifest  plugin file"))
       << missing.out;
-  const Result typo = alula("conformance exampel_spring");
+  const Result typo = run_cli("conformance exampel_spring");
   EXPECT_NE(typo.exit_code, 0);
   EXPECT_TRUE(has(typo.out,
                   "FAIL  exampel_spring  lookup  unknown type; did you mean "
@@ -168,24 +154,25 @@ TEST(Conformance, BadManifestAndUnknownTargets) {
 }
 
 TEST(Conformance, HangingChildTimesOut) {
-  const Result r = alula("conformance example_spring", "ALULA_CONFORMANCE_TIMEOUT=0.001");
+  const Result r =
+      run_cli("conformance example_spring", "ALULA_CONFORMANCE_TIMEOUT=0.001");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(has(r.out, "timed out (no result within 0.001 s; killed)")) << r.out;
-  const Result bad = alula("conformance example_spring", "ALULA_CONFORMANCE_TIMEOUT=x");
+  const Result bad = run_cli("conformance example_spring", "ALULA_CONFORMANCE_TIMEOUT=x");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_TRUE(has(bad.err, "ALULA_CONFORMANCE_TIMEOUT")) << bad.err;
 }
 
 TEST(Conformance, OtherSeedsPassToo) {
   for (const char* seed : {"2", "12345"}) {
-    const Result r = alula("conformance example_spring",
-                           std::string("ALULA_CONFORMANCE_SEED=") + seed);
+    const Result r = run_cli("conformance example_spring",
+                             std::string("ALULA_CONFORMANCE_SEED=") + seed);
     EXPECT_EQ(r.exit_code, 0) << seed << r.out;
   }
 }
 
 TEST(Conformance, DefaultRunsEveryPluginOnTheSearchPath) {
-  const Result r = alula("conformance");
+  const Result r = run_cli("conformance");
   EXPECT_NE(r.exit_code, 0);  // the test plugins fail on purpose
   for (const auto& p :
        {"test_wrong_jacobian", "test_non_objective", "test_segfault", "example"})
@@ -194,13 +181,13 @@ TEST(Conformance, DefaultRunsEveryPluginOnTheSearchPath) {
 }
 
 TEST(Conformance, ChildSubcommandIsHidden) {
-  const Result r = alula("--help");
+  const Result r = run_cli("--help");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_TRUE(has(r.out, "conformance")) << r.out;
   EXPECT_FALSE(has(r.out, "conformance-child")) << r.out;
   // It still runs one check when asked directly (the report goes to stdout).
-  const Result c = alula("conformance-child --plugin " + test_plugin("wrong_jacobian") +
-                         " --type wrong_jacobian_spring --check balance");
+  const Result c = run_cli("conformance-child --plugin " + test_plugin("wrong_jacobian") +
+                           " --type wrong_jacobian_spring --check balance");
   EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
   EXPECT_EQ(c.out.rfind("PASS  wrong_jacobian_spring  balance  ", 0), 0u) << c.out;
 }

@@ -10,8 +10,10 @@
 //  - four_bar.json: four-bar linkage (revolute + spherical + spherical + revolute) under
 //    gravity; constraints held at solver tolerance, both formulations; it really moves.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "run_alula.hpp"
 
 #include <algorithm>
 #include <array>
@@ -32,59 +34,20 @@ namespace {
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<Vec3, 3>;  // row-major: m[i][j]
 
-struct Result {
-  int exit_code = -1;
-  bool signalled = false;
-  std::string err;
-};
+using alula::test::read_probes;
+using alula::test::RunResult;
+using alula::test::scratch_dir;
 
 fs::path scratch() {
-  static const fs::path d = [] {
-    fs::path p =
-        fs::temp_directory_path() / ("alula_mech_spatial_" + std::to_string(getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
+  return scratch_dir("mech_spatial");
 }
 
-// Runs `alula run CONFIG -o OUT extra` (as tests/cli/test_cli.cpp runs the binary).
-Result alula_run(const std::string& config, const fs::path& out,
-                 const std::string& extra = "") {
-  const fs::path err = out.string() + ".stderr.txt";
-  const std::string cmd = std::string(ALULA_BIN) + " run " +
-                          std::string(ALULA_SOURCE_DIR) + "/configs/mechanisms/" +
-                          config + " -o " + out.string() + " " + extra +
-                          " >/dev/null 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  Result r;
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.signalled = WIFSIGNALED(status);
-  std::ifstream i(err);
-  r.err.assign(std::istreambuf_iterator<char>(i), {});
-  return r;
-}
-
-// probes.csv as columns by header name.
-std::map<std::string, std::vector<double>> read_probes(const fs::path& out) {
-  std::ifstream in(out / "probes.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string n;
-    while (std::getline(ss, n, ',')) names.push_back(n);
-  }
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string v;
-    for (std::size_t k = 0; k < names.size() && std::getline(ss, v, ','); ++k)
-      cols[names[k]].push_back(std::stod(v));
-  }
-  return cols;
+// Runs `alula run CONFIG -o OUT extra` on a config of configs/mechanisms/.
+RunResult alula_run(const std::string& config, const fs::path& out,
+                    const std::string& extra = "") {
+  return alula::test::run_alula("run " +
+                                alula::test::config_path("mechanisms/" + config) +
+                                " -o " + out.string() + " " + extra);
 }
 
 nlohmann::json read_summary(const fs::path& out) {
@@ -96,7 +59,7 @@ nlohmann::json read_summary(const fs::path& out) {
 fs::path run_ok(const std::string& config, const std::string& tag,
                 const std::string& extra = "") {
   const fs::path out = scratch() / tag;
-  const Result r = alula_run(config, out, extra);
+  const RunResult r = alula_run(config, out, extra);
   EXPECT_FALSE(r.signalled) << r.err;
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const auto s = read_summary(out);

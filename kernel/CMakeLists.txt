@@ -8,6 +8,12 @@ add_library(alula_kernel STATIC
   src/model/model.cpp
   src/model/sections.cpp
   src/model/builder.cpp
+  src/model/readers.cpp
+  src/model/mesh.cpp
+  src/model/mesh_rectangle.cpp
+  src/model/mesh_annular_sector.cpp
+  src/model/mesh_cylindrical_sector.cpp
+  src/model/node_sets.cpp
   src/model/evaluate.cpp
   src/model/schema_document.cpp
   src/analysis/check.cpp

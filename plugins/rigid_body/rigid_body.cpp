@@ -1,4 +1,5 @@
-// Rigid body: the inertia of a rigid mass carried by one node (README.md derives it).
+// Rigid body: the inertia of a rigid mass carried by one node (README.md derives it;
+// the forces themselves are the SDK's alula/rigid_inertia.hpp, shared with shell4).
 //
 // The node is a reference point O of the body, not necessarily its centre of mass C.
 // In the node frame the centre sits at c0 and the inertia about C is J_cm (both
@@ -52,7 +53,7 @@ class RigidBody {
   RigidBody(const alula::Params& p, const alula::Host& host)
       : node_(p.node("node")), m_(p.real("mass")), c0_(p.vec3("offset")) {
     J_cm_ = inertia_tensor(p.reals("inertia"), host);
-    J_o_ = J_cm_ + m_ * (c0_.squaredNorm() * Mat3::Identity() - c0_ * c0_.transpose());
+    J_o_ = alula::inertia_about_node(m_, c0_, J_cm_);
   }
 
   alula::InstanceInfo info() const {
@@ -66,15 +67,7 @@ class RigidBody {
 
   template <class E, class S>
   void residual_t(const E& e, S* f) const {
-    const auto& n = e.nodes[0];
-    const Vec3T<S> c = n.R * c0_.cast<S>();
-    const Mat3T<S> Jn = n.R * J_o_.cast<S>() * n.R.transpose();
-    const Vec3T<S> F = m_ * (n.a + n.w_dot.cross(c) + n.w.cross(n.w.cross(c)));
-    const Vec3T<S> M = m_ * c.cross(n.a) + Jn * n.w_dot + n.w.cross(Jn * n.w);
-    for (int i = 0; i < 3; ++i) {
-      f[i] += F[i];
-      f[3 + i] += M[i];
-    }
+    alula::add_rigid_inertia(e.nodes[0], m_, c0_, J_o_, f);
   }
 
   // Linear momentum m v_C and angular momentum about the node point O.
@@ -91,10 +84,7 @@ class RigidBody {
 
   // T = 1/2 m |v_C|^2 + 1/2 w^T J_C w, v_C = v + w x c, J_C = R J_cm R^T.
   alula::Energy energy(const alula::Eval& e) const {
-    const alula::Node& n = e.nodes[0];
-    const Vec3 vc = n.v + n.w.cross(n.R * c0_);
-    const Vec3 wb = n.R.transpose() * n.w;  // body components
-    return {0.5 * m_ * vc.squaredNorm() + 0.5 * wb.dot(J_cm_ * wb), 0.0};
+    return {alula::rigid_kinetic_energy(e.nodes[0], m_, c0_, J_cm_), 0.0};
   }
 
   // Mass, first moment m x_C and inertia about the global origin (parallel axes).

@@ -266,3 +266,12 @@ TEST(Cli, ConformanceLoadsChecksManifestsAndExamples) {
   EXPECT_NE(thrower.exit_code, 0);
   EXPECT_NE(thrower.out.find("deliberate failure"), std::string::npos) << thrower.out;
 }
+
+TEST(Cli, BadMeshNamesThePointer) {
+  const std::string c = R"({"alula": 1,
+  "meshes": {"plate": {"type": "rectangle", "origin": [0, 0, 0], "size": [1, 1],
+                       "divisions": [0, 2]}},
+  "analysis": {"type": "check"}})";
+  expect_error(run_cli("validate " + write("bad_mesh.json", c).string()),
+               {"bad_mesh.json:/meshes/plate/divisions/0: expected an integer >= 1"});
+}

@@ -44,15 +44,26 @@ Matrix3d rot(const Vector3d& theta) {
   return alula::so3::exp(theta);
 }
 
-// Central differences of an instance's residual: the columns of dF/dy (x, theta, v, w)
-// or, with rates, of dF/dy' (a and w_dot, in the velocity columns). Orientation columns
+// Central differences of an instance's residual: the columns of dF/dy (x, theta, v, w,
+// then the internal unknowns q) or, with rates, of dF/dy' (a and w_dot, in the
+// velocity columns, and q_dot). Orientation columns
 // perturb spatially, R <- exp(h e_k) R, as the kernel's theta_delta.
 MatrixXd central_differences(ModelFixture& f, const std::string& label,
                              const InstanceEvalInput& in, bool rates, double h,
                              double t = 0.0, double lambda = 1.0) {
   const VectorXd f0 = f.residual(label, in, t, lambda);
   const auto nn = static_cast<int>(in.nodes.size());
-  MatrixXd J = MatrixXd::Zero(f0.size(), 12 * nn);
+  const auto ni = static_cast<int>(in.q.size());
+  MatrixXd J = MatrixXd::Zero(f0.size(), 12 * nn + ni);
+  // Internal unknowns: q (dF/dy) or q_dot (dF/dy').
+  for (int k = 0; k < ni; ++k) {
+    auto at = [&](double s) {
+      InstanceEvalInput p = in;
+      (rates ? p.q_dot : p.q)[static_cast<std::size_t>(k)] += s;
+      return f.residual(label, p, t, lambda);
+    };
+    J.col(12 * nn + k) = (at(h) - at(-h)) / (2.0 * h);
+  }
   for (int n = 0; n < nn; ++n) {
     for (int c = rates ? 6 : 0; c < 12; ++c) {
       auto at = [&](double s) {

@@ -3,14 +3,17 @@
 // updated multiplicatively (R <- exp(dtheta) R); every accepted step is committed and is
 // an output point.
 //
-// Convergence (both must hold):
-//   |F|_inf <= residual_tolerance * F_scale,
-//       F_scale = max(|dF/dlambda|_inf, |F(y0, 0)|_inf, 1e-300)  (the load scale)
+// Convergence (both must hold; multiplier increments also get the round-off floor):
+//   |F|_inf <= max(residual_tolerance * F_scale, 16 eps |J|_max L),
+//       F_scale = max(|dF/dlambda|_inf, |F(y0, 0)|_inf, 1e-300)  (the load scale),
+//       the second term the round-off floor of the residual (largest Jacobian entry
+//       times the model size L)
 //   |dx|_inf <= increment_tolerance * L, L = size of the reference model (or 1),
 //   |dtheta|_inf <= increment_tolerance, multipliers |dl_k| <= tol (|l_k| + F_scale),
 //   internal unknowns |dq_k| <= tol (|q_k| + scale_k).
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/log.hpp"
@@ -74,7 +77,14 @@ class StaticSolver {
         const double target = (lambda + dl >= 1.0 - 1e-12) ? 1.0 : lambda + dl;
         Snapshot snap;
         snap.take(m_);
-        if (predictor_ && have_factor_) predict(lambda, target);
+        if (predictor_ && have_factor_) {
+          try {
+            predict(lambda, target);
+          } catch (const HookError& e) {
+            if (e.status != ALULA_RECOVERABLE) throw;
+            snap.restore(m_);  // no prediction: Newton starts from the last step
+          }
+        }
         if (newton(target)) {
           lambda = target;
           accept(lambda);
@@ -159,6 +169,11 @@ class StaticSolver {
 
   bool factor() {
     A_.jacobian(ctx(m_.lambda), 1.0, 0.0, J_.data());
+    // The residual cannot be computed more accurately than its largest stiffness times
+    // the model size times eps: a load small against the stiffness (a linear-range
+    // check) would otherwise ask for a residual below round-off.
+    roundoff_floor_ =
+        16.0 * std::numeric_limits<double>::epsilon() * J_.cwiseAbs().maxCoeff() * L_;
     if (!lu_.factor(J_.data())) {
       last_failure_ = "singular Jacobian (zero pivot at " +
                       A_.describe_dof(lu_.singular_column()) +
@@ -189,7 +204,8 @@ class StaticSolver {
           if (di > tol_i_) return false;
           break;
         case DofKind::Multiplier:  // a force: relative to itself and the load scale
-          if (di > tol_i_ * (std::abs(internal_value(i)) + F_scale_)) return false;
+          if (di > tol_i_ * (std::abs(internal_value(i)) + F_scale_) + roundoff_floor_)
+            return false;
           break;
         default:  // internal unknowns: relative to themselves and their declared scale
           if (di > tol_i_ * (std::abs(internal_value(i)) +
@@ -209,7 +225,20 @@ class StaticSolver {
     return 0.0;
   }
 
+  // Newton at lambda; false (cut back) on no convergence or when an element reports a
+  // recoverable failure (e.g. a shell turned beyond what it can represent in one step).
   bool newton(double lambda) {
+    try {
+      return newton_iterations(lambda);
+    } catch (const HookError& e) {
+      if (e.status != ALULA_RECOVERABLE) throw;
+      last_failure_ = e.what();
+      have_factor_ = false;
+      return false;
+    }
+  }
+
+  bool newton_iterations(double lambda) {
     m_.lambda = lambda;
     Eigen::VectorXd d(A_.n());
     for (int it = 1; it <= max_it_; ++it) {
@@ -230,7 +259,7 @@ class StaticSolver {
             "static lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
             "|dy|_inf = {:.3e}",
             lambda, it, rn, F_scale_, dn);
-      if (rn <= tol_r_ * F_scale_ && converged_increment(d)) {
+      if (rn <= std::max(tol_r_ * F_scale_, roundoff_floor_) && converged_increment(d)) {
         last_iterations_ = it;
         return true;
       }
@@ -257,7 +286,7 @@ class StaticSolver {
   Eigen::VectorXd F_, J_, dF_;
   Recorder rec_;
   int steps_ = 10, max_it_ = 25, max_cut_ = 10;
-  double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0;
+  double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
   bool predictor_ = true, log_it_ = false, have_factor_ = false;
   long iterations_ = 0, steps_done_ = 0;
   int last_iterations_ = 0, cutbacks_in_row_ = 0;

@@ -56,6 +56,7 @@ std::string flag_names(uint32_t flags) {
   add(ALULA_FLAG_RIGID_INVARIANT, "RIGID_INVARIANT");
   add(ALULA_FLAG_OBJECTIVE, "OBJECTIVE");
   add(ALULA_FLAG_BALANCED, "BALANCED");
+  add(ALULA_FLAG_CONTINUUM, "CONTINUUM");
   return s.empty() ? "none" : s;
 }
 

@@ -91,14 +91,33 @@ Probe random_probe(const Instance& inst, std::uint64_t seed, int index) {
   const std::uint64_t base =
       seed * 1000003ull + static_cast<std::uint64_t>(index) * 7919ull;
   Probe p;
+  // A continuum element (ALULA_FLAG_CONTINUUM) gets one common rotation beyond pi
+  // about its centroid and, per node, relative rotations up to 0.6 rad and position
+  // perturbations: curved, stretched and twisted, as in a deformed mesh. Any other
+  // type gets independent rotations beyond pi at every node.
+  const bool continuum = (inst.flags() & ALULA_FLAG_CONTINUUM) != 0;
+  Rng common(base * 131ull + 7717ull);
+  const double common_angle = common.uniform(1.1, 1.9) * std::numbers::pi;
+  const Eigen::Matrix3d Q = so3::exp(Eigen::Vector3d(common_angle * common.unit()));
+  const Eigen::Vector3d shift = common.vector(1.0);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (alula_index k = 0; k < inst.info.n_nodes; ++k)
+    centroid += m.nodes[static_cast<std::size_t>(inst.info.nodes[k])].x0;
+  if (inst.info.n_nodes > 0) centroid /= static_cast<double>(inst.info.n_nodes);
   for (alula_index k = 0; k < inst.info.n_nodes; ++k) {
     const auto id = static_cast<std::size_t>(inst.info.nodes[k]);
     const NodeRecord& n = m.nodes[id];
     Rng r(base * 131ull + id);
     alula_node_state s{};
-    vec(s.x) = n.x0 + r.vector(0.05);
-    const double angle = r.uniform(1.1, 1.9) * std::numbers::pi;
-    mat(s.R) = so3::exp(Eigen::Vector3d(angle * r.unit())) * n.R0;
+    if (continuum) {
+      vec(s.x) = centroid + shift + Q * (n.x0 - centroid + r.vector(0.05));
+      const double angle = r.uniform(0.1, 0.6);
+      mat(s.R) = Q * so3::exp(Eigen::Vector3d(angle * r.unit())) * n.R0;
+    } else {
+      vec(s.x) = n.x0 + r.vector(0.05);
+      const double angle = r.uniform(1.1, 1.9) * std::numbers::pi;
+      mat(s.R) = so3::exp(Eigen::Vector3d(angle * r.unit())) * n.R0;
+    }
     vec(s.v) = r.vector(1.0);
     vec(s.w) = r.vector(1.0);
     vec(s.a) = r.vector(1.0);

@@ -6,11 +6,13 @@
 #include <set>
 
 #include "alula/config/error.hpp"
+#include "alula/config/format.hpp"
 #include "alula/config/names.hpp"
 #include "alula/config/params.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/rotation.hpp"
+#include "readers.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -19,9 +21,9 @@ namespace alula::kernel {
 namespace {
 
 const char* const kSections[] = {
-    "alula",   "title",     "plugins",       "constants",   "drives",
-    "nodes",   "node_sets", "contributions", "constraints", "aerodynamics",
-    "mappers", "analysis",  "output"};
+    "alula",        "title",   "plugins",   "constants",     "drives",
+    "nodes",        "meshes",  "node_sets", "contributions", "constraints",
+    "aerodynamics", "mappers", "analysis",  "output"};
 
 struct InstanceSection {
   const char* name;
@@ -59,6 +61,12 @@ class ModelResolver : public config::Resolver {
     if (it == m_.node_sets.end()) return std::nullopt;
     return it->second;
   }
+  std::vector<std::string> node_set_names() const override {
+    std::vector<std::string> names;
+    names.reserve(m_.node_sets.size());
+    for (const auto& [name, ids] : m_.node_sets) names.push_back(name);
+    return names;
+  }
   alula_index drive(const json& value, const std::string& pointer) override {
     if (!m_.drives) m_.drives.emplace(m_.constants);
     return m_.drives->add_inline(value, config::Where{m_.file, pointer});
@@ -86,11 +94,7 @@ const alula_param_value& value_named(const config::ResolvedParams& p, const char
 
 Eigen::Vector3d read_vec3(const json& j, const std::string& file, const std::string& ptr,
                           const config::Constants& c) {
-  if (!j.is_array() || j.size() != 3) fail(file, ptr, "expected an array of 3 numbers");
-  Eigen::Vector3d v;
-  for (int k = 0; k < 3; ++k)
-    v[k] = c.number(j[k], config::Where{file, ptr + "/" + std::to_string(k)});
-  return v;
+  return detail::read_vec3(j, config::Where{file, ptr}, c);
 }
 
 // {"rotation_vector": [..]} | {"axis": [..], "angle": a} | {"x": [..], "y": [..]}
@@ -112,16 +116,9 @@ Eigen::Matrix3d read_orientation(const json& j, const std::string& file,
     return so3::exp(Eigen::Vector3d(axis.normalized() * angle));
   }
   if (keys == std::set<std::string>{"x", "y"}) {
-    const Eigen::Vector3d x = read_vec3(j["x"], file, ptr + "/x", c);
-    const Eigen::Vector3d y = read_vec3(j["y"], file, ptr + "/y", c);
-    const Eigen::Vector3d z = x.cross(y);
-    if (x.norm() == 0.0 || z.norm() <= 1e-12 * x.norm() * y.norm())
-      fail(file, ptr, "x and y must be non-zero and not parallel");
-    Eigen::Matrix3d R;
-    R.col(0) = x.normalized();
-    R.col(2) = z.normalized();
-    R.col(1) = R.col(2).cross(R.col(0));
-    return R;
+    return detail::frame_from_x_y(read_vec3(j["x"], file, ptr + "/x", c),
+                                  read_vec3(j["y"], file, ptr + "/y", c),
+                                  config::Where{file, ptr});
   }
   fail(file, ptr, expected);
 }
@@ -172,92 +169,31 @@ void read_nodes(const json& root, Model& m, ModelResolver& resolver) {
   }
 }
 
-void read_node_sets(const json& root, Model& m) {
-  const json& j = member_or_null(root, "node_sets");
-  if (j.is_null()) return;
-  if (!j.is_object())
-    fail(m.file, "/node_sets", "expected an object of name: [node labels]");
-  ModelResolver r(m);
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string ptr = "/node_sets/" + it.key();
-    if (!it.value().is_array()) fail(m.file, ptr, "expected an array of node labels");
-    std::vector<alula_index> ids;
-    for (std::size_t k = 0; k < it.value().size(); ++k) {
-      const json& l = it.value()[k];
-      const std::string lp = ptr + "/" + std::to_string(k);
-      if (!l.is_string()) fail(m.file, lp, "expected a node label (string)");
-      auto id = r.node(l.get<std::string>());
-      if (!id)
-        fail(m.file, lp,
-             "unknown node '" + l.get<std::string>() + "'; " +
-                 config::suggest(l.get<std::string>(), r.node_labels(), "node"));
-      ids.push_back(*id);
-    }
-    m.node_sets[it.key()] = std::move(ids);
-  }
-}
-
-void create_instance(Model& m, const Registry& registry, const json& obj,
-                     const std::string& ptr, const InstanceSection& sec,
-                     std::size_t index_in_section) {
-  if (!obj.is_object()) fail(m.file, ptr, "expected an object with a \"type\"");
-  const json& t = member_or_null(obj, "type");
-  if (!t.is_string()) fail(m.file, ptr, "missing \"type\" (a registered type name)");
-  const std::string type = t.get<std::string>();
-  const TypeEntry* entry = registry.find(type);
-  if (entry == nullptr)
-    fail(m.file, ptr + "/type",
-         "unknown type '" + type + "'; " +
-             config::suggest(type, registry.names(), "type") +
-             " (`alula plugins` lists the known types)");
-  if (entry->decl->kind != sec.kind)
-    fail(m.file, ptr + "/type",
-         "type '" + type + "' is a " + kind_name(entry->decl->kind) + ", but \"" +
-             sec.name + "\" holds " + kind_name(sec.kind) + "s");
-
-  std::string label;
-  const json& l = member_or_null(obj, "label");
-  if (l.is_null()) {
-    label = type + "_" + std::to_string(index_in_section);
-  } else if (l.is_string() && !l.get<std::string>().empty()) {
-    label = l.get<std::string>();
-  } else {
-    fail(m.file, ptr + "/label", "expected a non-empty string");
-  }
-  add_instance(m, *entry, obj, ptr, sec.name, label);
-}
-
-}  // namespace
-
-Instance& add_instance(Model& m, const TypeEntry& entry, const json& obj,
-                       const std::string& ptr, const std::string& section,
-                       const std::string& label) {
-  ModelResolver resolver(m);
-  const std::string type = entry.decl->name;
+// Creates an instance from validated values (pointers valid during the call) and adds
+// it to the model; checks what the instance declared.
+Instance& create_validated(Model& m, const TypeEntry& entry,
+                           const alula_param_value* values, alula_index n_values,
+                           const std::string& ptr, const std::string& section,
+                           const std::string& label) {
+  if (Instance* other = m.find_instance(label))
+    fail(m.file, ptr + "/label",
+         "duplicate label '" + label + "' (first at " + other->pointer + ")");
+  const alula_type_decl& d = *entry.decl;
   auto inst = std::make_unique<Instance>();
   inst->section = section;
   inst->pointer = ptr;
   inst->type = &entry;
   inst->model = &m;
   inst->label = label;
-  if (Instance* other = m.find_instance(inst->label))
-    fail(m.file, ptr + "/label",
-         "duplicate label '" + inst->label + "' (first at " + other->pointer + ")");
-
-  const alula_type_decl& d = *entry.decl;
-  const auto params =
-      config::validate_params(d.params, d.n_params, obj, m.file, ptr, m.constants,
-                              resolver, instance_reserved_keys());
   install_host_services(*inst);
   alula_message msg{};
   void* self = nullptr;
   alula_instance_info info{};
-  const alula_status s = d.vtable->create(
-      &inst->host, params.values().data(),
-      static_cast<alula_index>(params.values().size()), &self, &info, &msg);
+  const alula_status s =
+      d.vtable->create(&inst->host, values, n_values, &self, &info, &msg);
   if (s != ALULA_OK || self == nullptr) {
     fail(m.file, ptr,
-         std::string(kind_name(d.kind)) + " '" + inst->label + "' of type " + type +
+         std::string(kind_name(d.kind)) + " '" + inst->label + "' of type " + d.name +
              " (plugin " + entry.plugin->path + ") refused its parameters: " +
              (msg.text[0] != '\0' ? msg.text : "no message"));
   }
@@ -288,6 +224,193 @@ Instance& add_instance(Model& m, const TypeEntry& entry, const json& obj,
       (info.pattern_rows == nullptr || info.pattern_cols == nullptr))
     bad("a malformed sparsity pattern");
   return *raw;
+}
+
+// The declaration of parameter `name` of type `type`, or NULL.
+const alula_param_decl* declared(const alula_type_decl& d, const char* name,
+                                 int32_t type) {
+  for (alula_index k = 0; k < d.n_params; ++k)
+    if (d.params[k].name != nullptr && std::string_view(d.params[k].name) == name &&
+        d.params[k].type == type)
+      return &d.params[k];
+  return nullptr;
+}
+
+std::size_t index_of(const config::ResolvedParams& p, const char* name) {
+  const auto& v = p.values();
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (std::string_view(v[k].name) == name) return k;
+  throw KernelError(std::string("internal: no parameter ") + name);
+}
+
+// Instance generation validates the object once, with the generated parameter set to
+// its first value, and shares the result: every other key is the same for every
+// generated instance, and a 48 x 48 mesh would otherwise validate (and register inline
+// drives) 2304 times. Only the generated parameter's value changes per instance.
+config::ResolvedParams validate_once(Model& m, const TypeEntry& entry, json first,
+                                     const std::string& ptr) {
+  ModelResolver resolver(m);
+  const alula_type_decl& d = *entry.decl;
+  return config::validate_params(d.params, d.n_params, first, m.file, ptr, m.constants,
+                                 resolver, instance_reserved_keys());
+}
+
+// "elements": "<mesh>": one instance per quad, "nodes" = the quad's 4 nodes (CCW about
+// the mesh normal), labels <label>.<k>.
+void create_over_elements(Model& m, const TypeEntry& entry, const json& obj,
+                          const std::string& ptr, const std::string& section,
+                          const std::string& label) {
+  const json& e = obj.at("elements");
+  const std::string at = ptr + "/elements";
+  const std::string type = entry.decl->name;
+  if (!e.is_string())
+    fail(m.file, at, "expected a mesh name (a string), got " + config::describe(e));
+  const std::string& name = e.get_ref<const std::string&>();
+  const auto found = m.meshes.find(name);
+  if (found == m.meshes.end()) {
+    std::vector<std::string> names;
+    for (const auto& [n, ignored] : m.meshes) names.push_back(n);
+    fail(m.file, at,
+         "unknown mesh " + config::quote(name) + "; " +
+             config::suggest(name, names, "mesh"));
+  }
+  const Mesh& mesh = found->second;
+  const alula_param_decl* nodes = declared(*entry.decl, "nodes", ALULA_PARAM_NODE_LIST);
+  if (nodes == nullptr)
+    fail(m.file, at,
+         "type '" + type +
+             "' has no node-list parameter 'nodes' for \"elements\" to fill with each "
+             "element's 4 nodes");
+  if (nodes->length > 0 && nodes->length != 4)
+    fail(m.file, at,
+         "type '" + type + "' takes " + std::to_string(nodes->length) +
+             " nodes in 'nodes', but an element of mesh '" + name + "' has 4");
+  if (obj.contains("nodes"))
+    fail(m.file, ptr + "/nodes",
+         "'nodes' is filled from mesh '" + name +
+             "' by \"elements\": remove it (or remove \"elements\")");
+  if (mesh.quads.empty()) fail(m.file, at, "mesh '" + name + "' has no elements");
+
+  json first = obj;
+  json& list = first["nodes"] = json::array();
+  for (alula_index local : mesh.quads.front())
+    list.push_back(mesh.labels[static_cast<std::size_t>(local)]);
+  const config::ResolvedParams params = validate_once(m, entry, std::move(first), ptr);
+  std::vector<alula_param_value> values = params.values();
+  const std::size_t slot = index_of(params, "nodes");
+  for (std::size_t k = 0; k < mesh.quads.size(); ++k) {
+    const std::array<alula_index, 4> ids = mesh.quad_node_ids(k);
+    values[slot].ids = ids.data();
+    values[slot].count = 4;
+    create_validated(m, entry, values.data(), static_cast<alula_index>(values.size()),
+                     ptr, section, label + "." + std::to_string(k));
+  }
+}
+
+// "for_each_node": "<node set>": one instance per node of the set, "node" = that node,
+// labels <label>.<node label>.
+void create_for_each_node(Model& m, const TypeEntry& entry, const json& obj,
+                          const std::string& ptr, const std::string& section,
+                          const std::string& label) {
+  const json& e = obj.at("for_each_node");
+  const std::string at = ptr + "/for_each_node";
+  const std::string type = entry.decl->name;
+  if (!e.is_string())
+    fail(m.file, at, "expected a node set name (a string), got " + config::describe(e));
+  const std::string& name = e.get_ref<const std::string&>();
+  const auto found = m.node_sets.find(name);
+  if (found == m.node_sets.end()) {
+    if (m.node_ids.count(name) != 0)
+      fail(m.file, at,
+           "unknown node set " + config::quote(name) + "; " + config::quote(name) +
+               " is a node: give it as \"node\" for one instance");
+    std::vector<std::string> names;
+    for (const auto& [n, ignored] : m.node_sets) names.push_back(n);
+    fail(m.file, at,
+         "unknown node set " + config::quote(name) + "; " +
+             config::suggest(name, names, "node set"));
+  }
+  const std::vector<alula_index>& set = found->second;
+  if (declared(*entry.decl, "node", ALULA_PARAM_NODE) == nullptr)
+    fail(m.file, at,
+         "type '" + type +
+             "' has no node parameter 'node' for \"for_each_node\" to fill with each "
+             "node of the set");
+  if (obj.contains("node"))
+    fail(m.file, ptr + "/node",
+         "'node' is filled from node set '" + name +
+             "' by \"for_each_node\": remove it (or remove \"for_each_node\")");
+  if (set.empty())
+    fail(m.file, at, "node set '" + name + "' is empty: no instance would be made");
+
+  json first = obj;
+  first["node"] = m.nodes[static_cast<std::size_t>(set.front())].label;
+  const config::ResolvedParams params = validate_once(m, entry, std::move(first), ptr);
+  std::vector<alula_param_value> values = params.values();
+  const std::size_t slot = index_of(params, "node");
+  for (alula_index id : set) {
+    const std::string& node_label = m.nodes[static_cast<std::size_t>(id)].label;
+    values[slot].integer = id;
+    values[slot].text = node_label.c_str();
+    create_validated(m, entry, values.data(), static_cast<alula_index>(values.size()),
+                     ptr, section, label + "." + node_label);
+  }
+}
+
+void create_instance(Model& m, const Registry& registry, const json& obj,
+                     const std::string& ptr, const InstanceSection& sec,
+                     std::size_t index_in_section) {
+  if (!obj.is_object()) fail(m.file, ptr, "expected an object with a \"type\"");
+  const json& t = member_or_null(obj, "type");
+  if (!t.is_string()) fail(m.file, ptr, "missing \"type\" (a registered type name)");
+  const std::string type = t.get<std::string>();
+  const TypeEntry* entry = registry.find(type);
+  if (entry == nullptr)
+    fail(m.file, ptr + "/type",
+         "unknown type '" + type + "'; " +
+             config::suggest(type, registry.names(), "type") +
+             " (`alula plugins` lists the known types)");
+  if (entry->decl->kind != sec.kind)
+    fail(m.file, ptr + "/type",
+         "type '" + type + "' is a " + kind_name(entry->decl->kind) + ", but \"" +
+             sec.name + "\" holds " + kind_name(sec.kind) + "s");
+
+  std::string label;
+  const json& l = member_or_null(obj, "label");
+  if (l.is_null()) {
+    label = type + "_" + std::to_string(index_in_section);
+  } else if (l.is_string() && !l.get<std::string>().empty()) {
+    label = l.get<std::string>();
+  } else {
+    fail(m.file, ptr + "/label", "expected a non-empty string");
+  }
+  // contains(), not member_or_null: "elements": null is a bad mesh name, not absence.
+  const bool elements = obj.contains("elements");
+  const bool each_node = obj.contains("for_each_node");
+  if (elements && each_node)
+    fail(m.file, ptr, "give at most one of \"elements\" and \"for_each_node\"");
+  if (elements) return create_over_elements(m, *entry, obj, ptr, sec.name, label);
+  if (each_node) return create_for_each_node(m, *entry, obj, ptr, sec.name, label);
+  add_instance(m, *entry, obj, ptr, sec.name, label);
+}
+
+}  // namespace
+
+Instance& add_instance(Model& m, const TypeEntry& entry, const json& obj,
+                       const std::string& ptr, const std::string& section,
+                       const std::string& label) {
+  // The label first: a duplicate is reported before any parameter problem.
+  if (Instance* other = m.find_instance(label))
+    fail(m.file, ptr + "/label",
+         "duplicate label '" + label + "' (first at " + other->pointer + ")");
+  ModelResolver resolver(m);
+  const alula_type_decl& d = *entry.decl;
+  const auto params =
+      config::validate_params(d.params, d.n_params, obj, m.file, ptr, m.constants,
+                              resolver, instance_reserved_keys());
+  return create_validated(m, entry, params.values().data(),
+                          static_cast<alula_index>(params.values().size()), ptr, section,
+                          label);
 }
 
 namespace {
@@ -437,7 +560,8 @@ BuiltModel build_model(const config::Source& src, const Registry& registry) {
   read_drives(root, m);
   m.expressions.emplace(m.constants);
   read_nodes(root, m, resolver);
-  read_node_sets(root, m);
+  detail::read_meshes(root, m);
+  detail::read_node_sets(root, m);
   m.reset_state_to_reference();
   read_instances(root, m, registry);
   b.analysis = read_analysis(root, m, resolver);

@@ -3,7 +3,10 @@
 namespace alula::kernel {
 
 const std::vector<std::string>& instance_reserved_keys() {
-  static const std::vector<std::string> keys = {"type", "label", "comment"};
+  // "elements" and "for_each_node" generate instances over a mesh's quads or a node set
+  // (builder.cpp); they are never parameters of a type.
+  static const std::vector<std::string> keys = {"type", "label", "comment", "elements",
+                                                "for_each_node"};
   return keys;
 }
 

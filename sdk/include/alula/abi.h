@@ -96,6 +96,9 @@ typedef enum alula_kind {
                                    */
 #define ALULA_FLAG_OBJECTIVE 0x4u /* forces rotate with a superposed rigid rotation */
 #define ALULA_FLAG_BALANCED 0x8u  /* internal forces and moments sum to zero */
+#define ALULA_FLAG_CONTINUUM                                                   \
+  0x10u /* an element of a continuum: the relative rotations of its nodes stay \
+           below a half turn, so conformance states rotate its nodes together */
 
 /* ------------------------------------------------------------------- parameters */
 

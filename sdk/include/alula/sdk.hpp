@@ -24,6 +24,7 @@
 #include "alula/node.hpp"
 #include "alula/params.hpp"
 #include "alula/register.hpp"
+#include "alula/rigid_inertia.hpp"
 #include "alula/rotation.hpp"
 #include "alula/version.hpp"
 

@@ -7,9 +7,13 @@
 //   constants    name -> number or expression of other constants (any order, no cycles)
 //   drives       name -> expression of t, lambda and the constants
 //   nodes        [{label, position, orientation, velocity, angular_velocity}]
-//   node_sets    name -> [labels]
+//   meshes       name -> {type: rectangle | annular_sector | cylindrical_sector, ...}:
+//                nodes <mesh>.<i>.<j>, quads, node sets <mesh>.all and its edges
+//   node_sets    name -> [labels] | {where, mesh} | {nearest, mesh} | {union}
 //   contributions, constraints, aerodynamics, mappers
-//                [{type, label, <parameters of the type>}]
+//                [{type, label, <parameters of the type>}]; "elements": <mesh> makes
+//                one instance per quad (filling "nodes"), "for_each_node": <set> one
+//                per node (filling "node"), the other keys validated once
 //   analysis     {type, <parameters of the analysis>}
 //   output       {interval, vtu, probes: [{name, node, quantity, component}]}
 #pragma once

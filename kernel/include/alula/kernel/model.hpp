@@ -1,4 +1,5 @@
-// The model: nodes, node sets, drives, and the plugin instances built from a config.
+// The model: nodes, meshes, node sets, drives, and the plugin instances built from a
+// config.
 // It owns every instance and destroys them (in reverse order of creation) before the
 // plugins that made them could ever go away (plugins are never unloaded).
 #pragma once
@@ -15,6 +16,7 @@
 #include "alula/config/drives.hpp"
 #include "alula/config/expressions.hpp"
 #include "alula/config/user_expressions.hpp"
+#include "alula/kernel/mesh.hpp"
 #include "alula/kernel/registry.hpp"
 
 namespace alula::kernel {
@@ -66,6 +68,9 @@ class Model {
   std::vector<NodeRecord> nodes;
   std::unordered_map<std::string, alula_index> node_ids;
   std::map<std::string, std::vector<alula_index>> node_sets;
+  // The "meshes" section by name; each mesh's nodes are ordinary entries of `nodes`
+  // (Mesh::node_ids) and its node sets entries of `node_sets`.
+  std::map<std::string, Mesh> meshes;
   config::Constants constants;
   std::optional<config::DriveTable> drives;  // made once the constants are known
   std::optional<config::ExpressionTable> expressions;  // plugins' user expressions

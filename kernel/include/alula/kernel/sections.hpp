@@ -14,6 +14,8 @@ namespace alula::kernel {
 const std::vector<std::string>& instance_reserved_keys();
 
 const ParamSpec& node_section_spec();
+// JSON Schema of the "meshes" section, from the mesh type table (mesh.cpp).
+nlohmann::json meshes_section_schema();
 // Analysis types the kernel knows, each with its parameter declaration.
 struct AnalysisType {
   std::string name, doc;

@@ -1,0 +1,440 @@
+// shell4: the geometrically nonlinear four-node shell of the seed (section 2.1), after
+// Witkowski's EAS/ANS element, with six nodal unknowns (drilling rotation included).
+// README.md derives what the seed leaves open; this file wires the pieces:
+//   shell_geometry   reference geometry, shape functions, element frame
+//   orientation_field  nodal triads, their polar mean, relative rotation vectors
+//   shell_strain     Biot-like strains, ANS transverse shear, EAS modes
+//   shell_material   constitutive laws (seed eq. 16, general 12x12)
+//   shell_inertia    lumped (the seed's scheme) or consistent inertia
+//
+// Residual. The internal forces are the gradient of the strain energy
+//   W = sum_gp det J_gp 1/2 e_gp^T D e_gp
+// with respect to the nodal positions, the spatial virtual rotations of the nodes and
+// the EAS parameters, computed exactly by forward-mode AD (a Dual<K> over the 24 + 8
+// virtual directions). The Jacobian differentiates that residual once more with an
+// outer Dual<8>: exact, hence consistent with the residual to rounding (conformance).
+#include <alula/sdk.hpp>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "orientation_field.hpp"
+#include "shell_geometry.hpp"
+#include "shell_inertia.hpp"
+#include "shell_material.hpp"
+#include "shell_strain.hpp"
+
+namespace shell4 {
+
+namespace {
+
+using alula::ad::Dual;
+constexpr int kChunk = 8;  // outer dual width of the Jacobian
+
+// Dual seeds of a spatial virtual rotation: d R = [e_k x] R in direction `dir`.
+template <class D, class S>
+void seed_rotation(Eigen::Matrix<D, 3, 3>& Rd, const M3<S>& R, int k, int dir,
+                   const S& scale) {
+  for (int m = 0; m < 3; ++m) {
+    const V3<S> d = V3<S>::Unit(k).cross(R.col(m));
+    for (int i = 0; i < 3; ++i) Rd(i, m).grad[dir] = scale * d[i];
+  }
+}
+
+class Shell4 {
+ public:
+  static constexpr const char* doc =
+      "Geometrically nonlinear 4-node shell (seed section 2.1): Biot-like strains, "
+      "interpolated relative rotations about the polar mean of the nodal triads, EAS "
+      "membrane/bending modes and ANS transverse shear, isotropic (seed eq. 16) or "
+      "general 12x12 law, lumped (seed scheme) or consistent inertia; exact Jacobian "
+      "by nested forward-mode AD.";
+  // Rigid invariance and objectivity hold without a surface load, balance also needs
+  // no inertia; info() declares them per instance.
+  static constexpr uint32_t flags = ALULA_FLAG_CONTINUUM;
+  static constexpr const char* example =
+      R"({"nodes": ["n0", "n3", "n2", "n1"], "thickness": 0.05,
+          "young_modulus": 2.0e5, "poisson_ratio": 0.3, "density": 800})";
+
+  static void declare(alula::ParamSpec& p) {
+    p.nodes("nodes", "the four corner nodes, counter-clockwise about the shell normal",
+            4);
+    p.real("thickness", "m", "shell thickness h").positive();
+    p.real("young_modulus", "Pa", "isotropic law (seed eq. 16): Young's modulus E")
+        .positive()
+        .optional();
+    p.real("poisson_ratio", "-", "isotropic law: Poisson's ratio nu (required with E)")
+        .min(-1.0, true)
+        .max(0.5, true)
+        .optional();
+    p.real("shear_factor", "-", "isotropic law: transverse shear factor alpha")
+        .positive()
+        .defaults(5.0 / 6.0);
+    p.real("drilling_factor", "-",
+           "isotropic law: drilling-curvature stiffness factor beta (of G h^3/12)")
+        .min(0.0)
+        .defaults(1.0);
+    p.reals("stiffness", "SI",
+            "general law instead of E, nu: the 12x12 matrix D of sigma = D e, row by "
+            "row, e = (eps_1, eps_2, kappa_1, kappa_2) in the element frame",
+            144)
+        .optional();
+    p.choice("formulation", "eas_ans|eas|ans|displacement",
+             "eas_ans: EAS membrane/bending and ANS transverse shear; eas: EAS only; "
+             "ans: ANS only; displacement: neither (locks; for comparison)")
+        .defaults_json("\"eas_ans\"");
+    p.real("density", "kg/m^3", "mass density rho; 0: no inertia").min(0.0).defaults(0.0);
+    p.choice("mass", "lumped|consistent",
+             "lumped: the seed's tributary rigid bodies at the nodes; consistent: "
+             "consistent translational mass plus nodal rotary inertia")
+        .defaults_json("\"lumped\"");
+    p.vec3("material_axis", "-",
+           "global direction whose projection on the element is the first material "
+           "axis e1; [0,0,0]: the element's xi direction")
+        .defaults({0.0, 0.0, 0.0});
+    p.vec3("surface_load", "N/m^2",
+           "dead load per unit reference area (global), as consistent nodal forces "
+           "int N_n q dA, scaled by load_drive")
+        .defaults({0.0, 0.0, 0.0});
+    p.drive("load_drive", "scale s(t, lambda) of the surface load").defaults("lambda");
+  }
+
+  Shell4(const alula::Params& p, const alula::Host& host)
+      : host_(host), load_(p.vec3("surface_load")), load_drive_(p.drive("load_drive")) {
+    const auto ids = p.nodes("nodes");
+    std::array<Vec3, 4> X;
+    for (std::size_t n = 0; n < 4; ++n) {
+      nodes_[n] = ids[n];
+      host.reference(ids[n], X[n], R0_[n]);
+    }
+    h_ = p.real("thickness");
+    const int f = p.choice_index("formulation");
+    form_.eas = f == 0 || f == 1;
+    form_.ans = f == 0 || f == 2;
+    try {
+      geo_ = make_geometry(X, p.vec3("material_axis"));
+      if (p.given("stiffness")) {
+        if (p.given("young_modulus") || p.given("poisson_ratio"))
+          throw std::invalid_argument(
+              "give either 'stiffness' (general law) or 'young_modulus' and "
+              "'poisson_ratio' (isotropic law), not both");
+        D_ = general_law(p.reals("stiffness"));
+      } else {
+        if (!p.given("young_modulus") || !p.given("poisson_ratio"))
+          throw std::invalid_argument(
+              "the material needs 'young_modulus' and 'poisson_ratio' (isotropic law) "
+              "or 'stiffness' (general 12x12 law)");
+        D_ = isotropic_plate(p.real("young_modulus"), p.real("poisson_ratio"), h_,
+                             p.real("shear_factor"), p.real("drilling_factor"));
+      }
+      const double rho = p.real("density");
+      has_mass_ = rho > 0.0;
+      inertia_ = make_inertia(geo_, R0_, rho * h_, h_, p.choice_index("mass") == 0);
+    } catch (const std::invalid_argument& e) {
+      throw alula::Error(e.what());
+    }
+    for (std::size_t n = 0; n < 4; ++n) A_[n] = R0_[n].transpose() * geo_.t;
+    for (const PointData& q : geo_.gauss)
+      for (std::size_t n = 0; n < 4; ++n) load_area_[n] += q.N[n] * q.det_J;
+    if (geo_.warp > 0.05)
+      host.warn("element is strongly warped (node " + std::to_string(geo_.warp) +
+                " of its diagonal off its mean plane)");
+  }
+
+  alula::InstanceInfo info() const {
+    alula::InstanceInfo i;
+    i.nodes.assign(nodes_.begin(), nodes_.end());
+    i.n_internal = form_.eas ? kEasParameters : 0;
+    i.cell_type = ALULA_CELL_QUAD;
+    // Inertia forces turn with a superposed rotation but do not balance (they are the
+    // rates of momentum); a dead surface load does neither.
+    if (load_.squaredNorm() == 0.0)
+      i.flags = ALULA_FLAG_RIGID_INVARIANT | ALULA_FLAG_OBJECTIVE |
+                (has_mass_ ? 0u : ALULA_FLAG_BALANCED);
+    i.outputs = {{"membrane_forces", "N/m", ALULA_OUTPUT_INSTANCE, 3},
+                 {"bending_moments", "N", ALULA_OUTPUT_INSTANCE, 3},
+                 {"shear_forces", "N/m", ALULA_OUTPUT_INSTANCE, 2}};
+    return i;
+  }
+
+  void residual(const alula::Eval& e, std::span<double> f) const {
+    std::array<V3<double>, 4> x;
+    std::array<M3<double>, 4> R;
+    for (std::size_t n = 0; n < 4; ++n) {
+      x[n] = e.nodes[n].x;
+      R[n] = e.nodes[n].R;
+    }
+    const double* alpha = form_.eas ? e.q.data() : nullptr;
+    if (form_.eas)
+      internal_forces<24 + kEasParameters>(x, R, alpha, f.data());
+    else
+      internal_forces<24>(x, R, alpha, f.data());
+    if (has_mass_) inertia_forces<double>(e.nodes, f.data());
+    if (load_.squaredNorm() > 0.0) {
+      const double scale = host_.drive(load_drive_, e.t, e.lambda).value;
+      for (std::size_t n = 0; n < 4; ++n)
+        for (std::size_t i = 0; i < 3; ++i)
+          f[6 * n + i] -= scale * load_area_[n] * load_[static_cast<int>(i)];
+    }
+  }
+
+  void jacobian(const alula::Eval& e, double alpha, double beta,
+                const alula::JacobianWriter& jw) const {
+    if (alpha != 0.0) {
+      if (form_.eas)
+        stiffness<24 + kEasParameters>(e, alpha, jw);
+      else
+        stiffness<24>(e, alpha, jw);
+    }
+    if (has_mass_) inertia_jacobian(e, alpha, beta, jw);
+  }
+
+  alula::Energy energy(const alula::Eval& e) const {
+    alula::Energy en;
+    const auto eg = evaluate_strains(e);
+    for (std::size_t q = 0; q < 4; ++q)
+      en.potential += 0.5 * geo_.gauss[q].det_J * eg[q].dot(D_ * eg[q]);
+    if (!has_mass_) return en;
+    for (std::size_t n = 0; n < 4; ++n) {
+      const NodeBody& b = inertia_.bodies[n];
+      en.kinetic += alula::rigid_kinetic_energy(e.nodes[n], b.m, b.c0, b.J_cm);
+    }
+    if (!inertia_.lumped)
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 4; ++c)
+          en.kinetic += 0.5 * inertia_.M(a, c) *
+                        e.nodes[static_cast<std::size_t>(a)].v.dot(
+                            e.nodes[static_cast<std::size_t>(c)].v);
+    return en;
+  }
+
+  alula::MassProperties mass(const alula::Eval& e) const {
+    alula::MassProperties mp;
+    for (std::size_t n = 0; n < 4; ++n) {
+      const NodeBody& b = inertia_.bodies[n];
+      const alula::Node& nd = e.nodes[n];
+      const Vec3 xc = nd.x + nd.R * b.c0;
+      mp.mass += b.m;
+      mp.first_moment += b.m * xc;
+      mp.inertia += nd.R * b.J_cm * nd.R.transpose() +
+                    b.m * (xc.squaredNorm() * Mat3::Identity() - xc * xc.transpose());
+    }
+    if (!inertia_.lumped)
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 4; ++c) {
+          const Vec3& xa = e.nodes[static_cast<std::size_t>(a)].x;
+          const Vec3& xb = e.nodes[static_cast<std::size_t>(c)].x;
+          const double m = inertia_.M(a, c);
+          mp.mass += m;
+          mp.first_moment += m * xa;
+          mp.inertia += m * (xa.dot(xb) * Mat3::Identity() - xa * xb.transpose());
+        }
+    return mp;
+  }
+
+  // Stress resultants averaged over the Gauss points (exact for a constant state), in
+  // the element frame (e1, e2, n) of the reference: plate conventions
+  //   N = (N11, N22, N12), N12 = (n_12 + n_21) / 2;  Q = (n_13, n_23)
+  //   M = (M11, M22, M12): M11 = m_12, M22 = -m_21, M12 = (m_22 - m_11) / 2
+  // (m_kj: moment about axis j on the section normal to k), so M11 = int sigma_11 z dz.
+  void output(const alula::Eval& e, std::span<double> out) const {
+    const auto eg = evaluate_strains(e);
+    Strain<double> s = Strain<double>::Zero();
+    for (std::size_t q = 0; q < 4; ++q) s += 0.25 * (D_ * eg[q]);
+    out[0] = s[0];
+    out[1] = s[4];
+    out[2] = 0.5 * (s[1] + s[3]);
+    out[3] = s[7];
+    out[4] = -s[9];
+    out[5] = 0.5 * (s[10] - s[6]);
+    out[6] = s[2];
+    out[7] = s[5];
+  }
+
+ private:
+  std::array<Strain<double>, 4> evaluate_strains(const alula::Eval& e) const {
+    std::array<V3<double>, 4> x;
+    std::array<M3<double>, 4> R;
+    for (std::size_t n = 0; n < 4; ++n) {
+      x[n] = e.nodes[n].x;
+      R[n] = e.nodes[n].R;
+    }
+    const OrientationField<double> f = orientation_field(R, A_);
+    return gauss_strains<double>(geo_, form_, x, f, form_.eas ? e.q.data() : nullptr);
+  }
+
+  // ADDS the gradient of W (24 node rows, then the EAS rows) into out. K = 24 + n_eas
+  // inner directions: 6 per node (position, spatial virtual rotation), then the EAS
+  // parameters.
+  template <int K, class S>
+  void internal_forces(const std::array<V3<S>, 4>& x, const std::array<M3<S>, 4>& R,
+                       const S* alpha, S* out) const {
+    using T = Dual<K, S>;
+    std::array<V3<T>, 4> xd;
+    std::array<M3<T>, 4> Rd;
+    for (std::size_t n = 0; n < 4; ++n) {
+      const int c = 6 * static_cast<int>(n);
+      for (int i = 0; i < 3; ++i) {
+        xd[n][i] = T(x[n][i]);
+        xd[n][i].grad[c + i] = S(1.0);
+        for (int j = 0; j < 3; ++j) Rd[n](i, j) = T(R[n](i, j));
+      }
+      for (int k = 0; k < 3; ++k) seed_rotation(Rd[n], R[n], k, c + 3 + k, S(1.0));
+    }
+    std::array<T, kEasParameters> a{};
+    if constexpr (K > 24)
+      for (int k = 0; k < kEasParameters; ++k) {
+        a[static_cast<std::size_t>(k)] = T(alpha[k]);
+        a[static_cast<std::size_t>(k)].grad[24 + k] = S(1.0);
+      }
+    const OrientationField<T> field = orientation_field(Rd, A_);
+    const auto e = gauss_strains<T>(geo_, form_, xd, field, K > 24 ? a.data() : nullptr);
+    for (std::size_t q = 0; q < 4; ++q) {
+      Eigen::Matrix<S, 12, 1> ev;
+      for (int i = 0; i < 12; ++i) ev[i] = e[q][i].val;
+      const Eigen::Matrix<S, 12, 1> sigma = D_.cast<S>() * ev;
+      const double w = geo_.gauss[q].det_J;
+      for (int c = 0; c < K; ++c) {
+        S acc(0.0);
+        for (int i = 0; i < 12; ++i) acc += e[q][i].grad[c] * sigma[i];
+        out[c] += w * acc;
+      }
+    }
+  }
+
+  // alpha dF/dy of the internal forces: the K columns they depend on (x, theta of each
+  // node, the EAS parameters), kChunk at a time through an outer dual.
+  template <int K>
+  void stiffness(const alula::Eval& e, double alpha,
+                 const alula::JacobianWriter& jw) const {
+    using S = Dual<kChunk>;
+    std::array<V3<S>, 4> x;
+    std::array<M3<S>, 4> R;
+    std::array<S, kEasParameters> q{};
+    auto reset = [&] {
+      for (std::size_t n = 0; n < 4; ++n)
+        for (int i = 0; i < 3; ++i) {
+          x[n][i] = S(e.nodes[n].x[i]);
+          for (int j = 0; j < 3; ++j) R[n](i, j) = S(e.nodes[n].R(i, j));
+        }
+      if constexpr (K > 24)
+        for (int k = 0; k < kEasParameters; ++k)
+          q[static_cast<std::size_t>(k)] = S(e.q[static_cast<std::size_t>(k)]);
+    };
+    // Local column of inner direction c (6 per node -> 12 per node in the ABI).
+    auto column = [](int c) -> alula_index {
+      return c < 24 ? 12 * (c / 6) + c % 6 : 48 + (c - 24);
+    };
+    std::array<S, K> out;
+    Eigen::Matrix<double, K, kChunk> block;
+    for (int c0 = 0; c0 < K; c0 += kChunk) {
+      reset();
+      const int nc = std::min(kChunk, K - c0);
+      for (int j = 0; j < nc; ++j) {
+        const int c = c0 + j;
+        if (c < 24) {
+          const auto n = static_cast<std::size_t>(c / 6);
+          const int k = c % 6;
+          if (k < 3) {
+            x[n][k].grad[j] = alpha;
+          } else {
+            M3<double> Rv = e.nodes[n].R;
+            for (int m = 0; m < 3; ++m) {
+              const Vec3 d = Vec3::Unit(k - 3).cross(Rv.col(m));
+              for (int i = 0; i < 3; ++i) R[n](i, m).grad[j] = alpha * d[i];
+            }
+          }
+        } else {
+          q[static_cast<std::size_t>(c - 24)].grad[j] = alpha;
+        }
+      }
+      out.fill(S(0.0));
+      internal_forces<K, S>(x, R, K > 24 ? q.data() : nullptr, out.data());
+      for (int j = 0; j < nc; ++j)
+        for (int r = 0; r < K; ++r)
+          block(r, j) = out[static_cast<std::size_t>(r)].grad[j];
+      // Rows: node rows (6 per node, same as the ABI) then the EAS rows at 24.
+      for (int j = 0; j < nc; ++j) {
+        const alula_index col = column(c0 + j);
+        for (int r = 0; r < K; ++r)
+          if (block(r, j) != 0.0) jw.add(r, col, block(r, j));
+      }
+    }
+  }
+
+  // ADDS the inertia forces of every node.
+  template <class S>
+  void inertia_forces(std::span<const alula::NodeT<S>> nodes, S* f) const {
+    for (std::size_t n = 0; n < 4; ++n) {
+      const NodeBody& b = inertia_.bodies[n];
+      alula::add_rigid_inertia(nodes[n], b.m, b.c0, b.J_o, f + 6 * n);
+    }
+    if (!inertia_.lumped)
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 4; ++c)
+          for (int i = 0; i < 3; ++i)
+            f[6 * a + i] += inertia_.M(a, c) * nodes[static_cast<std::size_t>(c)].a[i];
+  }
+
+  // alpha dF/dy + beta dF/dy' of the inertia forces: each node's body by a Dual<12>
+  // over its own columns (x, theta, v, w with alpha; a, w_dot with beta), and the
+  // consistent translational mass beta M by hand.
+  void inertia_jacobian(const alula::Eval& e, double alpha, double beta,
+                        const alula::JacobianWriter& jw) const {
+    using S = Dual<12>;
+    for (std::size_t n = 0; n < 4; ++n) {
+      const alula::Node& nd = e.nodes[n];
+      alula::NodeT<S> s;
+      for (int i = 0; i < 3; ++i) {
+        s.x[i] = S(nd.x[i]);
+        s.x[i].grad[i] = alpha;
+        s.v[i] = S(nd.v[i]);
+        s.v[i].grad[6 + i] = alpha;
+        s.a[i] = S(nd.a[i]);
+        s.a[i].grad[6 + i] = beta;
+        s.w[i] = S(nd.w[i]);
+        s.w[i].grad[9 + i] = alpha;
+        s.w_dot[i] = S(nd.w_dot[i]);
+        s.w_dot[i].grad[9 + i] = beta;
+        for (int j = 0; j < 3; ++j) s.R(i, j) = S(nd.R(i, j));
+      }
+      for (int k = 0; k < 3; ++k) seed_rotation(s.R, nd.R, k, 3 + k, alpha);
+      const NodeBody& b = inertia_.bodies[n];
+      std::array<S, 6> f{};
+      alula::add_rigid_inertia(s, b.m, b.c0, b.J_o, f.data());
+      Eigen::Matrix<double, 6, 12> J;
+      for (int r = 0; r < 6; ++r)
+        J.row(r) = f[static_cast<std::size_t>(r)].grad.transpose();
+      const auto ni = static_cast<alula_index>(n);
+      jw.add_block(alula::row_of(ni, 0), alula::col_of(ni, 0), J);
+    }
+    if (!inertia_.lumped && beta != 0.0)
+      for (int a = 0; a < 4; ++a)
+        for (int c = 0; c < 4; ++c)
+          for (int i = 0; i < 3; ++i)
+            jw.add(alula::row_of(a, i), alula::col_of(c, alula::kColV + i),
+                   beta * inertia_.M(a, c));
+  }
+
+  alula::Host host_;
+  Vec3 load_;
+  alula_index load_drive_;
+  std::array<double, 4> load_area_{};  // int N_n dA
+  std::array<alula_index, 4> nodes_{};
+  std::array<Mat3, 4> R0_{};
+  std::array<Mat3, 4> A_{};  // R_0n^T t
+  ElementGeometry geo_;
+  Formulation form_;
+  Mat12 D_ = Mat12::Zero();
+  double h_ = 0.0;
+  bool has_mass_ = false;
+  ShellInertia inertia_;
+};
+
+}  // namespace
+
+}  // namespace shell4
+
+ALULA_REGISTER_CONTRIBUTION(shell4::Shell4, "shell4")
+ALULA_PLUGIN("shell4", "1.0.0")

@@ -1,0 +1,816 @@
+// Structured quad meshes ("meshes"), node-set objects ("where", "nearest", "union") and
+// instance generation ("elements", "for_each_node"): generated geometry, orientation of
+// the quads about the stated normal, generated names, and every error path (pointer and
+// the words saying what was expected).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <initializer_list>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "alula/config/error.hpp"
+#include "alula/kernel/schema_document.hpp"
+#include "model_fixture.hpp"
+
+namespace {
+
+using alula::config::ConfigError;
+using alula::kernel::Mesh;
+using alula::kernel::Model;
+using alula::test::ModelFixture;
+using Eigen::Vector3d;
+
+constexpr double kPi = std::numbers::pi;
+const std::initializer_list<std::string> kPlugins = {"gravity", "clamp", "nodal_force"};
+
+struct Sections {
+  std::string constants = "{}";
+  std::string nodes = "[]";
+  std::string meshes = "{}";
+  std::string node_sets = "{}";
+  std::string contributions = "[]";
+  std::string constraints = "[]";
+};
+
+std::string config(const Sections& s) {
+  return R"({"alula": 1, "constants": )" + s.constants + R"(, "nodes": )" + s.nodes +
+         R"(, "meshes": )" + s.meshes + R"(, "node_sets": )" + s.node_sets +
+         R"(, "contributions": )" + s.contributions + R"(, "constraints": )" +
+         s.constraints + R"(, "analysis": {"type": "check"}})";
+}
+
+const char* kPlate =
+    R"({"plate": {"type": "rectangle", "origin": [1, 2, 3], "size": [0.3, 0.2],
+                  "divisions": [3, 2]}})";
+// Integer coordinates: distances compare exactly (ties in "nearest").
+const char* kSquare =
+    R"({"plate": {"type": "rectangle", "origin": [0, 0, 0], "size": [2, 2],
+                  "divisions": [2, 2]}})";
+
+ConfigError error_of(const Sections& s) {
+  try {
+    ModelFixture f(kPlugins, config(s));
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for " << config(s);
+  return ConfigError("", "", "");
+}
+
+void expect_error(const Sections& s, const std::string& pointer,
+                  std::initializer_list<std::string> words) {
+  const ConfigError e = error_of(s);
+  EXPECT_EQ(e.pointer(), pointer) << e.what();
+  for (const auto& w : words)
+    EXPECT_NE(e.message().find(w), std::string::npos)
+        << "missing '" << w << "' in " << e.what();
+}
+
+const Vector3d& x0(const Model& m, const std::string& label) {
+  return m.nodes[static_cast<std::size_t>(m.node_ids.at(label))].x0;
+}
+
+std::vector<std::string> set_labels(const Model& m, const std::string& set) {
+  std::vector<std::string> labels;
+  for (auto id : m.node_sets.at(set))
+    labels.push_back(m.nodes[static_cast<std::size_t>(id)].label);
+  return labels;
+}
+
+// Counter-clockwise about n: the cross product of the diagonals points along n.
+void expect_ccw(const Mesh& mesh,
+                const std::function<Vector3d(const Vector3d&)>& normal) {
+  ASSERT_FALSE(mesh.quads.empty());
+  for (std::size_t k = 0; k < mesh.quads.size(); ++k) {
+    const auto& q = mesh.quads[k];
+    auto p = [&](int c) { return mesh.positions[static_cast<std::size_t>(q[c])]; };
+    const Vector3d centroid = (p(0) + p(1) + p(2) + p(3)) / 4.0;
+    const double d = (p(2) - p(0)).cross(p(3) - p(1)).dot(normal(centroid));
+    EXPECT_GT(d, 0.0) << mesh.name << " quad " << k;
+  }
+}
+
+// The frame of {"x": x, "y": y}, computed here independently of the kernel.
+Eigen::Matrix3d frame(const Vector3d& x, const Vector3d& y) {
+  Eigen::Matrix3d R;
+  R.col(0) = x.normalized();
+  R.col(2) = x.cross(y).normalized();
+  R.col(1) = R.col(2).cross(R.col(0));
+  return R;
+}
+
+const char* kAxes = R"({"x": [0, 1, 1], "y": [-1, 0, 0.3]})";
+Eigen::Matrix3d rotated() {
+  return frame(Vector3d(0, 1, 1), Vector3d(-1, 0, 0.3));
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ rectangle
+
+TEST(Meshes, RectangleNodesAndPositions) {
+  ModelFixture f(kPlugins, config({.meshes = kPlate}));
+  const Model& m = f.model();
+  ASSERT_EQ(m.nodes.size(), 12u);
+  const Mesh& mesh = m.meshes.at("plate");
+  EXPECT_EQ(mesh.type, "rectangle");
+  EXPECT_EQ(mesh.pointer, "/meshes/plate");
+  EXPECT_EQ(mesh.quads.size(), 6u);
+  ASSERT_EQ(mesh.node_ids.size(), 12u);
+  for (int j = 0; j <= 2; ++j)
+    for (int i = 0; i <= 3; ++i) {
+      const std::string label = "plate." + std::to_string(i) + "." + std::to_string(j);
+      const auto id = m.node_ids.at(label);
+      const auto& n = m.nodes[static_cast<std::size_t>(id)];
+      EXPECT_NEAR((n.x0 - Vector3d(1 + 0.1 * i, 2 + 0.1 * j, 3)).norm(), 0.0, 1e-14)
+          << label;
+      EXPECT_TRUE(n.R0.isIdentity(0.0));
+      EXPECT_TRUE(n.v0.isZero(0.0) && n.w0.isZero(0.0));
+      EXPECT_EQ(n.pointer, "/meshes/plate");
+      EXPECT_EQ(mesh.node_ids[static_cast<std::size_t>(j * 4 + i)], id);  // i fastest
+      EXPECT_EQ(mesh.labels[static_cast<std::size_t>(j * 4 + i)], label);
+    }
+  // The far corner exactly.
+  EXPECT_NEAR((x0(m, "plate.3.2") - Vector3d(1.3, 2.2, 3)).norm(), 0.0, 1e-14);
+  expect_ccw(mesh, [](const Vector3d&) { return Vector3d::UnitZ(); });
+  // Quad (i, j) = j * n1 + i starts at node (i, j).
+  EXPECT_EQ(mesh.quads[4][0], 5);  // quad (1, 1) at node (1, 1) = 1 * 4 + 1
+}
+
+TEST(Meshes, RectangleAcceptsExpressions) {
+  ModelFixture f(
+      kPlugins, config({.constants = R"({"L": 0.4, "n": 4})",
+                        .meshes = R"({"p": {"type": "rectangle", "origin": [0, "-L/2", 0],
+                                      "size": ["L", "L/2"], "divisions": ["n", "n/2"]}})"}));
+  const Model& m = f.model();
+  EXPECT_EQ(m.nodes.size(), 15u);
+  EXPECT_NEAR((x0(m, "p.4.2") - Vector3d(0.4, 0, 0)).norm(), 0.0, 1e-14);
+}
+
+TEST(Meshes, RectangleWithRotatedAxes) {
+  ModelFixture f(kPlugins, config({.meshes = std::string(R"({"p": {"type": "rectangle",
+      "origin": [1, 0, 0], "size": [2, 1], "divisions": [4, 3], "axes": )") +
+                                             kAxes + "}}"}));
+  const Model& m = f.model();
+  const Eigen::Matrix3d R = rotated();
+  EXPECT_NEAR((x0(m, "p.4.0") - (Vector3d(1, 0, 0) + 2 * R.col(0))).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((x0(m, "p.0.3") - (Vector3d(1, 0, 0) + R.col(1))).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((x0(m, "p.4.3") - (Vector3d(1, 0, 0) + 2 * R.col(0) + R.col(1))).norm(),
+              0.0, 1e-14);
+  const Vector3d n = R.col(2);
+  expect_ccw(m.meshes.at("p"), [&](const Vector3d&) { return n; });
+}
+
+TEST(Meshes, RectangleEdgeSets) {
+  ModelFixture f(kPlugins, config({.meshes = kSquare}));
+  const Model& m = f.model();
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "plate.x0"), (V{"plate.0.0", "plate.0.1", "plate.0.2"}));
+  EXPECT_EQ(set_labels(m, "plate.x1"), (V{"plate.2.0", "plate.2.1", "plate.2.2"}));
+  EXPECT_EQ(set_labels(m, "plate.y0"), (V{"plate.0.0", "plate.1.0", "plate.2.0"}));
+  EXPECT_EQ(set_labels(m, "plate.y1"), (V{"plate.0.2", "plate.1.2", "plate.2.2"}));
+  EXPECT_EQ(set_labels(m, "plate.x0y0"), (V{"plate.0.0"}));
+  EXPECT_EQ(set_labels(m, "plate.x1y0"), (V{"plate.2.0"}));
+  EXPECT_EQ(set_labels(m, "plate.x0y1"), (V{"plate.0.2"}));
+  EXPECT_EQ(set_labels(m, "plate.x1y1"), (V{"plate.2.2"}));
+  EXPECT_EQ(m.node_sets.at("plate.all").size(), 9u);
+  EXPECT_EQ(set_labels(m, "plate.all").front(), "plate.0.0");
+  EXPECT_EQ(set_labels(m, "plate.all")[1], "plate.1.0");
+  EXPECT_EQ(m.meshes.at("plate").node_sets.size(), 9u);
+}
+
+// ------------------------------------------------------------------ annular sector
+
+TEST(Meshes, AnnularSectorPositionsAndEdges) {
+  ModelFixture f(kPlugins, config({.meshes = R"({"ring": {"type": "annular_sector",
+      "centre": [1, 1, 0], "inner_radius": 0.1, "outer_radius": 0.3,
+      "angles": [0, "pi/2"], "divisions": [2, 4]}})"}));
+  const Model& m = f.model();
+  const Mesh& mesh = m.meshes.at("ring");
+  ASSERT_EQ(mesh.n_nodes(), 15u);
+  EXPECT_EQ(mesh.quads.size(), 8u);
+  const Vector3d c(1, 1, 0);
+  for (const auto& l : set_labels(m, "ring.inner"))
+    EXPECT_NEAR((x0(m, l) - c).norm(), 0.1, 1e-14) << l;
+  for (const auto& l : set_labels(m, "ring.outer"))
+    EXPECT_NEAR((x0(m, l) - c).norm(), 0.3, 1e-14) << l;
+  for (const auto& l : set_labels(m, "ring.start")) EXPECT_EQ(x0(m, l).y(), 1.0) << l;
+  for (const auto& l : set_labels(m, "ring.end"))
+    EXPECT_NEAR(x0(m, l).x(), 1.0, 1e-14) << l;
+  EXPECT_NEAR(
+      (x0(m, "ring.1.2") - (c + 0.2 * Vector3d(std::cos(kPi / 4), std::sin(kPi / 4), 0)))
+          .norm(),
+      0.0, 1e-14);
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "ring.inner"),
+            (V{"ring.0.0", "ring.0.1", "ring.0.2", "ring.0.3", "ring.0.4"}));
+  EXPECT_EQ(set_labels(m, "ring.outer").back(), "ring.2.4");
+  EXPECT_EQ(set_labels(m, "ring.start"), (V{"ring.0.0", "ring.1.0", "ring.2.0"}));
+  EXPECT_EQ(set_labels(m, "ring.end"), (V{"ring.0.4", "ring.1.4", "ring.2.4"}));
+  expect_ccw(mesh, [](const Vector3d&) { return Vector3d::UnitZ(); });
+}
+
+TEST(Meshes, AnnularSectorNormalStaysPlusZ) {
+  // Decreasing angles, rotated axes, and a full-circle slit plate from r0 = 0.
+  ModelFixture f(kPlugins, config({.meshes = std::string(R"({
+      "back": {"type": "annular_sector", "centre": [0, 0, 0], "inner_radius": 0.5,
+               "outer_radius": 1, "angles": ["pi", "pi/3"], "divisions": [2, 5]},
+      "turned": {"type": "annular_sector", "centre": [0, 0, 1], "inner_radius": 0.5,
+                 "outer_radius": 1, "angles": [0, 3], "divisions": [2, 5], "axes": )") +
+                                             kAxes + R"(},
+      "slit": {"type": "annular_sector", "centre": [0, 0, 0], "inner_radius": 0,
+               "outer_radius": 1, "angles": [0, "2*pi"], "divisions": [1, 8]}})"}));
+  const Model& m = f.model();
+  expect_ccw(m.meshes.at("back"), [](const Vector3d&) { return Vector3d::UnitZ(); });
+  const Vector3d n = rotated().col(2);
+  expect_ccw(m.meshes.at("turned"), [&](const Vector3d&) { return n; });
+  EXPECT_NEAR((x0(m, "turned.2.0") - (Vector3d(0, 0, 1) + rotated().col(0))).norm(), 0.0,
+              1e-14);
+  expect_ccw(m.meshes.at("slit"), [](const Vector3d&) { return Vector3d::UnitZ(); });
+  // A full turn keeps distinct nodes at both ends of the slit.
+  EXPECT_EQ(m.meshes.at("slit").n_nodes(), 18u);
+  EXPECT_NE(m.node_ids.at("slit.1.0"), m.node_ids.at("slit.1.8"));
+  EXPECT_NEAR((x0(m, "slit.1.0") - x0(m, "slit.1.8")).norm(), 0.0, 1e-14);
+  EXPECT_NEAR(x0(m, "slit.0.3").norm(), 0.0, 1e-14);
+}
+
+// ------------------------------------------------------------------ cylindrical sector
+
+TEST(Meshes, CylindricalSectorPositionsNormalsAndEdges) {
+  ModelFixture f(kPlugins, config({.meshes = R"({"tube": {"type": "cylindrical_sector",
+      "centre": [0, 0, 1], "radius": 0.5, "length": 2, "angles": [0, "pi"],
+      "divisions": [3, 6]}})"}));
+  const Model& m = f.model();
+  const Mesh& mesh = m.meshes.at("tube");
+  ASSERT_EQ(mesh.n_nodes(), 28u);
+  EXPECT_EQ(mesh.quads.size(), 18u);
+  for (const auto& p : mesh.positions) {
+    EXPECT_NEAR(std::hypot(p.x(), p.y()), 0.5, 1e-14);
+    EXPECT_GE(p.z(), 1.0);
+    EXPECT_LE(p.z(), 3.0);
+  }
+  for (const auto& l : set_labels(m, "tube.z0")) EXPECT_EQ(x0(m, l).z(), 1.0) << l;
+  for (const auto& l : set_labels(m, "tube.z1")) EXPECT_EQ(x0(m, l).z(), 3.0) << l;
+  EXPECT_NEAR((x0(m, "tube.3.6") - Vector3d(-0.5, 0, 3)).norm(), 0.0, 1e-14);
+  EXPECT_EQ(x0(m, "tube.2.0"), Vector3d(0.5, 0, 1 + 2.0 * 2 / 3));
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "tube.start"),
+            (V{"tube.0.0", "tube.1.0", "tube.2.0", "tube.3.0"}));
+  EXPECT_EQ(set_labels(m, "tube.end"),
+            (V{"tube.0.6", "tube.1.6", "tube.2.6", "tube.3.6"}));
+  EXPECT_EQ(set_labels(m, "tube.z0").size(), 7u);
+  EXPECT_EQ(set_labels(m, "tube.z0")[1], "tube.0.1");
+  EXPECT_EQ(set_labels(m, "tube.z1").back(), "tube.3.6");
+  // Outward: the radial direction at the quad's centroid.
+  expect_ccw(mesh,
+             [](const Vector3d& c) { return Vector3d(c.x(), c.y(), 0).normalized(); });
+}
+
+TEST(Meshes, CylindricalSectorOutwardWithDecreasingAnglesAndRotatedAxes) {
+  ModelFixture f(kPlugins, config({.meshes = std::string(R"({
+      "back": {"type": "cylindrical_sector", "centre": [0, 0, 0], "radius": 1,
+               "length": 1, "angles": ["2*pi", 0], "divisions": [2, 12]},
+      "turned": {"type": "cylindrical_sector", "centre": [1, 2, 3], "radius": 0.2,
+                 "length": 0.5, "angles": [-1, 1], "divisions": [2, 4], "axes": )") +
+                                             kAxes + "}}"}));
+  const Model& m = f.model();
+  expect_ccw(m.meshes.at("back"),
+             [](const Vector3d& c) { return Vector3d(c.x(), c.y(), 0).normalized(); });
+  const Eigen::Matrix3d R = rotated();
+  const Vector3d c0(1, 2, 3);
+  expect_ccw(m.meshes.at("turned"), [&](const Vector3d& c) {
+    const Vector3d d = c - c0;
+    return Vector3d(d - d.dot(R.col(2)) * R.col(2)).normalized();  // off the axis ez
+  });
+  EXPECT_NEAR((x0(m, "turned.2.0") -
+               (c0 + 0.5 * R.col(2) +
+                0.2 * (std::cos(-1.0) * R.col(0) + std::sin(-1.0) * R.col(1))))
+                  .norm(),
+              0.0, 1e-14);
+}
+
+// ------------------------------------------------------------------ node-set objects
+
+TEST(Meshes, WhereSelectsByReferencePosition) {
+  ModelFixture f(kPlugins,
+                 config({.constants = R"({"b": 0.2})",
+                         .nodes = R"([{"label": "far", "position": [1, 2.2, 3]}])",
+                         .meshes = kPlate,
+                         .node_sets = R"({
+      "corner": {"mesh": "plate", "where": "x <= 1.1 + 1e-9 && y <= 2 + b/2 + 1e-9"},
+      "top": {"where": "abs(y - 2.2) < 1e-9"}})"}));
+  const Model& m = f.model();
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "corner"),
+            (V{"plate.0.0", "plate.1.0", "plate.0.1", "plate.1.1"}));
+  // Without "mesh": every node of the model, in model order.
+  EXPECT_EQ(set_labels(m, "top"),
+            (V{"far", "plate.0.2", "plate.1.2", "plate.2.2", "plate.3.2"}));
+}
+
+TEST(Meshes, NearestPicksOneNodeFirstOnTies) {
+  ModelFixture f(
+      kPlugins, config({.nodes = R"([{"label": "n", "position": [1.9, 0.1, 0]}])",
+                        .meshes = kSquare,
+                        .node_sets = R"({"tie": {"mesh": "plate", "nearest": [0.5, 0, 0]},
+                          "in_mesh": {"mesh": "plate", "nearest": [1.9, 0.1, 0]},
+                          "any": {"nearest": ["2 - 0.1", 0.1, 0]}})"}));
+  const Model& m = f.model();
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "tie"), (V{"plate.0.0"}));
+  EXPECT_EQ(set_labels(m, "in_mesh"), (V{"plate.2.0"}));
+  EXPECT_EQ(set_labels(m, "any"), (V{"n"}));
+}
+
+TEST(Meshes, UnionKeepsOrderDropsDuplicatesAnyOrder) {
+  ModelFixture f(kPlugins, config({.meshes = kSquare, .node_sets = R"({
+      "a": {"union": ["z", "plate.y0"]},
+      "z": {"union": ["plate.x0", "listed"]},
+      "listed": ["plate.1.1", "plate.0.0"]})"}));
+  const Model& m = f.model();
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "z"), (V{"plate.0.0", "plate.0.1", "plate.0.2", "plate.1.1"}));
+  EXPECT_EQ(set_labels(m, "a"), (V{"plate.0.0", "plate.0.1", "plate.0.2", "plate.1.1",
+                                   "plate.1.0", "plate.2.0"}));
+}
+
+TEST(Meshes, GeneratedSetsServeNodeListParameters) {
+  ModelFixture f(kPlugins, config({.meshes = kSquare,
+                                   .contributions = R"([{"type": "gravity", "label": "g",
+                                       "nodes": "plate.x1", "mass": 1}])"}));
+  const auto& info = f.instance("g").info;
+  ASSERT_EQ(info.n_nodes, 3);
+  EXPECT_EQ(info.nodes[2], f.model().node_ids.at("plate.2.2"));
+}
+
+// ------------------------------------------------------------------ instance generation
+
+TEST(Meshes, ElementsMakeOneInstancePerQuad) {
+  ModelFixture f(kPlugins, config({.meshes = kPlate, .contributions = R"([
+      {"type": "gravity", "label": "w", "elements": "plate", "mass": 0.25},
+      {"type": "gravity", "elements": "plate", "mass": 1}])"}));
+  const Model& m = f.model();
+  const Mesh& mesh = m.meshes.at("plate");
+  ASSERT_EQ(m.instances.size(), 12u);
+  for (std::size_t k = 0; k < mesh.quads.size(); ++k) {
+    const auto& inst = f.instance("w." + std::to_string(k));
+    EXPECT_EQ(inst.pointer, "/contributions/0");
+    ASSERT_EQ(inst.info.n_nodes, 4);
+    const auto ids = mesh.quad_node_ids(k);
+    for (int c = 0; c < 4; ++c)
+      EXPECT_EQ(inst.info.nodes[c], ids[static_cast<std::size_t>(c)]);
+  }
+  // Quad 0 of a rectangle: (0,0), (1,0), (1,1), (0,1).
+  const auto& first = f.instance("w.0").info;
+  EXPECT_EQ(m.nodes[static_cast<std::size_t>(first.nodes[0])].label, "plate.0.0");
+  EXPECT_EQ(m.nodes[static_cast<std::size_t>(first.nodes[1])].label, "plate.1.0");
+  EXPECT_EQ(m.nodes[static_cast<std::size_t>(first.nodes[2])].label, "plate.1.1");
+  EXPECT_EQ(m.nodes[static_cast<std::size_t>(first.nodes[3])].label, "plate.0.1");
+  // Default labels as for any instance, then the element index.
+  EXPECT_NE(m.find_instance("gravity_1.5"), nullptr);
+}
+
+TEST(Meshes, ElementsOfALargeMeshAreValidatedOnce) {
+  const auto start = std::chrono::steady_clock::now();
+  ModelFixture f(kPlugins, config({.meshes = R"({"big": {"type": "rectangle",
+      "origin": [0, 0, 0], "size": [1, 1], "divisions": [48, 48]}})",
+                                   .contributions = R"J([{"type": "gravity", "label": "w",
+      "elements": "big", "mass": "1/2401", "drive": "lambda*(1 + 0*t)"}])J"}));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(f.model().instances.size(), 2304u);
+  // One inline drive for all 2304 instances: the object was validated once.
+  EXPECT_EQ(f.model().drives->size(), 1);
+  EXPECT_LT(seconds, 2.0);
+  EXPECT_NE(f.model().find_instance("w.2303"), nullptr);
+}
+
+TEST(Meshes, ForEachNodeMakesOneInstancePerNode) {
+  ModelFixture f(kPlugins, config({.meshes = kSquare,
+                                   .contributions = R"([
+      {"type": "nodal_force", "label": "load", "for_each_node": "plate.x1",
+       "force": [0, 0, -1]}])",
+                                   .constraints = R"([
+      {"type": "clamp", "label": "fix", "for_each_node": "plate.x0"}])"}));
+  const Model& m = f.model();
+  EXPECT_EQ(m.instances.size(), 6u);
+  for (int j = 0; j <= 2; ++j) {
+    const std::string node = "plate.0." + std::to_string(j);
+    const auto& fix = f.instance("fix." + node);
+    EXPECT_EQ(fix.pointer, "/constraints/0");
+    ASSERT_EQ(fix.info.n_nodes, 1);
+    EXPECT_EQ(fix.info.nodes[0], m.node_ids.at(node));
+    const std::string loaded = "plate.2." + std::to_string(j);
+    EXPECT_EQ(f.instance("load." + loaded).info.nodes[0], m.node_ids.at(loaded));
+  }
+}
+
+TEST(Meshes, SchemaKnowsMeshesNodeSetObjectsAndGenerators) {
+  ModelFixture f(kPlugins, config({}));
+  const nlohmann::json s = alula::kernel::config_schema(f.registry);
+  const auto& types = s["properties"]["meshes"]["additionalProperties"]["oneOf"];
+  ASSERT_EQ(types.size(), 3u);
+  EXPECT_EQ(types[1]["properties"]["type"]["const"], "annular_sector");
+  EXPECT_EQ(s["properties"]["node_sets"]["additionalProperties"]["oneOf"].size(), 4u);
+  bool gravity = false, clamp = false;
+  for (const auto& t : s["properties"]["contributions"]["items"]["oneOf"])
+    if (t["properties"]["type"]["const"] == "gravity")
+      gravity = t["properties"].contains("elements") &&
+                !t["properties"].contains("for_each_node");
+  for (const auto& t : s["properties"]["constraints"]["items"]["oneOf"])
+    if (t["properties"]["type"]["const"] == "clamp")
+      clamp = t["properties"].contains("for_each_node") && t.contains("allOf");
+  EXPECT_TRUE(gravity);
+  EXPECT_TRUE(clamp);
+}
+
+// ------------------------------------------------------------------ errors: meshes
+
+TEST(MeshErrors, SectionNotAnObject) {
+  expect_error({.meshes = "[]"}, "/meshes", {"expected an object"});
+}
+
+TEST(MeshErrors, NameNotAnIdentifier) {
+  expect_error({.meshes = R"({"my.plate": {"type": "rectangle"}})"}, "/meshes/my.plate",
+               {"not an identifier"});
+  expect_error({.meshes = R"({"my-plate": {"type": "rectangle"}})"}, "/meshes/my-plate",
+               {"not an identifier"});
+}
+
+TEST(MeshErrors, MeshNotAnObject) {
+  expect_error({.meshes = R"({"p": [1]})"}, "/meshes/p", {"expected a mesh object"});
+}
+
+TEST(MeshErrors, MissingType) {
+  expect_error({.meshes = R"({"p": {"size": [1, 1]}})"}, "/meshes/p",
+               {"missing \"type\"", "'rectangle'", "'cylindrical_sector'"});
+}
+
+TEST(MeshErrors, TypeNotAString) {
+  expect_error({.meshes = R"({"p": {"type": 3}})"}, "/meshes/p/type",
+               {"expected a mesh type"});
+}
+
+TEST(MeshErrors, UnknownTypeSuggests) {
+  expect_error({.meshes = R"({"p": {"type": "rectangel"}})"}, "/meshes/p/type",
+               {"unknown mesh type 'rectangel'", "did you mean 'rectangle'"});
+}
+
+TEST(MeshErrors, UnknownKeySuggests) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisons": [1, 1]}})"},
+               "/meshes/p/divisons",
+               {"unknown key 'divisons'", "did you mean 'divisions'"});
+}
+
+TEST(MeshErrors, MissingRequiredKey) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "divisions": [1, 1]}})"},
+               "/meshes/p", {"missing required key 'size'", "2 numbers"});
+}
+
+TEST(MeshErrors, DivisionsNotIntegral) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [2.5, 1]}})"},
+               "/meshes/p/divisions/0", {"expected an integer >= 1", "2.5"});
+}
+
+TEST(MeshErrors, DivisionsZero) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [1, "0*pi"]}})"},
+               "/meshes/p/divisions/1", {"expected an integer >= 1", "got 0"});
+}
+
+TEST(MeshErrors, DivisionsWrongShape) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [1, 2, 3]}})"},
+               "/meshes/p/divisions", {"expected an array of 2 integers >= 1"});
+}
+
+TEST(MeshErrors, TooManyNodes) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [10000, 10000]}})"},
+               "/meshes/p/divisions", {"nodes; at most"});
+}
+
+TEST(MeshErrors, SizeNotPositive) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, -1], "divisions": [1, 1]}})"},
+               "/meshes/p/size/1", {"expected a length > 0", "-1"});
+}
+
+TEST(MeshErrors, SizeWrongShape) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": 1, "divisions": [1, 1]}})"},
+               "/meshes/p/size", {"expected an array of 2 numbers"});
+}
+
+TEST(MeshErrors, OriginWrongShape) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0],
+                "size": [1, 1], "divisions": [1, 1]}})"},
+               "/meshes/p/origin", {"expected an array of 3 numbers"});
+}
+
+TEST(MeshErrors, UnknownConstantInANumber) {
+  expect_error({.constants = R"({"L": 1})",
+                .meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": ["LL", 1], "divisions": [1, 1]}})"},
+               "/meshes/p/size/0", {"unknown name 'LL'", "did you mean 'L'"});
+}
+
+TEST(MeshErrors, AxesParallel) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [1, 1], "axes": {"x": [1, 0, 0], "y": [2, 0, 0]}}})"},
+               "/meshes/p/axes", {"not parallel"});
+}
+
+TEST(MeshErrors, AxesUnknownKey) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [1, 1], "axes": {"x": [1, 0, 0], "yy": [0, 1, 0]}}})"},
+               "/meshes/p/axes/yy", {"unknown key 'yy'", "did you mean 'y'"});
+}
+
+TEST(MeshErrors, AxesMissingY) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [1, 1], "axes": {"x": [1, 0, 0]}}})"},
+               "/meshes/p/axes", {"missing 'y'"});
+}
+
+TEST(MeshErrors, AxesNotAnObject) {
+  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+                "size": [1, 1], "divisions": [1, 1], "axes": [1, 0, 0]}})"},
+               "/meshes/p/axes", {"expected {\"x\": [3 numbers], \"y\": [3 numbers]}"});
+}
+
+const std::string kRing = R"({"r": {"type": "annular_sector", "centre": [0, 0, 0],
+    "divisions": [1, 1], )";
+
+TEST(MeshErrors, InnerRadiusNegative) {
+  expect_error({.meshes = kRing + R"("inner_radius": -0.1, "outer_radius": 1,
+                "angles": [0, 1]}})"},
+               "/meshes/r/inner_radius", {"expected an inner radius >= 0", "-0.1"});
+}
+
+TEST(MeshErrors, OuterRadiusNotAboveInner) {
+  expect_error({.meshes = kRing + R"("inner_radius": 1, "outer_radius": 1,
+                "angles": [0, 1]}})"},
+               "/meshes/r/outer_radius",
+               {"expected an outer radius > the inner radius 1"});
+}
+
+TEST(MeshErrors, AnglesEqual) {
+  expect_error({.meshes = kRing + R"("inner_radius": 0, "outer_radius": 1,
+                "angles": ["pi", "pi"]}})"},
+               "/meshes/r/angles", {"the angles must be distinct"});
+}
+
+TEST(MeshErrors, AnglesBeyondAFullTurn) {
+  expect_error({.meshes = kRing + R"("inner_radius": 0, "outer_radius": 1,
+                "angles": [0, "2.01*pi"]}})"},
+               "/meshes/r/angles", {"|th1 - th0| <= 2 pi"});
+}
+
+const std::string kTube = R"({"t": {"type": "cylindrical_sector", "centre": [0, 0, 0],
+    "divisions": [1, 1], "angles": [0, 1], )";
+
+TEST(MeshErrors, CylinderRadiusNotPositive) {
+  expect_error({.meshes = kTube + R"("radius": 0, "length": 1}})"}, "/meshes/t/radius",
+               {"expected a radius > 0"});
+}
+
+TEST(MeshErrors, CylinderLengthNotPositive) {
+  expect_error({.meshes = kTube + R"("radius": 1, "length": -2}})"}, "/meshes/t/length",
+               {"expected a length > 0", "-2"});
+}
+
+TEST(MeshErrors, CylinderAnglesEqual) {
+  expect_error({.meshes = R"({"t": {"type": "cylindrical_sector", "centre": [0, 0, 0],
+                "divisions": [1, 1], "angles": [1, 1], "radius": 1, "length": 1}})"},
+               "/meshes/t/angles", {"distinct"});
+}
+
+TEST(MeshErrors, GeneratedLabelCollidesWithANode) {
+  expect_error({.nodes = R"([{"label": "n", "position": [0, 0, 0]},
+                             {"label": "plate.1.2", "position": [0, 0, 0]}])",
+                .meshes = kPlate},
+               "/meshes/plate", {"'plate.1.2'", "/nodes/1"});
+}
+
+// ------------------------------------------------------------------ errors: node sets
+
+TEST(NodeSetErrors, NameTakenByAGeneratedSet) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"plate.x0": ["plate.0.0"]})"},
+               "/node_sets/plate.x0",
+               {"already generated by mesh 'plate'", "/meshes/plate"});
+}
+
+TEST(NodeSetErrors, NeitherArrayNorObject) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": "plate.x0"})"}, "/node_sets/s",
+               {"expected an array of node labels or {\"where\""});
+}
+
+TEST(NodeSetErrors, UnknownLabel) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": ["plate.0.0", "plate.9.0"]})"},
+               "/node_sets/s/1", {"unknown node 'plate.9.0'"});
+}
+
+TEST(NodeSetErrors, UnknownKeySuggests) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"wher": "x > 0"}})"},
+               "/node_sets/s/wher", {"unknown key 'wher'", "did you mean 'where'"});
+}
+
+TEST(NodeSetErrors, NoSelection) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plate"}})"},
+               "/node_sets/s", {"missing the selection", "\"nearest\""});
+}
+
+TEST(NodeSetErrors, TwoSelections) {
+  expect_error(
+      {.meshes = kSquare, .node_sets = R"({"s": {"where": "1", "nearest": [0, 0, 0]}})"},
+      "/node_sets/s", {"give one selection"});
+}
+
+TEST(NodeSetErrors, UnionWithMesh) {
+  expect_error({.meshes = kSquare,
+                .node_sets = R"({"s": {"mesh": "plate", "union": ["plate.x0"]}})"},
+               "/node_sets/s/mesh", {"does not apply to a union"});
+}
+
+TEST(NodeSetErrors, UnknownMeshSuggests) {
+  expect_error(
+      {.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plat", "where": "1"}})"},
+      "/node_sets/s/mesh", {"unknown mesh 'plat'", "did you mean 'plate'"});
+}
+
+TEST(NodeSetErrors, MeshNotAString) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"mesh": 1, "where": "1"}})"},
+               "/node_sets/s/mesh", {"expected a mesh name"});
+}
+
+TEST(NodeSetErrors, WhereNotAString) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": 1}})"},
+               "/node_sets/s/where", {"expected an expression of x, y, z"});
+}
+
+TEST(NodeSetErrors, WhereSelectsNothing) {
+  expect_error(
+      {.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plate", "where": "x < -1"}})"},
+      "/node_sets/s/where", {"no node of mesh 'plate' satisfies", "empty", "tolerance"});
+}
+
+TEST(NodeSetErrors, WhereSyntaxError) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": "x < (1"}})"},
+               "/node_sets/s/where", {"cannot evaluate expression"});
+}
+
+TEST(NodeSetErrors, WhereUnknownName) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": "w < 1"}})"},
+               "/node_sets/s/where", {"unknown name 'w'"});
+}
+
+TEST(NodeSetErrors, WhereConstantHidesCoordinate) {
+  expect_error({.constants = R"({"y": 1})",
+                .meshes = kSquare,
+                .node_sets = R"({"s": {"where": "x < 1"}})"},
+               "/node_sets/s/where", {"constant 'y' hides the coordinate y"});
+}
+
+TEST(NodeSetErrors, WhereNotFinite) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": "1/x"}})"},
+               "/node_sets/s/where", {"at node 'plate.0.0'", "expected a finite number"});
+}
+
+TEST(NodeSetErrors, WhereOverAModelWithoutNodes) {
+  expect_error({.node_sets = R"({"s": {"where": "1"}})"}, "/node_sets/s",
+               {"the model has no nodes"});
+}
+
+TEST(NodeSetErrors, NearestWrongShape) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"nearest": [0, 0]}})"},
+               "/node_sets/s/nearest", {"expected an array of 3 numbers"});
+}
+
+TEST(NodeSetErrors, UnionUnknownSetSuggests) {
+  expect_error(
+      {.meshes = kSquare, .node_sets = R"({"s": {"union": ["plate.x0", "plate.y"]}})"},
+      "/node_sets/s/union/1", {"unknown node set 'plate.y'", "did you mean"});
+}
+
+TEST(NodeSetErrors, UnionEmpty) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"union": []}})"},
+               "/node_sets/s/union", {"expected a non-empty array of node set names"});
+}
+
+TEST(NodeSetErrors, UnionItemNotAString) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"union": ["plate.x0", 2]}})"},
+               "/node_sets/s/union/1", {"expected a node set name"});
+}
+
+TEST(NodeSetErrors, UnionCycle) {
+  expect_error({.meshes = kSquare, .node_sets = R"({"a": {"union": ["b"]},
+                                                    "b": {"union": ["plate.x0", "a"]}})"},
+               "/node_sets/a/union", {"cycle of unions", "'b'"});
+}
+
+// ------------------------------------------------------------------ errors: generation
+
+TEST(GenerationErrors, ElementsNotAString) {
+  expect_error(
+      {.meshes = kSquare,
+       .contributions = R"([{"type": "gravity", "elements": ["plate"], "mass": 1}])"},
+      "/contributions/0/elements", {"expected a mesh name (a string)"});
+}
+
+TEST(GenerationErrors, ElementsUnknownMeshSuggests) {
+  expect_error(
+      {.meshes = kSquare,
+       .contributions = R"([{"type": "gravity", "elements": "plat", "mass": 1}])"},
+      "/contributions/0/elements", {"unknown mesh 'plat'", "did you mean 'plate'"});
+}
+
+TEST(GenerationErrors, ElementsTypeWithoutNodes) {
+  expect_error(
+      {.meshes = kSquare, .constraints = R"([{"type": "clamp", "elements": "plate"}])"},
+      "/constraints/0/elements", {"type 'clamp' has no node-list parameter 'nodes'"});
+}
+
+TEST(GenerationErrors, ElementsWithNodesGiven) {
+  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+                "elements": "plate", "nodes": ["plate.0.0"], "mass": 1}])"},
+               "/contributions/0/nodes", {"filled from mesh 'plate' by \"elements\""});
+}
+
+TEST(GenerationErrors, ElementsAndForEachNodeTogether) {
+  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+                "elements": "plate", "for_each_node": "plate.x0", "mass": 1}])"},
+               "/contributions/0", {"at most one of \"elements\" and \"for_each_node\""});
+}
+
+TEST(GenerationErrors, SharedParameterNamesItsPointer) {
+  expect_error(
+      {.meshes = kSquare,
+       .contributions = R"([{"type": "gravity", "elements": "plate", "mass": -1}])"},
+      "/contributions/0/mass", {"out of range", ">= 0"});
+  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+                "elements": "plate", "mass": 1, "mas": 2}])"},
+               "/contributions/0/mas",
+               {"unknown parameter 'mas'", "did you mean", "'mass'"});
+}
+
+TEST(GenerationErrors, PluginRefusalNamesTheGeneratedInstance) {
+  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity", "label": "w",
+                "elements": "plate", "masses": [1]}])"},
+               "/contributions/0", {"'w.0'", "refused its parameters", "'masses'"});
+}
+
+TEST(GenerationErrors, GeneratedLabelDuplicatesAnInstance) {
+  expect_error({.meshes = kSquare, .contributions = R"([
+                {"type": "gravity", "label": "w.2", "nodes": ["plate.0.0"], "mass": 1},
+                {"type": "gravity", "label": "w", "elements": "plate", "mass": 1}])"},
+               "/contributions/1/label", {"duplicate label 'w.2'", "/contributions/0"});
+}
+
+TEST(GenerationErrors, ForEachNodeNotAString) {
+  expect_error(
+      {.meshes = kSquare, .constraints = R"([{"type": "clamp", "for_each_node": 1}])"},
+      "/constraints/0/for_each_node", {"expected a node set name (a string)"});
+}
+
+TEST(GenerationErrors, ForEachNodeUnknownSetSuggests) {
+  expect_error({.meshes = kSquare,
+                .constraints = R"([{"type": "clamp", "for_each_node": "plate.x"}])"},
+               "/constraints/0/for_each_node",
+               {"unknown node set 'plate.x'", "did you mean", "'plate.x0'"});
+}
+
+TEST(GenerationErrors, ForEachNodeGivenANode) {
+  expect_error({.meshes = kSquare,
+                .constraints = R"([{"type": "clamp", "for_each_node": "plate.0.0"}])"},
+               "/constraints/0/for_each_node", {"'plate.0.0' is a node"});
+}
+
+TEST(GenerationErrors, ForEachNodeTypeWithoutNode) {
+  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+                "for_each_node": "plate.x0", "mass": 1}])"},
+               "/contributions/0/for_each_node",
+               {"type 'gravity' has no node parameter 'node'"});
+}
+
+TEST(GenerationErrors, ForEachNodeWithNodeGiven) {
+  expect_error({.meshes = kSquare, .constraints = R"([{"type": "clamp",
+                "for_each_node": "plate.x0", "node": "plate.0.0"}])"},
+               "/constraints/0/node",
+               {"filled from node set 'plate.x0' by \"for_each_node\""});
+}
+
+TEST(GenerationErrors, ForEachNodeEmptySet) {
+  expect_error({.meshes = kSquare,
+                .node_sets = R"({"none": []})",
+                .constraints = R"([{"type": "clamp", "for_each_node": "none"}])"},
+               "/constraints/0/for_each_node", {"node set 'none' is empty"});
+}

@@ -1,0 +1,201 @@
+// Shell benchmarks through `alula run`: Sze, Liu & Lo (2004) tests 3.1 and 3.2 against
+// ../shared/reference/sze2004 (copied to tests/data/sze2004), on the 16x1 and 8x1
+// meshes; Newton's quadratic convergence shown from the iteration log.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <regex>
+#include <sstream>
+
+#include "run_alula.hpp"
+
+using namespace alula::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunOutput {
+  nlohmann::json summary;
+  std::map<std::string, std::vector<double>> probes;
+  RunResult result;
+  double wall = 0.0;
+};
+
+RunOutput run(const std::string& config, const std::string& name,
+              const std::string& extra = "") {
+  const fs::path out = scratch_dir("shells") / name;
+  RunOutput r;
+  r.result = run_alula("run " + config + " -o " + out.string() + " " + extra);
+  r.summary = read_summary(out);
+  r.probes = read_probes(out);
+  return r;
+}
+
+// Whitespace-separated rows of a reference file, '#' lines skipped.
+std::vector<std::vector<double>> read_table(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream s(line);
+    std::vector<double> row;
+    for (double v; s >> v;) row.push_back(v);
+    if (!row.empty()) rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string reference(const std::string& file) {
+  return std::string(ALULA_SOURCE_DIR) + "/tests/data/sze2004/" + file;
+}
+
+// Value of column `y` at lambda = l, by linear interpolation between output rows (the
+// configs output at every load step; the tabulated levels are steps, so this is exact
+// unless a cut-back moved a step).
+double at_lambda(const RunOutput& r, const std::string& y, double l) {
+  const auto& L = r.probes.at("lambda");
+  const auto& Y = r.probes.at(y);
+  for (std::size_t i = 1; i < L.size(); ++i)
+    if (L[i] >= l - 1e-12) {
+      const double s = (l - L[i - 1]) / (L[i] - L[i - 1]);
+      return Y[i - 1] + s * (Y[i] - Y[i - 1]);
+    }
+  return Y.back();
+}
+
+struct Deviation {
+  double worst = 0.0, at = 0.0, largest = 0.0;
+};
+
+// Worst deviation of (-u, w) at the tip from the reference columns (cu, cw), relative to
+// the largest reference displacement of the test.
+Deviation compare(const RunOutput& r, const std::vector<std::vector<double>>& ref, int cu,
+                  int cw) {
+  Deviation d;
+  for (const auto& row : ref)
+    d.largest = std::max({d.largest, std::abs(row[static_cast<std::size_t>(cu)]),
+                          std::abs(row[static_cast<std::size_t>(cw)])});
+  for (const auto& row : ref) {
+    const double l = row[0];
+    const double du = -at_lambda(r, "tip_x", l) - row[static_cast<std::size_t>(cu)];
+    const double dw = at_lambda(r, "tip_z", l) - row[static_cast<std::size_t>(cw)];
+    const double e = std::max(std::abs(du), std::abs(dw)) / d.largest;
+    if (e > d.worst) {
+      d.worst = e;
+      d.at = l;
+    }
+  }
+  return d;
+}
+
+// Residual norms of the Newton iterations of the step that ends at lambda = l.
+std::vector<double> residual_history(const std::string& log, double l) {
+  std::vector<double> r;
+  const std::regex re(
+      R"(static lambda = ([0-9.e+-]+) iteration (\d+): \|F\|_inf = ([0-9.e+-]+))");
+  std::istringstream s(log);
+  for (std::string line; std::getline(s, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, re)) continue;
+    if (std::abs(std::stod(m[1]) - l) > 1e-9) continue;
+    if (std::stoi(m[2]) == 1) r.clear();  // the last attempt (after any cut-back)
+    r.push_back(std::stod(m[3]));
+  }
+  return r;
+}
+
+void record(const RunOutput& r, const Deviation& d) {
+  const auto& st = r.summary["statistics"];
+  ::testing::Test::RecordProperty("worst_deviation_of_max", std::to_string(d.worst));
+  ::testing::Test::RecordProperty("worst_at_lambda", std::to_string(d.at));
+  ::testing::Test::RecordProperty("load_steps", st["load_steps"].dump());
+  ::testing::Test::RecordProperty("newton_iterations", st["newton_iterations"].dump());
+  ::testing::Test::RecordProperty("wall_time_s", r.summary["wall_time_s"].dump());
+  std::cout << "  worst deviation " << d.worst * 100 << " % of " << d.largest
+            << " at lambda " << d.at << "; steps " << st["load_steps"] << ", Newton "
+            << st["newton_iterations"] << ", wall " << r.summary["wall_time_s"] << " s\n";
+}
+
+class Sze31 : public ::testing::TestWithParam<std::string> {};
+
+// Issue limit: below 1% of the largest displacement at every tabulated level. The
+// reference is Sze's own 16x1 S4R solution, digitised to 3 decimals (0.001 of 6.7 is
+// 0.015%), so the limit measures the element, not the table.
+TEST_P(Sze31, EndShearMatchesTheReference) {
+  const std::string mesh = GetParam();
+  RunOutput r = run(config_path("sze2004/sze31_" + mesh + ".json"), "sze31_" + mesh);
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  ASSERT_EQ(r.summary["status"], "ok");
+  const Deviation d = compare(r, read_table(reference("sze31_ref.dat")), 1, 2);
+  record(r, d);
+  EXPECT_LT(d.worst, 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, Sze31, ::testing::Values("16x1", "8x1"));
+
+class Sze32 : public ::testing::TestWithParam<std::string> {};
+
+// Against the exact solution (columns 2 and 4) at every tabulated level, to the full
+// moment: the strip closes into a circle and the tip returns to the root.
+TEST_P(Sze32, EndMomentRollsTheStripIntoACircle) {
+  const std::string mesh = GetParam();
+  RunOutput r = run(config_path("sze2004/sze32_" + mesh + ".json"), "sze32_" + mesh);
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  ASSERT_EQ(r.summary["status"], "ok");
+  const auto ref = read_table(reference("sze32_ref.dat"));
+  const Deviation d = compare(r, ref, 2, 4);
+  record(r, d);
+  EXPECT_LT(d.worst, 0.01);
+  // Full load reached: the tip is back at the root (x = 0, z = 0 up to the mesh error).
+  ASSERT_DOUBLE_EQ(r.probes["lambda"].back(), 1.0);
+  EXPECT_LT(std::hypot(r.probes["tip_x"].back() + 12.0, r.probes["tip_z"].back()),
+            0.01 * 12.0);
+  // Quadratic convergence in the last step: the order estimate
+  // p = log(r_{k+1}/r_k) / log(r_k/r_{k-1}) over consecutive residuals above the
+  // round-off floor (1e-13 of the first: forces ~ E h eps lose their digits there)
+  // reaches 2 for Newton with an exact Jacobian once in its quadratic basin (the first
+  // iterations of a step are not); 1.8 allows for the pre-asymptotic constant.
+  const auto h = residual_history(r.result.err, 1.0);
+  std::cout << "  Newton residuals of the step to lambda = 1:";
+  for (double v : h) std::cout << " " << v;
+  std::cout << "\n";
+  std::vector<double> above;
+  for (double v : h)
+    if (v > 1e-13 * h.front()) above.push_back(v);
+  ASSERT_GE(above.size(), 3u);
+  double p = 0.0;
+  for (std::size_t k = 1; k + 1 < above.size(); ++k)
+    p = std::max(p,
+                 std::log(above[k + 1] / above[k]) / std::log(above[k] / above[k - 1]));
+  RecordProperty("newton_order_last_step", std::to_string(p));
+  std::cout << "  convergence order " << p << "\n";
+  EXPECT_GE(p, 1.8) << "convergence order of the last Newton iterations";
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, Sze32, ::testing::Values("16x1", "8x1"));
+
+// Shear locking: a thin strip (h/L = 1e-3) on 8x1 elements under a small end load
+// against Euler-Bernoulli, w = P L^3 / (3 E I) (shear deflection P L / (alpha G A) is
+// 6e-7 of it). Limit 1% (issue). The displacement formulation (no ANS) locks: its
+// deflection is a small fraction of the beam's, which shows what ANS removes.
+TEST(ShellLocking, ThinCantileverMatchesBeamTheory) {
+  const double L = 10, b = 1, h = 0.01, E = 1.2e6, P = 1e-6;
+  const double w_beam = P * L * L * L / (3.0 * E * b * h * h * h / 12.0);
+  RunOutput r = run(config_path("shells/thin_cantilever_8x1.json"), "thin");
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  const double w = r.probes["tip_w"].back();
+  RecordProperty("w_over_beam", std::to_string(w / w_beam));
+  std::cout << "  eas_ans: w / w_beam = " << w / w_beam << "\n";
+  EXPECT_NEAR(w / w_beam, 1.0, 0.01);
+  RunOutput locked = run(config_path("shells/thin_cantilever_8x1.json"), "thin_locked",
+                         "--set /contributions/0/formulation=displacement");
+  ASSERT_EQ(locked.result.exit_code, 0) << locked.result.err;
+  const double wl = locked.probes["tip_w"].back();
+  std::cout << "  displacement (no ANS): w / w_beam = " << wl / w_beam << "\n";
+  RecordProperty("locked_w_over_beam", std::to_string(wl / w_beam));
+  EXPECT_LT(wl / w_beam, 0.5);
+}
+
+}  // namespace

@@ -75,6 +75,11 @@ class Shell4 {
            "isotropic law: drilling-curvature stiffness factor beta (of G h^3/12)")
         .min(0.0)
         .defaults(1.0);
+    p.real("drilling_penalty", "-",
+           "isotropic law: factor gamma_d of the in-plane skew-strain (drilling) "
+           "penalty gamma_d G h (eps_12 - eps_21)^2 / 2; 1 is eq. 16 as printed")
+        .positive()
+        .defaults(1.0);
     p.reals("stiffness", "SI",
             "general law instead of E, nu: the 12x12 matrix D of sigma = D e, row by "
             "row, e = (eps_1, eps_2, kappa_1, kappa_2) in the element frame",
@@ -126,7 +131,8 @@ class Shell4 {
               "the material needs 'young_modulus' and 'poisson_ratio' (isotropic law) "
               "or 'stiffness' (general 12x12 law)");
         D_ = isotropic_plate(p.real("young_modulus"), p.real("poisson_ratio"), h_,
-                             p.real("shear_factor"), p.real("drilling_factor"));
+                             p.real("shear_factor"), p.real("drilling_factor"),
+                             p.real("drilling_penalty"));
       }
       const double rho = p.real("density");
       has_mass_ = rho > 0.0;

@@ -17,7 +17,10 @@ using Mat12 = Eigen::Matrix<double, 12, 12>;
 // shear energy G h gamma^2 / 2 (gamma = eps_12 + eps_21) plus a drilling penalty
 // G h (eps_12 - eps_21)^2 / 2 on the skew part that ties the drilling rotation to the
 // in-plane rotation of the surface.
-inline Mat12 isotropic_plate(double E, double nu, double h, double alpha, double beta) {
+// gamma_d: the factor of that skew penalty, G h (eps_12 - eps_21)^2 / 2 times gamma_d;
+// 1 is eq. 16 as printed.
+inline Mat12 isotropic_plate(double E, double nu, double h, double alpha, double beta,
+                             double gamma_d = 1.0) {
   const double G = E / (2.0 * (1.0 + nu));
   const double C = E / (1.0 - nu * nu) * h;
   const double D = C * h * h / 12.0;
@@ -25,9 +28,12 @@ inline Mat12 isotropic_plate(double E, double nu, double h, double alpha, double
   Mat12 m = Mat12::Zero();
   m(0, 0) = C;
   m(0, 4) = C * nu;
-  m(1, 1) = 2.0 * G * h;
+  // W = G h (eps_12 + eps_21)^2 / 2 + gamma_d G h (eps_12 - eps_21)^2 / 2.
+  m(1, 1) = (1.0 + gamma_d) * G * h;
+  m(1, 3) = (1.0 - gamma_d) * G * h;
   m(2, 2) = alpha * G * h;
-  m(3, 3) = 2.0 * G * h;
+  m(3, 1) = (1.0 - gamma_d) * G * h;
+  m(3, 3) = (1.0 + gamma_d) * G * h;
   m(4, 0) = C * nu;
   m(4, 4) = C;
   m(5, 5) = alpha * G * h;

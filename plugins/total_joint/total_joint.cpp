@@ -7,11 +7,11 @@
 //     side 1 ground:   A = Q1,     p1 = position1             (global)
 //     side 2:          B = R2 Q2,  p2 = x2 + r2,  r2 = R2 o2   (Q2, o2 in node-2 frame)
 // Defaults. Q1 = I; o2 = 0 (the joint point is node 2, the component a total joint
-// usually locks); the ground origin position1 = 0; with a node 1, o1 puts p1 on node 2's
-// joint point at the reference, o1 = R1_0^T (x2_0 + R2_0 o2 - x1_0); Q2 makes B = A at
-// the reference, Q2 = R2_0^T A_0. So with zero drives the reference satisfies every
-// rotation equation, and every position equation too except, for the ground, those of
-// the axes along which node 2's joint point is off position1.
+// usually locks); the ground origin position1 = node 2's joint point at the reference;
+// with a node 1, o1 puts p1 on that point too, o1 = R1_0^T (x2_0 + R2_0 o2 - x1_0); Q2
+// makes B = A at the reference, Q2 = R2_0^T A_0. So with zero drives the reference
+// satisfies every equation (a drive is a displacement from it), unless position1 is
+// given off the joint point.
 //
 // Equations, for each selected position axis i (position_axes, in x, y, z order) and
 // then each selected rotation axis j (rotation_axes):
@@ -86,8 +86,10 @@ class TotalJoint {
            "origin of frame A from node 1, node-1 frame (default: node 2's joint point "
            "at the reference); only with node1")
         .optional();
-    p.vec3("position1", "m", "origin of frame A, global; only without node1")
-        .defaults({0.0, 0.0, 0.0});
+    p.vec3("position1", "m",
+           "origin of frame A, global (default: node 2's joint point at the reference); "
+           "only without node1")
+        .optional();
     p.vec3("orientation1", "rad",
            "frame A as a rotation vector Q1 = exp(orientation1), in the node-1 frame "
            "(global without node1)")
@@ -150,7 +152,7 @@ class TotalJoint {
       o1_ = p.given("offset1") ? Vec3(p.vec3("offset1"))
                                : Vec3(R1.transpose() * (x2 + R2 * o2_ - x1));
     } else {
-      position1_ = p.vec3("position1");
+      position1_ = p.given("position1") ? Vec3(p.vec3("position1")) : Vec3(x2 + R2 * o2_);
     }
     Q2_ = p.given("orientation2") ? alula::so3::exp(p.vec3("orientation2"))
                                   : Mat3(R2.transpose() * R1 * Q1_);

@@ -26,7 +26,8 @@ using alula::test::ModelFixture;
 using Eigen::Vector3d;
 
 constexpr double kPi = std::numbers::pi;
-const std::initializer_list<std::string> kPlugins = {"gravity", "clamp", "nodal_force"};
+const std::initializer_list<std::string> kPlugins = {"gravity", "clamp", "nodal_force",
+                                                     "total_joint"};
 
 struct Sections {
   std::string constants = "{}";
@@ -294,6 +295,33 @@ TEST(Meshes, CylindricalSectorOutwardWithDecreasingAnglesAndRotatedAxes) {
               0.0, 1e-14);
 }
 
+// ------------------------------------------------------------------ spherical sector
+
+TEST(Meshes, SphericalSectorPositionsNormalsAndEdges) {
+  ModelFixture f(kPlugins, config({.meshes = R"({"dome": {"type": "spherical_sector",
+      "centre": [0, 0, 1], "radius": 10, "latitudes": [0, "72*deg"],
+      "angles": [0, "pi/2"], "divisions": [4, 6]},
+      "down": {"type": "spherical_sector", "centre": [0, 0, 0], "radius": 1,
+      "latitudes": ["60*deg", "-30*deg"], "angles": [0, 1], "divisions": [3, 2]}})"}));
+  const Model& m = f.model();
+  const Mesh& mesh = m.meshes.at("dome");
+  ASSERT_EQ(mesh.n_nodes(), 35u);
+  EXPECT_EQ(mesh.quads.size(), 24u);
+  for (const auto& p : mesh.positions)
+    EXPECT_NEAR((p - Vector3d(0, 0, 1)).norm(), 10.0, 1e-13);
+  for (const auto& l : set_labels(m, "dome.lat0")) EXPECT_EQ(x0(m, l).z(), 1.0) << l;
+  const double top = 1.0 + 10.0 * std::sin(72.0 * std::numbers::pi / 180.0);
+  for (const auto& l : set_labels(m, "dome.lat1")) EXPECT_NEAR(x0(m, l).z(), top, 1e-13);
+  EXPECT_NEAR((x0(m, "dome.0.0") - Vector3d(10, 0, 1)).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((x0(m, "dome.0.6") - Vector3d(0, 10, 1)).norm(), 0.0, 1e-13);
+  EXPECT_EQ(set_labels(m, "dome.start").size(), 5u);
+  EXPECT_EQ(set_labels(m, "dome.end").back(), "dome.4.6");
+  // Outward: from the centre, for increasing and for decreasing latitudes.
+  expect_ccw(mesh,
+             [](const Vector3d& c) { return (c - Vector3d(0, 0, 1)).normalized(); });
+  expect_ccw(m.meshes.at("down"), [](const Vector3d& c) { return c.normalized(); });
+}
+
 // ------------------------------------------------------------------ node-set objects
 
 TEST(Meshes, WhereSelectsByReferencePosition) {
@@ -414,7 +442,7 @@ TEST(Meshes, SchemaKnowsMeshesNodeSetObjectsAndGenerators) {
   ModelFixture f(kPlugins, config({}));
   const nlohmann::json s = alula::kernel::config_schema(f.registry);
   const auto& types = s["properties"]["meshes"]["additionalProperties"]["oneOf"];
-  ASSERT_EQ(types.size(), 3u);
+  ASSERT_EQ(types.size(), 4u);  // rectangle, annular, cylindrical, spherical
   EXPECT_EQ(types[1]["properties"]["type"]["const"], "annular_sector");
   EXPECT_EQ(s["properties"]["node_sets"]["additionalProperties"]["oneOf"].size(), 4u);
   bool gravity = false, clamp = false;
@@ -592,6 +620,13 @@ TEST(MeshErrors, CylinderAnglesEqual) {
   expect_error({.meshes = R"({"t": {"type": "cylindrical_sector", "centre": [0, 0, 0],
                 "divisions": [1, 1], "angles": [1, 1], "radius": 1, "length": 1}})"},
                "/meshes/t/angles", {"distinct"});
+}
+
+TEST(MeshErrors, SphereLatitudeAtAPole) {
+  expect_error({.meshes = R"({"s": {"type": "spherical_sector", "centre": [0, 0, 0],
+                "radius": 1, "latitudes": [0, "pi/2"], "angles": [0, 1],
+                "divisions": [2, 2]}})"},
+               "/meshes/s/latitudes/1", {"strictly between -pi/2 and pi/2", "hole"});
 }
 
 TEST(MeshErrors, GeneratedLabelCollidesWithANode) {
@@ -798,7 +833,20 @@ TEST(GenerationErrors, ForEachNodeTypeWithoutNode) {
   expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
                 "for_each_node": "plate.x0", "mass": 1}])"},
                "/contributions/0/for_each_node",
-               {"type 'gravity' has no node parameter 'node'"});
+               {"type 'gravity' has neither a node parameter 'node'"});
+}
+
+// A type without "node" gets its only required node parameter: total_joint's node2.
+TEST(Meshes, ForEachNodeFillsTheOnlyRequiredNodeParameter) {
+  ModelFixture f(kPlugins, config({.meshes = kSquare, .constraints = R"([{"type":
+      "total_joint", "label": "sym", "for_each_node": "plate.x0", "position_axes": "x",
+      "rotation_axes": "yz"}])"}));
+  const Model& m = f.model();
+  for (const auto& l : set_labels(m, "plate.x0")) {
+    const auto& inst = f.instance("sym." + l);
+    ASSERT_EQ(inst.info.n_nodes, 1);
+    EXPECT_EQ(inst.info.nodes[0], m.node_ids.at(l));
+  }
 }
 
 TEST(GenerationErrors, ForEachNodeWithNodeGiven) {

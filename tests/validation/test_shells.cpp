@@ -1,6 +1,7 @@
 // Shell benchmarks through `alula run`: Sze, Liu & Lo (2004) tests 3.1 and 3.2 against
 // ../shared/reference/sze2004 (copied to tests/data/sze2004), on the 16x1 and 8x1
-// meshes; Newton's quadratic convergence shown from the iteration log.
+// meshes, Newton's quadratic convergence shown from the iteration log; shear locking of
+// a thin strip; the linear obstacle course.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -197,5 +198,39 @@ TEST(ShellLocking, ThinCantileverMatchesBeamTheory) {
   RecordProperty("locked_w_over_beam", std::to_string(wl / w_beam));
   EXPECT_LT(wl / w_beam, 0.5);
 }
+
+// The linear obstacle course (MacNeal & Harder 1985, classic converged values), linear
+// analyses. Limit 2% (issue); the meshes are in the configs: Scordelis-Lo 16x16 on the
+// quarter, pinched cylinder 32x32 and hemisphere 32x32 on the eighth / quarter. Those
+// last two are the hard cases for bilinear elements (the hemisphere's inextensional
+// bending on warped facets with the seed's full drilling penalty: 16x16 gives 0.0835, 11%
+// stiff; README.md of shell4 has the drilling-penalty study).
+struct Obstacle {
+  const char* config;
+  const char* probe;
+  double reference;
+};
+
+class ObstacleCourse : public ::testing::TestWithParam<Obstacle> {};
+
+TEST_P(ObstacleCourse, MatchesTheClassicValueWithin2Percent) {
+  const Obstacle& o = GetParam();
+  RunOutput r = run(config_path(std::string("shells/") + o.config + ".json"), o.config);
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  ASSERT_EQ(r.summary["status"], "ok");
+  const double v = std::abs(r.probes.at(o.probe).back());
+  std::cout << "  " << o.config << ": " << v << " against " << o.reference << " ("
+            << 100.0 * (v / o.reference - 1.0) << " %), wall " << r.summary["wall_time_s"]
+            << " s, " << r.summary["statistics"]["unknowns"] << " unknowns\n";
+  RecordProperty("relative_deviation", std::to_string(v / o.reference - 1.0));
+  EXPECT_NEAR(v / o.reference, 1.0, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shells, ObstacleCourse,
+    ::testing::Values(Obstacle{"scordelis_lo_roof", "free_edge_mid_z", 0.3024},
+                      Obstacle{"pinched_cylinder", "load_point_y", 1.8248e-5},
+                      Obstacle{"pinched_hemisphere", "load_x_x", 0.094}),
+    [](const auto& info) { return std::string(info.param.config); });
 
 }  // namespace

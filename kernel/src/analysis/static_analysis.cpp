@@ -59,6 +59,7 @@ class StaticSolver {
     tol_i_ = p.value("increment_tolerance", 1e-9);
     predictor_ = p.value("predictor", true);
     log_it_ = p.value("log_iterations", false);
+    linear_ = p.value("linear", false);
     L_ = m_.reference_size();
   }
 
@@ -68,6 +69,7 @@ class StaticSolver {
     m_.reset_state_to_reference();
     m_.time = 0.0;
     try {
+      if (linear_) return linear(r, t0);
       load_scale(0.0);
       if (!newton(0.0)) return fail(r, "no equilibrium at lambda = 0", 0.0);
       accept(0.0);
@@ -124,6 +126,27 @@ class StaticSolver {
         "static analysis failed at lambda = " + std::to_string(lambda) + ": " + why;
     r.where = {{"lambda", lambda}, {"load_steps", steps_done_}};
     r.statistics = statistics(0, std::chrono::steady_clock::now());
+    r.final_probes = rec_.final_values();
+    return r;
+  }
+
+  // Linear analysis: the reference is the (unloaded) equilibrium, the response to the
+  // full load is one solve with the reference tangent. Rotations take the increment as
+  // their rotation vector, positions add it: exactly the linearised solution.
+  AnalysisResult& linear(AnalysisResult& r, std::chrono::steady_clock::time_point t0) {
+    accept(0.0);
+    m_.lambda = 1.0;
+    A_.residual(ctx(1.0), F_.data());
+    if (!factor()) return fail(r, last_failure_, 1.0);
+    Eigen::VectorXd d = -F_;
+    lu_.solve(d.data());
+    if (!d.allFinite()) return fail(r, "non-finite solution of the linear system", 1.0);
+    apply_static_increment(dofs_, d.data(), 1.0, m_);
+    ++iterations_;
+    ++steps_done_;
+    accept(1.0);
+    r.statistics = statistics(0, t0);
+    rec_.done();
     r.final_probes = rec_.final_values();
     return r;
   }
@@ -287,7 +310,7 @@ class StaticSolver {
   Recorder rec_;
   int steps_ = 10, max_it_ = 25, max_cut_ = 10;
   double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
-  bool predictor_ = true, log_it_ = false, have_factor_ = false;
+  bool predictor_ = true, log_it_ = false, have_factor_ = false, linear_ = false;
   long iterations_ = 0, steps_done_ = 0;
   int last_iterations_ = 0, cutbacks_in_row_ = 0;
   std::string last_failure_;

@@ -307,7 +307,27 @@ void create_over_elements(Model& m, const TypeEntry& entry, const json& obj,
   }
 }
 
-// "for_each_node": "<node set>": one instance per node of the set, "node" = that node,
+}  // namespace
+
+std::string for_each_node_parameter(const alula_type_decl& d) {
+  std::string key;
+  int required = 0;
+  for (alula_index k = 0; k < d.n_params; ++k) {
+    const alula_param_decl& p = d.params[k];
+    if (p.type != ALULA_PARAM_NODE) continue;
+    if (std::string(p.name) == "node") return "node";
+    if (p.required != 0) {
+      key = p.name;
+      ++required;
+    }
+  }
+  return required == 1 ? key : std::string();
+}
+
+namespace {
+
+// "for_each_node": "<node set>": one instance per node of the set, "node" (or the only
+// required node parameter) = that node,
 // labels <label>.<node label>.
 void create_for_each_node(Model& m, const TypeEntry& entry, const json& obj,
                           const std::string& ptr, const std::string& section,
@@ -331,23 +351,24 @@ void create_for_each_node(Model& m, const TypeEntry& entry, const json& obj,
              config::suggest(name, names, "node set"));
   }
   const std::vector<alula_index>& set = found->second;
-  if (declared(*entry.decl, "node", ALULA_PARAM_NODE) == nullptr)
+  const std::string key = for_each_node_parameter(*entry.decl);
+  if (key.empty())
     fail(m.file, at,
          "type '" + type +
-             "' has no node parameter 'node' for \"for_each_node\" to fill with each "
-             "node of the set");
-  if (obj.contains("node"))
-    fail(m.file, ptr + "/node",
-         "'node' is filled from node set '" + name +
+             "' has neither a node parameter 'node' nor exactly one required node "
+             "parameter for \"for_each_node\" to fill with each node of the set");
+  if (obj.contains(key))
+    fail(m.file, ptr + "/" + key,
+         "'" + key + "' is filled from node set '" + name +
              "' by \"for_each_node\": remove it (or remove \"for_each_node\")");
   if (set.empty())
     fail(m.file, at, "node set '" + name + "' is empty: no instance would be made");
 
   json first = obj;
-  first["node"] = m.nodes[static_cast<std::size_t>(set.front())].label;
+  first[key] = m.nodes[static_cast<std::size_t>(set.front())].label;
   const config::ResolvedParams params = validate_once(m, entry, std::move(first), ptr);
   std::vector<alula_param_value> values = params.values();
-  const std::size_t slot = index_of(params, "node");
+  const std::size_t slot = index_of(params, key.c_str());
   for (alula_index id : set) {
     const std::string& node_label = m.nodes[static_cast<std::size_t>(id)].label;
     values[slot].integer = id;

@@ -191,6 +191,22 @@ const std::vector<MeshType>& mesh_types() {
         {"axes", K::axes, false,
          "{\"x\": ex, \"y\": a vector in the plane} (default global x, y)"}},
        &generate_cylindrical_sector},
+      {"spherical_sector",
+       "Structured zone of a sphere about the local z axis ez = ex x ey: node (i, j) at "
+       "centre + R (cos phi (cos th ex + sin th ey) + sin phi ez), phi = phi0 + i "
+       "(phi1 - phi0)/n_latitude, th = th0 + j (th1 - th0)/n_longitude; normal "
+       "outward. Node sets .all, .lat0, .lat1, .start, .end.",
+       {{"centre", K::point, true, "centre of the sphere, global [m]"},
+        {"radius", K::number, true, "R > 0 [m]"},
+        {"latitudes", K::pair, true,
+         "[phi0, phi1], distinct, strictly between -pi/2 and pi/2 (elevation from the "
+         "ex-ey plane) [rad]"},
+        {"angles", K::pair, true,
+         "[th0, th1] longitudes, distinct, |th1 - th0| <= 2 pi [rad]"},
+        {"divisions", K::divisions, true, "[n_latitude, n_longitude]"},
+        {"axes", K::axes, false,
+         "{\"x\": ex, \"y\": a vector in the equator plane} (default global x, y)"}},
+       &generate_spherical_sector},
   };
   return types;
 }

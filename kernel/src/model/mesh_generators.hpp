@@ -85,6 +85,7 @@ const std::vector<MeshType>& mesh_types();
 Mesh generate_rectangle(const MeshReader& r);
 Mesh generate_annular_sector(const MeshReader& r);
 Mesh generate_cylindrical_sector(const MeshReader& r);
+Mesh generate_spherical_sector(const MeshReader& r);
 
 // A structured grid of (n1 + 1) x (n2 + 1) nodes, (i, j) at local index
 // j * (n1 + 1) + i (i runs fastest), labelled "<mesh>.<i>.<j>", and n1 x n2 quads,

@@ -1,6 +1,7 @@
 #include "alula/kernel/schema_document.hpp"
 
 #include "alula/config/schema.hpp"
+#include "alula/kernel/builder.hpp"
 #include "alula/kernel/sections.hpp"
 
 using nlohmann::json;
@@ -26,19 +27,21 @@ bool declares(const alula_type_decl& d, const char* name, int32_t type) {
 }
 
 // The instance-generating keys a type accepts ("elements" fills a node list 'nodes' of
-// 4 or any length, "for_each_node" a node 'node'), each exclusive with the parameter it
+// 4 or any length, "for_each_node" the node parameter for_each_node_parameter() names),
+// each exclusive with the parameter it
 // fills: a required parameter becomes "one of the two".
 void add_generators(json& s, const alula_type_decl& d) {
   struct Generator {
     const char *key, *param, *doc;
     int32_t type;
   };
+  const std::string each = for_each_node_parameter(d);
   const Generator generators[] = {
       {"elements", "nodes",
        "mesh name: one instance per quad, 'nodes' = its 4 nodes, labels <label>.<k>",
        ALULA_PARAM_NODE_LIST},
-      {"for_each_node", "node",
-       "node set name: one instance per node, 'node' = that node, labels "
+      {"for_each_node", each.empty() ? "node" : each.c_str(),
+       "node set name: one instance per node, the node parameter = that node, labels "
        "<label>.<node label>",
        ALULA_PARAM_NODE},
   };

@@ -72,6 +72,11 @@ const std::vector<AnalysisType>& analysis_types() {
           .positive();
       a.spec.boolean("predictor", "tangent (Euler) predictor at each new load increment")
           .defaults(true);
+      a.spec
+          .boolean("linear",
+                   "linear analysis: one solve with the tangent at the reference, "
+                   "K(y0) dy = -F(y0, lambda = 1); steps and tolerances are unused")
+          .defaults(false);
       a.spec.boolean("log_iterations", "log every Newton iteration's norms at info level")
           .defaults(false);
       t.push_back(std::move(a));

@@ -54,7 +54,8 @@ const char* kConfig = R"J({
     {"type": "total_joint", "label": "rot", "node2": "b", "position_axes": "none",
      "rotation_axes": "xz",
      "orientation1": [0.2, -0.3, 0.5], "orientation2": [-1.0, 2.1, 0.3],
-     "rotation_x": "0.5*sin(t)", "rotation_z": "-0.7*t"}],
+     "rotation_x": "0.5*sin(t)", "rotation_z": "-0.7*t"},
+    {"type": "total_joint", "label": "held", "node2": "a"}],
   "analysis": {"type": "check"}})J";
 
 const Vec3 kXa(0.4, -1.2, 2.5), kXb(1.3, 0.2, 1.9), kXc(1.2, 0, 0.4);
@@ -77,7 +78,8 @@ double beta_second_rate(double t) {
 
 struct TotalJointTest : ::testing::Test {
   ModelFixture f{{"total_joint"}, kConfig};
-  Probe flap{f, "flap"}, sym{f, "sym"}, two{f, "two"}, pos{f, "pos"}, rot{f, "rot"};
+  Probe flap{f, "flap"}, sym{f, "sym"}, two{f, "two"}, pos{f, "pos"}, rot{f, "rot"},
+      held{f, "held"};
 
   // A generic moving state with multipliers (one or two nodes).
   InstanceEvalInput generic(const std::string& label) {
@@ -129,6 +131,14 @@ TEST_F(TotalJointTest, DefaultsHoldAtTheReference) {
   EXPECT_LT(flap.g(f.input("flap"), 0.0).norm(), 1e-14);
   EXPECT_LT(sym.g(f.input("sym"), 0.0).norm(), 1e-14);
   EXPECT_LT(two.g(f.input("two"), 0.0).norm(), 1e-14);
+  // A ground joint without position1 holds node 2 where it is (a is off the origin):
+  // g is its displacement from the reference, then its rotation vector.
+  auto in = f.input("held");
+  EXPECT_LT(held.g(in, 0.0).norm(), 1e-14);
+  set_pose(in.nodes[0], kXa + Vec3(0.1, -0.2, 0.3), R_of(in.nodes[0]));
+  Eigen::VectorXd expected(6);
+  expected << 0.1, -0.2, 0.3, 0, 0, 0;
+  EXPECT_TRUE(close(held.g(in, 0.0), expected, 1e-14)) << held.g(in, 0.0).transpose();
 }
 
 TEST_F(TotalJointTest, FlappingClampFollowsBeta) {

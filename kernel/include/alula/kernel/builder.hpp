@@ -45,6 +45,10 @@ Instance& add_instance(Model& m, const TypeEntry& entry, const nlohmann::json& o
                        const std::string& pointer, const std::string& section,
                        const std::string& label);
 
+// The parameter "for_each_node" fills: "node", or else the type's only required node
+// parameter (total_joint's "node2"); empty when there is neither.
+std::string for_each_node_parameter(const alula_type_decl& d);
+
 // Validates every section and creates every instance (plugins must be loaded).
 BuiltModel build_model(const config::Source& src, const Registry& registry);
 

@@ -1,0 +1,17 @@
+# Benchmarks (google-benchmark, Debian's libbenchmark-dev): -DALULA_BUILD_BENCH=ON, then
+# run build/bench/bench_<name>. Figures go into the closing notes and docs, never into
+# test assertions.
+find_package(benchmark REQUIRED)
+
+function(alula_add_bench name) # plugins the benchmark loads follow
+  add_executable(bench_${name} bench_${name}.cpp)
+  target_link_libraries(bench_${name} PRIVATE alula_kernel benchmark::benchmark)
+  target_include_directories(bench_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_compile_definitions(bench_${name} PRIVATE
+    ALULA_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
+    ALULA_PLUGIN_BUILD_DIR="${ALULA_PLUGIN_OUTPUT_DIR}")
+  target_compile_options(bench_${name} PRIVATE ${ALULA_WARNINGS})
+  add_dependencies(bench_${name} ${ARGN})
+endfunction()
+
+alula_add_bench(shell4 shell4)

@@ -112,6 +112,8 @@ TEST(Shell4, ForcesOfADeformedElementRotateWithIt) {
 
 // ----------------------------------------------------------------- patch tests
 
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
 // A distorted 2x2 patch on [0,2]^2 (interior node off-centre, edge nodes off their
 // midpoints): the 8 boundary nodes follow an exact linear field, the interior node and
 // the EAS parameters are solved from the element stiffness at the reference.
@@ -169,6 +171,35 @@ struct Patch {
     return K;
   }
 
+  // Stress resultants of element e (membrane 3, moments 3, shears 2, in global axes:
+  // material_axis x), linearised: the derivative at s = 0 of the outputs at the nodal
+  // field s u(x, y) (positions + u[0..2], rotations exp(u[3..5]) R0). The odd part of
+  // +-s removes the even geometric terms, Richardson with 2s the s^3 ones; with strains
+  // ~1e-4 the remainder is ~1e-16 and the round-off eps / 1e-4 ~ 2e-12 relative.
+  Eigen::Matrix<double, 8, 1> outputs(int e, const std::function<Vec6(double, double)>& u,
+                                      double s) {
+    auto at = [&](double k) {
+      const std::string label = "e" + std::to_string(e);
+      InstanceEvalInput in = f.input(label);
+      for (auto& st : in.nodes) {
+        const Vec6 d = k * s * u(x_of(st)[0], x_of(st)[1]);
+        x_of(st) += d.head<3>();
+        R_of(st) = rot(d.tail<3>()) * R_of(st);
+      }
+      const alula_eval ev = in.eval(0.0, 1.0, ALULA_ANALYSIS_STATIC, 0);
+      alula::kernel::Instance& inst = f.instance(label);
+      Eigen::Matrix<double, 8, 1> out = Eigen::Matrix<double, 8, 1>::Zero();
+      alula_message msg{};
+      EXPECT_EQ(inst.vt().output(inst.self, &ev, out.data(), &msg), ALULA_OK) << msg.text;
+      return out;
+    };
+    // odd(k) = s L + k^2 s^3 c + ...: (4 odd(1) - odd(2)) / 3 = s L + O(s^5).
+    const auto odd = [&](double k) -> Eigen::Matrix<double, 8, 1> {
+      return (0.5 / k) * (at(k) - at(-k));
+    };
+    return (4.0 * odd(1.0) - odd(2.0)) / (3.0 * s);
+  }
+
   // Solves K u = f_ext for the interior node (6 dofs) and the 32 EAS parameters with
   // the boundary nodes at u_exact; returns the interior node's 6 values.
   Eigen::Matrix<double, 6, 1> solve(
@@ -199,18 +230,31 @@ struct Patch {
   }
 };
 
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-
 // Tolerance 1e-10 relative: the solve is a dense LU of a 38x38 system with condition
 // ~1e6 (EAS and drilling rows), so rounding stays near 1e-16 * 1e6.
-void expect_patch_exact(const std::function<Vec6(double, double)>& exact) {
+// Also: every element's stress resultants are the exact constant ones (the plate
+// conventions of shell4's README), to 1e-10 of the largest.
+void expect_patch_exact(const std::function<Vec6(double, double)>& exact,
+                        const Eigen::Matrix<double, 8, 1>& resultants) {
   Patch p;
   const Vec6 u = p.solve(exact, Vec6::Zero());
   const Vec6 ue = exact(Patch::kX[4][0], Patch::kX[4][1]);
   EXPECT_LE((u - ue).cwiseAbs().maxCoeff(), 1e-10 * ue.cwiseAbs().maxCoeff())
       << u.transpose() << "\n"
       << ue.transpose();
+  for (int e = 0; e < 4; ++e) {
+    const Eigen::Matrix<double, 8, 1> o = p.outputs(e, exact, 0.1);
+    EXPECT_LE((o - resultants).cwiseAbs().maxCoeff(),
+              1e-10 * resultants.cwiseAbs().maxCoeff())
+        << "element " << e << "\n"
+        << o.transpose() << "\n"
+        << resultants.transpose();
+  }
 }
+
+constexpr double kC = Patch::kE * Patch::kH / (1.0 - Patch::kNu * Patch::kNu);
+constexpr double kD = kC * Patch::kH * Patch::kH / 12.0;
+constexpr double kG = Patch::kE / (2.0 * (1.0 + Patch::kNu));
 
 TEST(Shell4Patch, ConstantMembraneStrain) {
   const double a = 1e-3, b = 2e-4, c = -3e-4, d = 5e-4;
@@ -219,7 +263,10 @@ TEST(Shell4Patch, ConstantMembraneStrain) {
     u << a * x + b * y, c * x + d * y, 0, 0, 0, 0.5 * (c - b);
     return u;
   };
-  expect_patch_exact(exact);
+  Eigen::Matrix<double, 8, 1> n;
+  n << kC * (a + Patch::kNu * d), kC * (d + Patch::kNu * a), kG * Patch::kH * (b + c), 0,
+      0, 0, 0, 0;
+  expect_patch_exact(exact, n);
 }
 
 TEST(Shell4Patch, ConstantBendingMoment) {
@@ -230,7 +277,11 @@ TEST(Shell4Patch, ConstantBendingMoment) {
     u << 0, 0, w, ky * y + kxy * x, -(kx * x + kxy * y), 0;
     return u;
   };
-  expect_patch_exact(exact);
+  // Mxx = -D (w,xx + nu w,yy), Myy = -D (w,yy + nu w,xx), Mxy = -D (1 - nu) w,xy.
+  Eigen::Matrix<double, 8, 1> m;
+  m << 0, 0, 0, -kD * (kx + Patch::kNu * ky), -kD * (ky + Patch::kNu * kx),
+      -kD * (1.0 - Patch::kNu) * kxy, 0, 0;
+  expect_patch_exact(exact, m);
 }
 
 // A constant transverse shear gamma = (gx, gy) (w linear, no rotation): every element of
@@ -238,27 +289,19 @@ TEST(Shell4Patch, ConstantBendingMoment) {
 // with no membrane force or moment, and the interior node feels no transverse force.
 // A constant shear with no moment gradient is not an equilibrium of the plate (it needs
 // a body couple, whose ANS-consistent nodal values are the element's own), so this is
-// the exact-reproduction form of the test. The outputs are the odd part of +-1e-7
-// amplitudes: the quadratic geometric terms cancel, the cubic ones are 1e-14 relative.
+// the exact-reproduction form of the test (outputs: Patch::outputs).
 TEST(Shell4Patch, ConstantTransverseShear) {
   Patch p;
-  const double gx = 1e-7, gy = -6e-8;
+  const double gx = 1e-3, gy = -6e-4;
   const double G = Patch::kE / (2.0 * (1.0 + Patch::kNu));
   const double Qx = 5.0 / 6.0 * G * Patch::kH * gx, Qy = 5.0 / 6.0 * G * Patch::kH * gy;
-  auto outputs_at = [&](int e, double sign) {
-    const std::string label = "e" + std::to_string(e);
-    InstanceEvalInput in = p.f.input(label);
-    for (auto& s : in.nodes) x_of(s)[2] += sign * (gx * x_of(s)[0] + gy * x_of(s)[1]);
-    const alula_eval ev = in.eval(0.0, 1.0, ALULA_ANALYSIS_STATIC, 0);
-    alula::kernel::Instance& inst = p.f.instance(label);
-    Eigen::Matrix<double, 8, 1> out;
-    alula_message msg{};
-    EXPECT_EQ(inst.vt().output(inst.self, &ev, out.data(), &msg), ALULA_OK) << msg.text;
-    return out;
+  auto field = [&](double x, double y) {
+    Vec6 u;
+    u << 0, 0, gx * x + gy * y, 0, 0, 0;
+    return u;
   };
   for (int e = 0; e < 4; ++e) {
-    const Eigen::Matrix<double, 8, 1> o =
-        0.5 * (outputs_at(e, 1.0) - outputs_at(e, -1.0));
+    const Eigen::Matrix<double, 8, 1> o = p.outputs(e, field, 0.1);
     // membrane (3), moments (3), shears (2), element frame = global (material_axis x).
     EXPECT_LE(o.head<6>().cwiseAbs().maxCoeff(), 1e-10 * std::abs(Qx)) << o.transpose();
     EXPECT_NEAR(o[6], Qx, 1e-10 * std::abs(Qx)) << "element " << e;

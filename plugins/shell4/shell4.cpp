@@ -12,7 +12,7 @@
 // with respect to the nodal positions, the spatial virtual rotations of the nodes and
 // the EAS parameters, computed exactly by forward-mode AD (a Dual<K> over the 24 + 8
 // virtual directions). The Jacobian differentiates that residual once more with an
-// outer Dual<8>: exact, hence consistent with the residual to rounding (conformance).
+// outer Dual<4>: exact, hence consistent with the residual to rounding (conformance).
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
@@ -30,7 +30,10 @@ namespace shell4 {
 namespace {
 
 using alula::ad::Dual;
-constexpr int kChunk = 8;  // outer dual width of the Jacobian
+// Outer dual width of the Jacobian. Measured (bench_shell4, one element, eas_ans):
+// 1: 9.3 ms, 2: 6.3, 3: 5.6, 4: 4.4, 8: 6.8, 16: 7.9; wider nested duals lose more to
+// memory traffic than they save in passes.
+constexpr int kChunk = 4;
 
 // Dual seeds of a spatial virtual rotation: d R = [e_k x] R in direction `dir`.
 template <class D, class S>

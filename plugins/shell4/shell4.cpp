@@ -146,9 +146,11 @@ class Shell4 {
     for (std::size_t n = 0; n < 4; ++n) A_[n] = R0_[n].transpose() * geo_.t;
     for (const PointData& q : geo_.gauss)
       for (std::size_t n = 0; n < 4; ++n) load_area_[n] += q.N[n] * q.det_J;
+    // A flat facet with a constant frame represents a warped quad less well; say so.
     if (geo_.warp > 0.05)
-      host.warn("element is strongly warped (node " + std::to_string(geo_.warp) +
-                " of its diagonal off its mean plane)");
+      host.warn("element is strongly warped: a node lies " +
+                std::to_string(static_cast<int>(100.0 * geo_.warp)) +
+                "% of the diagonals off the mean plane (refine the mesh)");
   }
 
   alula::InstanceInfo info() const {

@@ -211,6 +211,11 @@ struct Obstacle {
   double reference;
 };
 
+// gtest prints a parameter with this (instead of its bytes).
+[[maybe_unused]] void PrintTo(const Obstacle& o, std::ostream* os) {
+  *os << o.config;
+}
+
 class ObstacleCourse : public ::testing::TestWithParam<Obstacle> {};
 
 TEST_P(ObstacleCourse, MatchesTheClassicValueWithin2Percent) {

@@ -11,9 +11,11 @@
 //   |dx|_inf <= increment_tolerance * L, L = size of the reference model (or 1),
 //   |dtheta|_inf <= increment_tolerance, multipliers |dl_k| <= tol (|l_k| + F_scale),
 //   internal unknowns |dq_k| <= tol (|q_k| + scale_k).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/log.hpp"
@@ -60,6 +62,16 @@ class StaticSolver {
     predictor_ = p.value("predictor", true);
     log_it_ = p.value("log_iterations", false);
     linear_ = p.value("linear", false);
+    path_ = p.value("path", std::string("load"));
+    target_it_ = p.value("target_iterations", 5);
+    max_steps_ = p.value("max_steps", 10000L);
+    if (path_ == "displacement") {
+      const std::string node = p.value("control_node", std::string());
+      const std::string comp = p.value("control_component", std::string("z"));
+      const auto id = static_cast<std::size_t>(m_.node_ids.at(node));
+      control_dof_ = dofs_.nodes[id].x + (comp[0] - 'x');
+      control_value_ = p.value("control_value", 0.0);
+    }
     L_ = m_.reference_size();
   }
 
@@ -73,6 +85,7 @@ class StaticSolver {
       load_scale(0.0);
       if (!newton(0.0)) return fail(r, "no equilibrium at lambda = 0", 0.0);
       accept(0.0);
+      if (path_ != "load") return follow_path(r, t0);
       double lambda = 0.0, dl = 1.0 / steps_, dl_max = dl;
       int cutbacks = 0;
       while (lambda < 1.0) {
@@ -146,6 +159,220 @@ class StaticSolver {
     ++steps_done_;
     accept(1.0);
     r.statistics = statistics(0, t0);
+    rec_.done();
+    r.final_probes = rec_.final_values();
+    return r;
+  }
+
+  // ------------------------------------------------------------ path following
+  //
+  // Both methods add lambda as an unknown and border the Newton system with one more
+  // equation; every iteration solves J a = -F and J b = -dF/dlambda with one
+  // factorisation and takes dy = a + dl b.
+  //   arc length (Crisfield, cylindrical): |Dy|_w^2 = ds^2 over the step increment Dy
+  //     of the node unknowns (positions / L, rotations in rad; multipliers and internal
+  //     unknowns are excluded), a quadratic in dl whose root keeps Dy closest to its
+  //     previous value; the predictor is the tangent b scaled to ds, its sign that of
+  //     the last step's increment (so the path keeps going forward through limit
+  //     points); ds adapts as sqrt(target_iterations / iterations), halves on failure.
+  //     A step that would end beyond lambda = 1 is redone in load control to exactly 1.
+  //   displacement control: the control DOF's step increment is fixed, Dy_c =
+  //     control_value / steps, so dl = (Dy_c* - Dy_c - a_c) / b_c.
+  double weight(alula_index i) const {
+    switch (dofs_.kind[static_cast<std::size_t>(i)]) {
+      case DofKind::Position:
+        return 1.0 / L_;
+      case DofKind::Rotation:
+        return 1.0;
+      default:
+        return 0.0;
+    }
+  }
+  double wnorm2(const Eigen::VectorXd& v) const {
+    double s = 0.0;
+    for (alula_index i = 0; i < v.size(); ++i) s += std::pow(weight(i) * v[i], 2);
+    return s;
+  }
+  double wdot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    double s = 0.0;
+    for (alula_index i = 0; i < a.size(); ++i) s += weight(i) * weight(i) * a[i] * b[i];
+    return s;
+  }
+
+  // Tangent b = -J^{-1} dF/dlambda at the current state (factorises J).
+  bool tangent(double lambda, Eigen::VectorXd& b) {
+    m_.lambda = lambda;
+    if (!factor()) return false;
+    dF_dlambda(lambda);
+    b = -dF_;
+    lu_.solve(b.data());
+    return b.allFinite();
+  }
+
+  // One path step from the converged (lambda) with increment size ds (arc length) or
+  // control increment; on success lambda and the state are the new point and Dy the
+  // step's increment.
+  bool path_step(double& lambda, double ds, Eigen::VectorXd& Dy, double& dl_total) {
+    const bool arc = path_ == "arc_length";
+    Eigen::VectorXd b(A_.n()), a(A_.n()), d(A_.n());
+    if (!tangent(lambda, b)) {
+      last_failure_ = "singular tangent at the start of the step (" + last_failure_ + ")";
+      return false;
+    }
+    // Predictor.
+    double dl;
+    if (arc) {
+      const double nb = std::sqrt(wnorm2(b));
+      if (!(nb > 0.0)) {
+        last_failure_ = "the load moves no node unknown (zero tangent)";
+        return false;
+      }
+      const double sign = Dy.size() == A_.n() && wdot(Dy, b) < 0.0 ? -1.0 : 1.0;
+      dl = sign * ds / nb;
+    } else {
+      if (b[control_dof_] == 0.0) {
+        last_failure_ = "the load does not move the control DOF (zero tangent there)";
+        return false;
+      }
+      dl = ds / b[control_dof_];
+    }
+    Dy = dl * b;
+    dl_total = dl;
+    apply_static_increment(dofs_, Dy.data(), 1.0, m_);
+    lambda += dl;
+    for (int it = 1; it <= max_it_; ++it) {
+      m_.lambda = lambda;
+      A_.residual(ctx(lambda), F_.data());
+      const double rn = F_.lpNorm<Eigen::Infinity>();
+      if (!tangent(lambda, b)) return false;
+      a = -F_;
+      lu_.solve(a.data());
+      double ddl;
+      if (arc) {
+        const Eigen::VectorXd u = Dy + a;
+        const double qa = wnorm2(b), qb = 2.0 * wdot(u, b), qc = wnorm2(u) - ds * ds;
+        const double disc = qb * qb - 4.0 * qa * qc;
+        if (!(disc >= 0.0) || !(qa > 0.0)) {
+          last_failure_ = "the arc-length equation has no real root";
+          return false;
+        }
+        const double r1 = (-qb + std::sqrt(disc)) / (2.0 * qa);
+        const double r2 = (-qb - std::sqrt(disc)) / (2.0 * qa);
+        // The root whose increment stays closest to the step's direction so far.
+        ddl = wdot(Dy, u + r1 * b) >= wdot(Dy, u + r2 * b) ? r1 : r2;
+      } else {
+        ddl = (ds - Dy[control_dof_] - a[control_dof_]) / b[control_dof_];
+      }
+      d = a + ddl * b;
+      if (!d.allFinite()) {
+        last_failure_ = "non-finite Newton increment";
+        return false;
+      }
+      apply_static_increment(dofs_, d.data(), 1.0, m_);
+      Dy += d;
+      lambda += ddl;
+      dl_total += ddl;
+      ++iterations_;
+      if (log_it_)
+        log().info(
+            "static {} lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
+            "|dy|_inf = {:.3e}, dlambda = {:.3e}",
+            path_, lambda, it, rn, F_scale_, d.lpNorm<Eigen::Infinity>(), ddl);
+      if (rn <= std::max(tol_r_ * F_scale_, roundoff_floor_) && converged_increment(d) &&
+          std::abs(ddl) <= tol_i_ * (1.0 + std::abs(lambda))) {
+        last_iterations_ = it;
+        return true;
+      }
+      if (rn > 1e12 * F_scale_) {
+        last_failure_ = "residual diverged";
+        return false;
+      }
+    }
+    last_failure_ = "no convergence in " + std::to_string(max_it_) + " iterations";
+    return false;
+  }
+
+  AnalysisResult& follow_path(AnalysisResult& r,
+                              std::chrono::steady_clock::time_point t0) {
+    const bool arc = path_ == "arc_length";
+    double lambda = 0.0;
+    Eigen::VectorXd Dy;  // the last step's increment (empty before the first)
+    // Initial increment: arc length of the first load step of size 1/steps along the
+    // tangent; displacement control: control_value / steps.
+    double ds = 0.0;
+    if (arc) {
+      Eigen::VectorXd b(A_.n());
+      if (!tangent(0.0, b)) return fail(r, "singular tangent at lambda = 0", 0.0);
+      ds = std::sqrt(wnorm2(b)) / steps_;
+    } else {
+      ds = control_value_ / steps_;
+    }
+    const double ds_max = 10.0 * std::abs(ds);
+    double control_done = 0.0;
+    int cutbacks = 0;
+    while (steps_done_ < max_steps_) {
+      Snapshot snap;
+      snap.take(m_);
+      const double lambda0 = lambda;
+      Eigen::VectorXd Dy_try = Dy;
+      double dl = 0.0;
+      bool ok = false;
+      try {
+        ok = path_step(lambda, ds, Dy_try, dl);
+      } catch (const HookError& e) {
+        if (e.status != ALULA_RECOVERABLE) throw;
+        last_failure_ = e.what();
+      }
+      if (ok && arc && lambda > 1.0 && lambda0 < 1.0) {
+        // Overshot lambda = 1: redo the step in load control to exactly 1 (with the
+        // tangent predictor).
+        snap.restore(m_);
+        predict(lambda0, 1.0);
+        ok = newton(1.0);
+        lambda = 1.0;
+        if (!ok) {
+          snap.restore(m_);
+          lambda = lambda0;
+        }
+      }
+      if (!ok) {
+        snap.restore(m_);
+        lambda = lambda0;
+        ++cutbacks;
+        ++cutbacks_in_row_;
+        ds *= 0.5;
+        log().debug("static {}: step from lambda {} failed ({}); increment halved to {}",
+                    path_, lambda0, last_failure_, ds);
+        if (cutbacks_in_row_ > max_cut_)
+          return fail(r,
+                      path_ + " step failed after " + std::to_string(max_cut_) +
+                          " cut-backs: " + last_failure_,
+                      lambda);
+        continue;
+      }
+      Dy = Dy_try;
+      ++steps_done_;
+      accept(lambda);
+      rec_.progress(std::min(lambda, 1.0), steps_done_);
+      cutbacks_in_row_ = 0;
+      if (arc && lambda >= 1.0) break;
+      if (!arc) {
+        control_done += ds;
+        if (std::abs(control_done) >= std::abs(control_value_) * (1.0 - 1e-12)) break;
+        // Last increment lands exactly on control_value.
+        ds = std::copysign(
+            std::min(std::abs(ds), std::abs(control_value_ - control_done)), ds);
+        continue;
+      }
+      // Adapt the arc length to the Newton effort of this step.
+      const double f =
+          std::sqrt(static_cast<double>(target_it_) / std::max(1, last_iterations_));
+      ds = std::min(ds_max, ds * std::clamp(f, 0.5, 2.0));
+    }
+    if (steps_done_ >= max_steps_ && lambda < 1.0 && arc)
+      return fail(r, "max_steps reached before lambda = 1", lambda);
+    r.statistics = statistics(cutbacks, t0);
+    r.statistics["path"] = path_;
     rec_.done();
     r.final_probes = rec_.final_values();
     return r;
@@ -311,6 +538,11 @@ class StaticSolver {
   int steps_ = 10, max_it_ = 25, max_cut_ = 10;
   double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
   bool predictor_ = true, log_it_ = false, have_factor_ = false, linear_ = false;
+  std::string path_ = "load";
+  int target_it_ = 5;
+  long max_steps_ = 10000;
+  alula_index control_dof_ = -1;
+  double control_value_ = 0.0;
   long iterations_ = 0, steps_done_ = 0;
   int last_iterations_ = 0, cutbacks_in_row_ = 0;
   std::string last_failure_;

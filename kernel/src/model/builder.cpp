@@ -465,6 +465,11 @@ AnalysisSettings read_analysis(const json& root, Model& m, ModelResolver& resolv
         decls.data(), static_cast<alula_index>(decls.size()), j, m.file, "/analysis",
         m.constants, resolver, {"type", "comment"});
     a.type = at.name;
+    if (a.type == "static" && j.value("path", std::string()) == "displacement" &&
+        (!j.contains("control_node") || !j.contains("control_value")))
+      fail(m.file, "/analysis",
+           "\"path\": \"displacement\" needs \"control_node\" and \"control_value\" "
+           "(and optionally \"control_component\", default z)");
     for (const auto& v : p.values()) {
       switch (v.type) {
         case ALULA_PARAM_REAL:

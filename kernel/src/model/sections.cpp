@@ -73,6 +73,25 @@ const std::vector<AnalysisType>& analysis_types() {
       a.spec.boolean("predictor", "tangent (Euler) predictor at each new load increment")
           .defaults(true);
       a.spec
+          .choice("path", "load|arc_length|displacement",
+                  "load: load stepping on lambda; arc_length: Crisfield's cylindrical "
+                  "arc length through limit points to lambda = 1; displacement: "
+                  "control_node's control_component moved to control_value in 'steps' "
+                  "equal increments, lambda solved for")
+          .defaults("load");
+      a.spec.integer("target_iterations", "arc length: Newton iterations a step aims at")
+          .defaults(5.0)
+          .range(1, 100);
+      a.spec.integer("max_steps", "arc length: step limit")
+          .defaults(10000.0)
+          .range(1, 1e9);
+      a.spec.node("control_node", "displacement control: the controlled node").optional();
+      a.spec
+          .choice("control_component", "x|y|z", "displacement control: global component")
+          .defaults("z");
+      a.spec.real("control_value", "m", "displacement control: final displacement")
+          .defaults(0.0);
+      a.spec
           .boolean("linear",
                    "linear analysis: one solve with the tangent at the reference, "
                    "K(y0) dy = -F(y0, lambda = 1); steps and tolerances are unused")

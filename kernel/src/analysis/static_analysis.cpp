@@ -307,7 +307,7 @@ class StaticSolver {
     } else {
       ds = control_value_ / steps_;
     }
-    const double ds_max = 10.0 * std::abs(ds);
+    const double ds_max = 1e3 * std::abs(ds);  // a bound against runaway growth only
     double control_done = 0.0;
     int cutbacks = 0;
     while (steps_done_ < max_steps_) {

@@ -1,12 +1,16 @@
-// Structured quad meshes ("meshes"), node-set objects ("where", "nearest", "union") and
-// instance generation ("elements", "for_each_node"): generated geometry, orientation of
-// the quads about the stated normal, generated names, and every error path (pointer and
-// the words saying what was expected).
+// Quad meshes ("meshes": structured, and imported from Gmsh), node-set objects ("where",
+// "nearest", "union") and instance generation ("elements", "for_each_node"): generated
+// geometry, orientation of the quads about the stated normal, generated names, and every
+// error path (pointer and the words saying what was expected).
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <initializer_list>
 #include <numbers>
@@ -442,8 +446,10 @@ TEST(Meshes, SchemaKnowsMeshesNodeSetObjectsAndGenerators) {
   ModelFixture f(kPlugins, config({}));
   const nlohmann::json s = alula::kernel::config_schema(f.registry);
   const auto& types = s["properties"]["meshes"]["additionalProperties"]["oneOf"];
-  ASSERT_EQ(types.size(), 4u);  // rectangle, annular, cylindrical, spherical
+  ASSERT_EQ(types.size(), 5u);  // rectangle, annular, cylindrical, spherical, gmsh
   EXPECT_EQ(types[1]["properties"]["type"]["const"], "annular_sector");
+  EXPECT_EQ(types[4]["properties"]["type"]["const"], "gmsh");
+  EXPECT_EQ(types[4]["required"], (nlohmann::json{"type", "file"}));
   EXPECT_EQ(s["properties"]["node_sets"]["additionalProperties"]["oneOf"].size(), 4u);
   bool gravity = false, clamp = false;
   for (const auto& t : s["properties"]["contributions"]["items"]["oneOf"])
@@ -861,4 +867,332 @@ TEST(GenerationErrors, ForEachNodeEmptySet) {
                 .node_sets = R"({"none": []})",
                 .constraints = R"([{"type": "clamp", "for_each_node": "none"}])"},
                "/constraints/0/for_each_node", {"node set 'none' is empty"});
+}
+
+// ------------------------------------------------------------------ gmsh
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The hand-made Gmsh files of the Sze 3.1 strip, next to the config that uses them.
+std::string strip_file(const std::string& version) {
+  return std::string(ALULA_SOURCE_DIR) + "/configs/sze2004/strip_16x1_v" + version +
+         ".msh";
+}
+
+std::string gmsh(const std::string& name, const std::string& file,
+                 const std::string& extra = "") {
+  return "{\"" + name + R"(": {"type": "gmsh", "file": ")" + file + "\"" + extra + "}}";
+}
+
+// Broken and small files, written where each test can name them.
+std::string write_msh(const std::string& name, const std::string& text) {
+  static const fs::path dir = [] {
+    const fs::path d =
+        fs::temp_directory_path() / ("alula_test_gmsh_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// Format 4.1: a unit square quad on surface 1 (physical "plate"), a physical point
+// "hinge" at node 5, which no quad uses, and a point without physical group at node 6.
+// Line numbers in the comments: the error tests name them.
+const std::string kSmall41 =
+    "$MeshFormat\n"          // 1
+    "4.1 0 8\n"              // 2
+    "$EndMeshFormat\n"       // 3
+    "$PhysicalNames\n"       // 4
+    "2\n"                    // 5
+    "0 7 \"hinge\"\n"        // 6
+    "2 1 \"plate\"\n"        // 7
+    "$EndPhysicalNames\n"    // 8
+    "$Entities\n"            // 9
+    "2 0 1 0\n"              // 10
+    "10 5 0 0 1 7\n"         // 11
+    "11 6 0 0 0\n"           // 12
+    "1 0 0 0 1 1 0 1 1 0\n"  // 13
+    "$EndEntities\n"         // 14
+    "$Nodes\n"               // 15
+    "3 6 1 6\n"              // 16
+    "0 10 0 1\n"             // 17
+    "5\n"                    // 18
+    "5 0 0\n"                // 19
+    "0 11 0 1\n"             // 20
+    "6\n"                    // 21
+    "6 0 0\n"                // 22
+    "2 1 0 4\n"              // 23
+    "1\n2\n3\n4\n"           // 24-27
+    "0 0 0\n"                // 28
+    "1 0 0\n"                // 29
+    "1 1 0\n"                // 30
+    "0 1 0\n"                // 31
+    "$EndNodes\n"            // 32
+    "$Elements\n"            // 33
+    "3 3 1 3\n"              // 34
+    "0 10 15 1\n"            // 35
+    "1 5\n"                  // 36
+    "0 11 15 1\n"            // 37
+    "2 6\n"                  // 38
+    "2 1 3 1\n"              // 39
+    "3 1 2 3 4\n"            // 40
+    "$EndElements\n";        // 41
+
+// Format 2.2: the same square (physical tag 0: in no group), a line in the unnamed
+// physical group 5, and a node 9 that no element uses.
+const std::string kSmall22 =
+    "$MeshFormat\n"        // 1
+    "2.2 0 8\n"            // 2
+    "$EndMeshFormat\n"     // 3
+    "$Nodes\n"             // 4
+    "5\n"                  // 5
+    "1 0 0 0\n"            // 6
+    "2 1 0 0\n"            // 7
+    "3 1 1 0\n"            // 8
+    "4 0 1 0\n"            // 9
+    "9 2 2 2\n"            // 10
+    "$EndNodes\n"          // 11
+    "$Elements\n"          // 12
+    "2\n"                  // 13
+    "1 1 2 5 1 4 1\n"      // 14
+    "2 3 2 0 1 1 2 3 4\n"  // 15
+    "$EndElements\n";      // 16
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// The first n lines.
+std::string first_lines(const std::string& text, int n) {
+  std::size_t at = 0;
+  for (int k = 0; k < n; ++k) at = text.find('\n', at) + 1;
+  return text.substr(0, at);
+}
+
+void expect_gmsh_error(const std::string& name, const std::string& text,
+                       std::initializer_list<std::string> words) {
+  const std::string file = write_msh(name, text);
+  const ConfigError e = error_of({.meshes = gmsh("m", file)});
+  EXPECT_EQ(e.pointer(), "/meshes/m/file") << e.what();
+  for (const auto& w : words)
+    EXPECT_NE(e.message().find(w), std::string::npos)
+        << "missing '" << w << "' in " << e.what();
+}
+
+}  // namespace
+
+class GmshStrip : public ::testing::TestWithParam<std::string> {};
+
+// The hand-made strip is the rectangle of sze31_16x1.json numbered as Gmsh numbers it:
+// the same positions (exactly: multiples of 0.625), the same quads (each starting at
+// the same corner), counter-clockwise about +z, and the physical groups as node sets.
+TEST_P(GmshStrip, IsTheStructuredStripRenumbered) {
+  ModelFixture f(kPlugins, config({.meshes = R"({"rect": {"type": "rectangle",
+      "origin": [0, 0, 0], "size": [10, 1], "divisions": [16, 1]},
+      "strip": {"type": "gmsh", "file": ")" + strip_file(GetParam()) +
+                                             "\"}}"}));
+  const Model& m = f.model();
+  const Mesh& strip = m.meshes.at("strip");
+  const Mesh& rect = m.meshes.at("rect");
+  EXPECT_EQ(strip.type, "gmsh");
+  EXPECT_EQ(strip.pointer, "/meshes/strip");
+  ASSERT_EQ(strip.n_nodes(), 34u);
+  ASSERT_EQ(strip.quads.size(), 16u);
+  // Labels are the Gmsh tags 1..34, in tag order.
+  for (std::size_t k = 0; k < 34; ++k)
+    EXPECT_EQ(strip.labels[k], "strip." + std::to_string(k + 1));
+  // Every node lands on the rectangle node (i, j) of its position.
+  for (std::size_t k = 0; k < strip.n_nodes(); ++k) {
+    const Vector3d& p = strip.positions[k];
+    const auto i = static_cast<int>(std::lround(p.x() / 0.625));
+    const auto j = static_cast<int>(std::lround(p.y()));
+    const std::string label = "rect." + std::to_string(i) + "." + std::to_string(j);
+    EXPECT_NEAR((p - x0(m, label)).norm(), 0.0, 1e-15) << strip.labels[k];
+  }
+  for (std::size_t q = 0; q < 16; ++q)
+    for (std::size_t c = 0; c < 4; ++c)
+      EXPECT_NEAR((strip.positions[static_cast<std::size_t>(strip.quads[q][c])] -
+                   rect.positions[static_cast<std::size_t>(rect.quads[q][c])])
+                      .norm(),
+                  0.0, 1e-15)
+          << "quad " << q << " corner " << c;
+  expect_ccw(strip, [](const Vector3d&) { return Vector3d::UnitZ(); });
+  using V = std::vector<std::string>;
+  EXPECT_EQ(set_labels(m, "strip.root"), (V{"strip.1", "strip.4"}));  // x = 0
+  EXPECT_EQ(set_labels(m, "strip.tip"), (V{"strip.2", "strip.3"}));   // x = 10
+  EXPECT_EQ(set_labels(m, "strip.strip").size(), 34u);
+  EXPECT_EQ(set_labels(m, "strip.all").size(), 34u);
+  EXPECT_EQ(x0(m, "strip.2"), Vector3d(10, 0, 0));
+  // .all, then the groups by (dimension, tag): root (1, 1), tip (1, 2), strip (2, 3).
+  ASSERT_EQ(strip.node_sets.size(), 4u);
+  EXPECT_EQ(strip.node_sets[1].name, "strip.root");
+  EXPECT_EQ(strip.node_sets[3].name, "strip.strip");
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, GmshStrip, ::testing::Values("41", "22"));
+
+TEST(Gmsh, FormatsGiveTheSameMesh) {
+  ModelFixture a(kPlugins, config({.meshes = gmsh("strip", strip_file("41"))}));
+  ModelFixture b(kPlugins, config({.meshes = gmsh("strip", strip_file("22"))}));
+  const Mesh& ma = a.model().meshes.at("strip");
+  const Mesh& mb = b.model().meshes.at("strip");
+  EXPECT_EQ(ma.labels, mb.labels);
+  EXPECT_EQ(ma.positions, mb.positions);
+  EXPECT_EQ(ma.quads, mb.quads);
+  ASSERT_EQ(ma.node_sets.size(), mb.node_sets.size());
+  for (std::size_t k = 0; k < ma.node_sets.size(); ++k) {
+    EXPECT_EQ(ma.node_sets[k].name, mb.node_sets[k].name);
+    EXPECT_EQ(ma.node_sets[k].nodes, mb.node_sets[k].nodes);
+  }
+}
+
+TEST(Gmsh, ScaleAxesAndOriginPlaceTheFileCoordinates) {
+  ModelFixture f(
+      kPlugins,
+      config({.meshes = gmsh("s", strip_file("41"), std::string(R"(, "scale": "1/10",
+      "origin": [1, 2, 3], "axes": )") + kAxes)}));
+  const Model& m = f.model();
+  const Eigen::Matrix3d R = rotated();
+  const Vector3d o(1, 2, 3);
+  EXPECT_NEAR((x0(m, "s.1") - o).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((x0(m, "s.3") - (o + R.col(0) + 0.1 * R.col(1))).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((x0(m, "s.34") - (o + 0.0625 * R.col(0) + 0.1 * R.col(1))).norm(), 0.0,
+              1e-14);
+  const Vector3d n = R.col(2);
+  expect_ccw(m.meshes.at("s"), [&](const Vector3d&) { return n; });
+}
+
+TEST(Gmsh, PhysicalPointKeepsItsNodeAndUnusedNodesAreDropped) {
+  ModelFixture f(kPlugins,
+                 config({.meshes = gmsh("m", write_msh("small.msh", kSmall41))}));
+  const Model& m = f.model();
+  const Mesh& mesh = m.meshes.at("m");
+  using V = std::vector<std::string>;
+  EXPECT_EQ(mesh.labels, (V{"m.1", "m.2", "m.3", "m.4", "m.5"}));  // not m.6
+  EXPECT_EQ(x0(m, "m.5"), Vector3d(5, 0, 0));
+  EXPECT_EQ(set_labels(m, "m.hinge"), (V{"m.5"}));
+  EXPECT_EQ(set_labels(m, "m.plate"), (V{"m.1", "m.2", "m.3", "m.4"}));
+  EXPECT_EQ(set_labels(m, "m.all").size(), 5u);
+  ASSERT_EQ(mesh.quads.size(), 1u);
+  EXPECT_EQ(mesh.quads[0], (std::array<alula_index, 4>{0, 1, 2, 3}));
+}
+
+TEST(Gmsh, Format22UnnamedGroupAndPhysicalTagZero) {
+  ModelFixture f(kPlugins,
+                 config({.meshes = gmsh("m", write_msh("small22.msh", kSmall22))}));
+  const Model& m = f.model();
+  using V = std::vector<std::string>;
+  EXPECT_EQ(m.meshes.at("m").labels, (V{"m.1", "m.2", "m.3", "m.4"}));  // not m.9
+  // In tag order, whatever the order of the element's nodes (4, 1).
+  EXPECT_EQ(set_labels(m, "m.physical_1_5"), (V{"m.1", "m.4"}));
+  EXPECT_EQ(m.meshes.at("m").node_sets.size(), 2u);  // .all and the line's group
+}
+
+// ------------------------------------------------------------------ errors: gmsh
+
+TEST(GmshErrors, MissingFile) {
+  const ConfigError e = error_of({.meshes = gmsh("m", "/nonexistent/alula/none.msh")});
+  EXPECT_EQ(e.pointer(), "/meshes/m/file");
+  EXPECT_NE(e.message().find("/nonexistent/alula/none.msh: no such file"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(GmshErrors, TruncatedNodes) {
+  expect_gmsh_error("truncated.msh", first_lines(kSmall41, 26),
+                    {"truncated.msh:26:", "ends in the $Nodes section (begun at line 15)",
+                     "truncated", "no $EndNodes"});
+}
+
+TEST(GmshErrors, NodesShorterThanTheirCounts) {
+  expect_gmsh_error("short.msh", replaced(kSmall41, "1 1 0\n0 1 0\n", "1 1 0\n"),
+                    {"short.msh:31:", "expected the x coordinate of node 4",
+                     "got '$EndNodes'", "shorter than its counts declare"});
+}
+
+TEST(GmshErrors, TriangleIsRefused) {
+  expect_gmsh_error("triangle.msh",
+                    replaced(kSmall41, "2 1 3 1\n3 1 2 3 4\n", "2 1 2 1\n3 1 2 3\n"),
+                    {"triangle.msh:39:", "element type 2 (3-node triangle)",
+                     "only 4-node quadrangles (type 3) are supported as elements",
+                     "triangles need a triangle shell, not available"});
+  expect_gmsh_error("triangle22.msh",
+                    replaced(kSmall22, "2 3 2 0 1 1 2 3 4\n", "2 2 2 0 1 1 2 3\n"),
+                    {"triangle22.msh:15:", "element type 2 (3-node triangle)"});
+}
+
+TEST(GmshErrors, SecondOrderQuadIsRefused) {
+  expect_gmsh_error("quad9.msh", replaced(kSmall41, "2 1 3 1\n", "2 1 10 1\n"),
+                    {"quad9.msh:39:", "element type 10 (9-node quadrangle)", "order 1"});
+}
+
+TEST(GmshErrors, BinaryIsRefused) {
+  expect_gmsh_error("binary.msh", replaced(kSmall41, "4.1 0 8", "4.1 1 8"),
+                    {"binary.msh:2:", "binary MSH files are not supported", "ASCII"});
+}
+
+TEST(GmshErrors, UnsupportedVersion) {
+  expect_gmsh_error(
+      "v40.msh", replaced(kSmall41, "4.1 0 8", "4 0 8"),
+      {"v40.msh:2:", "MSH format version '4' is not supported", "expected 4.1 or 2.2"});
+}
+
+TEST(GmshErrors, NotAGmshFile) {
+  expect_gmsh_error("json.msh", "{\"alula\": 1}\n",
+                    {"json.msh:1:", "not a Gmsh MSH file", "$MeshFormat"});
+}
+
+TEST(GmshErrors, UndefinedNodeTag) {
+  expect_gmsh_error("undefined.msh", replaced(kSmall41, "3 1 2 3 4\n", "3 1 2 3 99\n"),
+                    {"undefined.msh:40:", "element 3 references node 99",
+                     "$Nodes section does not define"});
+}
+
+TEST(GmshErrors, NonNumericToken) {
+  expect_gmsh_error(
+      "word.msh", replaced(kSmall41, "\n1 1 0\n", "\n1 one 0\n"),
+      {"word.msh:30:", "expected the y coordinate of node 3 (a number)", "got 'one'"});
+  expect_gmsh_error("tag.msh", replaced(kSmall22, "4 0 1 0\n", "4x 0 1 0\n"),
+                    {"tag.msh:9:", "expected a node tag (an integer), got '4x'"});
+}
+
+TEST(GmshErrors, NodeDefinedTwice) {
+  expect_gmsh_error("twice.msh", replaced(kSmall22, "9 2 2 2\n", "3 2 2 2\n"),
+                    {"twice.msh:10:", "node 3 is defined twice (first at line 8)"});
+}
+
+TEST(GmshErrors, EntityNotDefined) {
+  expect_gmsh_error("entity.msh", replaced(kSmall41, "2 1 3 1\n", "2 4 3 1\n"),
+                    {"entity.msh:40:", "belongs to entity 4 of dimension 2",
+                     "$Entities section does not define"});
+}
+
+TEST(GmshErrors, PhysicalNameAllCollides) {
+  expect_gmsh_error("all.msh", replaced(kSmall41, "\"plate\"", "\"all\""),
+                    {"all.msh:7:", "would be the node set 'm.all'", "every mesh has"});
+}
+
+TEST(GmshErrors, NoQuadrangle) {
+  expect_gmsh_error(
+      "noquad.msh",
+      replaced(replaced(kSmall22, "2\n1 1 2", "1\n1 1 2"), "2 3 2 0 1 1 2 3 4\n", ""),
+      {"noquad.msh:12:", "no 4-node quadrangle"});
+}
+
+TEST(GmshErrors, ScaleNotPositive) {
+  expect_error({.meshes = gmsh("m", strip_file("41"), R"(, "scale": 0)")},
+               "/meshes/m/scale", {"expected a scale > 0", "got 0"});
+}
+
+TEST(GmshErrors, FileNotAString) {
+  expect_error({.meshes = R"({"m": {"type": "gmsh", "file": 3}})"}, "/meshes/m/file",
+               {"expected a string for 'file'"});
+  expect_error({.meshes = R"({"m": {"type": "gmsh"}})"}, "/meshes/m",
+               {"missing required key 'file'"});
 }

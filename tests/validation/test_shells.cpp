@@ -1,7 +1,8 @@
 // Shell benchmarks through `alula run`: Sze, Liu & Lo (2004) tests 3.1 and 3.2 against
 // ../shared/reference/sze2004 (copied to tests/data/sze2004), on the 16x1 and 8x1
-// meshes, Newton's quadratic convergence shown from the iteration log; shear locking of
-// a thin strip; the linear obstacle course.
+// meshes, Newton's quadratic convergence shown from the iteration log; the 3.1 strip
+// imported from Gmsh against the structured mesh; shear locking of a thin strip; the
+// linear obstacle course.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,6 +136,40 @@ TEST_P(Sze31, EndShearMatchesTheReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, Sze31, ::testing::Values("16x1", "8x1"));
+
+// Issue: "A Gmsh import of the 3.1 strip gives the structured-mesh result to 1e-10".
+// strip_16x1_v41.msh and _v22.msh are the 16x1 rectangle with Gmsh's numbering, so the
+// model differs only in the order of its nodes (and so of the unknowns): the tip path
+// must agree to round-off at every load step, in both formats.
+TEST(GmshImport, Sze31StripGivesTheStructuredResult) {
+  RunOutput structured = run(config_path("sze2004/sze31_16x1.json"), "sze31_structured");
+  ASSERT_EQ(structured.result.exit_code, 0) << structured.result.err;
+  const auto& ref = structured.probes;
+  for (const std::string file : {"strip_16x1_v41.msh", "strip_16x1_v22.msh"}) {
+    SCOPED_TRACE(file);
+    RunOutput r = run(config_path("sze2004/sze31_16x1_gmsh.json"), "sze31_" + file,
+                      "--set /meshes/strip/file=" + file);
+    ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+    ASSERT_EQ(r.summary["status"], "ok");
+    ASSERT_EQ(r.probes.at("lambda"), ref.at("lambda"));
+    double worst = 0.0;
+    for (std::size_t i = 0; i < ref.at("lambda").size(); ++i) {
+      // Relative to the row's largest component: tip_y stays at round-off level.
+      double scale = 0.0;
+      for (const char* c : {"tip_x", "tip_y", "tip_z"})
+        scale = std::max(scale, std::abs(ref.at(c)[i]));
+      for (const char* c : {"tip_x", "tip_y", "tip_z"}) {
+        const double d = std::abs(r.probes.at(c)[i] - ref.at(c)[i]);
+        EXPECT_LE(d, 1e-10 * scale) << c << " at lambda " << ref.at("lambda")[i];
+        if (scale > 0.0) worst = std::max(worst, d / scale);
+      }
+    }
+    std::cout << "  " << file << ": worst relative deviation " << worst << " over "
+              << ref.at("lambda").size() << " rows\n";
+    RecordProperty("worst_relative_deviation_" + file.substr(11, 3),
+                   std::to_string(worst));
+  }
+}
 
 class Sze32 : public ::testing::TestWithParam<std::string> {};
 

@@ -1,5 +1,6 @@
 // The "meshes" section: the type table, the reader of mesh objects, the structured grid
-// the generators share, and the insertion of a generated mesh into the model.
+// the generators share, and the insertion of a generated or imported mesh into the
+// model.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -207,6 +208,21 @@ const std::vector<MeshType>& mesh_types() {
         {"axes", K::axes, false,
          "{\"x\": ex, \"y\": a vector in the equator plane} (default global x, y)"}},
        &generate_spherical_sector},
+      {"gmsh",
+       "Quads imported from a Gmsh MSH file (ASCII, format 4.1 or 2.2): 4-node "
+       "quadrangles (type 3) are the elements, in Gmsh's node order (normal: Gmsh's "
+       "orientation); lines (1) and points (15) only carry physical groups. Node "
+       "<mesh>.<node tag> at origin + scale (x ex + y ey + z ez) of the file's x, y, "
+       "z. Node sets .all and .<physical name> (.physical_<dim>_<tag> unnamed): the "
+       "nodes of the group's elements, in tag order.",
+       {{"file", K::text, true, "the MSH file, relative to the config file's directory"},
+        {"scale", K::number, false, "> 0, multiplies the file's coordinates (default 1)"},
+        {"origin", K::point, false,
+         "translation added after scaling, global [m] (default [0, 0, 0])"},
+        {"axes", K::axes, false,
+         "{\"x\": ex, \"y\": a vector in the plane}: the frame of the file's "
+         "coordinates (default global x, y)"}},
+       &generate_gmsh},
   };
   return types;
 }
@@ -395,8 +411,9 @@ json meshes_section_schema() {
   }
   return {{"type", "object"},
           {"description",
-           "structured quad meshes by name (an identifier); nodes <mesh>.<i>.<j>, node "
-           "sets <mesh>.all and the edges of the type"},
+           "quad meshes by name (an identifier), structured (nodes <mesh>.<i>.<j>, node "
+           "sets <mesh>.all and the edges of the type) or imported from Gmsh (nodes "
+           "<mesh>.<node tag>, node sets <mesh>.all and the physical groups)"},
           {"propertyNames", {{"pattern", "^[A-Za-z_][A-Za-z0-9_]*$"}}},
           {"additionalProperties", {{"oneOf", std::move(types)}}}};
 }

@@ -1,8 +1,8 @@
 // The mesh types of the "meshes" section (internal to the kernel). Each type is one
 // generator in its own file (mesh_rectangle.cpp, ...), listed in mesh_types() with the
 // keys it reads; mesh.cpp checks the keys against that list, calls the generator and
-// adds the result to the model. A file-based type (Gmsh) is one more entry whose
-// generator reads the file named by a "file" key (a text key, relative to the config's
+// adds the result to the model. The file-based type "gmsh" is one more entry whose
+// generator reads the file named by its "file" key (a text key, relative to the config's
 // directory, which MeshReader::where().file gives).
 #pragma once
 
@@ -86,10 +86,12 @@ Mesh generate_rectangle(const MeshReader& r);
 Mesh generate_annular_sector(const MeshReader& r);
 Mesh generate_cylindrical_sector(const MeshReader& r);
 Mesh generate_spherical_sector(const MeshReader& r);
+// "gmsh": reads a Gmsh MSH file (ASCII 4.1 or 2.2), mesh_gmsh.cpp.
+Mesh generate_gmsh(const MeshReader& r);
 
 // A structured grid of (n1 + 1) x (n2 + 1) nodes, (i, j) at local index
 // j * (n1 + 1) + i (i runs fastest), labelled "<mesh>.<i>.<j>", and n1 x n2 quads,
-// quad (i, j) at index j * n1 + i. The three generators share it: only positions,
+// quad (i, j) at index j * n1 + i. The structured generators share it: only positions,
 // orientation of the quads and the names of the edge sets differ.
 class Grid {
  public:

@@ -1,5 +1,5 @@
-// Surface meshes of quadrilaterals, as the config's "meshes" section generates them (and,
-// later, imports them). The kernel keeps only geometry: nodes, quads, named node sets.
+// Surface meshes of quadrilaterals, as the config's "meshes" section generates them or
+// imports them (Gmsh). The kernel keeps only geometry: nodes, quads, named node sets.
 // Plugins never see a mesh: a shell element receives its four nodes through an ordinary
 // node-list parameter, filled per quad by the reserved instance key "elements".
 #pragma once
@@ -16,7 +16,7 @@ namespace alula::kernel {
 
 struct Mesh {
   std::string name;     // an identifier: the prefix of every generated name
-  std::string type;     // "rectangle", "annular_sector", "cylindrical_sector"
+  std::string type;     // "rectangle", ..., "gmsh": a name of the mesh type table
   std::string pointer;  // JSON pointer of its config object
 
   // Per node, by local index (0 .. n_nodes()-1): label and reference position (global).

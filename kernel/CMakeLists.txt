@@ -19,6 +19,7 @@ add_library(alula_kernel STATIC
   src/model/evaluate.cpp
   src/model/schema_document.cpp
   src/analysis/check.cpp
+  src/analysis/eigen_analysis.cpp
   src/analysis/recorder.cpp
   src/analysis/static_analysis.cpp
   src/analysis/dynamic_analysis.cpp

@@ -12,6 +12,7 @@ AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir) {
   if (b.analysis.type == "check") return run_check(b, dir);
   if (b.analysis.type == "static") return run_static(b, dir);
   if (b.analysis.type == "dynamic") return run_dynamic(b, dir);
+  if (b.analysis.type == "eigen") return run_eigen(b, dir);
   throw KernelError("internal: analysis type '" + b.analysis.type + "' has no solver");
 }
 

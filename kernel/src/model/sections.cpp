@@ -102,6 +102,18 @@ const std::vector<AnalysisType>& analysis_types() {
     }
     {
       AnalysisType a;
+      a.name = "eigen";
+      a.doc =
+          "Undamped modes about the reference: constraints eliminated (null space), "
+          "internal and massless unknowns condensed, dense symmetric solver; "
+          "frequencies to summary.json and eigen.csv.";
+      a.spec.integer("modes", "number of lowest modes reported")
+          .defaults(10.0)
+          .range(1, 1e6);
+      t.push_back(std::move(a));
+    }
+    {
+      AnalysisType a;
       a.name = "dynamic";
       a.doc =
           "Time integration with SUNDIALS IDA (variable-order, variable-step BDF) and "

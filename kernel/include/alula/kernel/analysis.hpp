@@ -26,5 +26,7 @@ AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir);
 AnalysisResult run_static(BuiltModel& b, const std::filesystem::path& dir);
 // "dynamic": IDA (dynamic_analysis.cpp).
 AnalysisResult run_dynamic(BuiltModel& b, const std::filesystem::path& dir);
+// "eigen": undamped modes about the reference (eigen_analysis.cpp).
+AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir);
 
 }  // namespace alula::kernel

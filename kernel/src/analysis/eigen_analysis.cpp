@@ -1,0 +1,175 @@
+// Eigenanalysis about the reference configuration, dense (models up to a few thousand
+// unknowns; the sparse shift-invert path for large models is still to come).
+//
+// The static layout gives, at the reference,
+//   K = dF/dy                 (node unknowns x, theta; internal unknowns; multipliers)
+//   M = dF/d(a, w_dot)        (the node block of the acceleration Jacobian)
+//   G = dg/du                 (the constraints' rows of K)
+// and the undamped modes solve K u = omega^2 M u on the constraint manifold:
+//   1. constraints: u = Z v with Z an orthonormal null-space basis of G;
+//   2. internal algebraic unknowns (EAS parameters, ...) are condensed statically,
+//      K_uu - K_uq K_qq^-1 K_qu; they carry no mass;
+//   3. massless directions of Z^T M Z (rotations without rotary inertia) are condensed
+//      the same way in the eigenbasis of the reduced mass;
+//   4. the symmetric standard problem M^-1/2 K M^-1/2 w = omega^2 w (Eigen's
+//      SelfAdjointEigenSolver). K is symmetrised: at an unstressed reference it is
+//      symmetric, and the asymmetry found is reported.
+// Frequencies (Hz) go to summary.json (section "eigen") and eigen.csv; probes and VTU
+// mode shapes are not written yet.
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "alula/kernel/analysis.hpp"
+#include "alula/kernel/log.hpp"
+#include "alula/kernel/solver/assembler.hpp"
+#include "alula/kernel/solver/dof_map.hpp"
+
+namespace alula::kernel {
+
+namespace {
+
+Eigen::MatrixXd dense(const Assembler& A, const Eigen::VectorXd& values) {
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(A.n(), A.n());
+  for (alula_index c = 0; c < A.n(); ++c)
+    for (alula_index k = A.col_ptr()[static_cast<std::size_t>(c)];
+         k < A.col_ptr()[static_cast<std::size_t>(c) + 1]; ++k)
+      D(A.row_idx()[static_cast<std::size_t>(k)], c) += values[k];
+  return D;
+}
+
+// Static condensation of the index set `out` (rows and columns) into `keep`.
+Eigen::MatrixXd condense(const Eigen::MatrixXd& K, const std::vector<int>& keep,
+                         const std::vector<int>& out) {
+  Eigen::MatrixXd Kkk(keep.size(), keep.size()), Kko(keep.size(), out.size()),
+      Kok(out.size(), keep.size()), Koo(out.size(), out.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    for (std::size_t j = 0; j < keep.size(); ++j) Kkk(i, j) = K(keep[i], keep[j]);
+    for (std::size_t j = 0; j < out.size(); ++j) Kko(i, j) = K(keep[i], out[j]);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (std::size_t j = 0; j < keep.size(); ++j) Kok(i, j) = K(out[i], keep[j]);
+    for (std::size_t j = 0; j < out.size(); ++j) Koo(i, j) = K(out[i], out[j]);
+  }
+  if (out.empty()) return Kkk;
+  return Kkk - Kko * Koo.fullPivLu().solve(Kok);
+}
+
+}  // namespace
+
+AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
+  AnalysisResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  Model& m = *b.model;
+  const int modes = b.analysis.params.value("modes", 10);
+  m.reset_state_to_reference();
+  m.time = 0.0;
+  m.lambda = 0.0;
+  const DofMap dofs = DofMap::build(m, Layout::Static);
+  Assembler A(m, dofs);
+  const alula_index n = A.n();
+  if (n > 6000) {
+    r.ok = false;
+    r.reason = "eigen: " + std::to_string(n) +
+               " unknowns is beyond the dense solver (the sparse one is not available "
+               "yet)";
+    return r;
+  }
+  EvalContext ctx;
+  ctx.analysis = ALULA_ANALYSIS_STATIC;
+  ctx.lambda = 0.0;
+  Eigen::VectorXd vals(A.nnz());
+  try {
+    A.jacobian(ctx, 1.0, 0.0, vals.data());
+  } catch (const HookError& e) {
+    r.ok = false;
+    r.reason = std::string("eigen: stiffness at the reference: ") + e.what();
+    return r;
+  }
+  const Eigen::MatrixXd K = dense(A, vals);
+  A.acceleration_jacobian(ctx, vals.data());
+  const Eigen::MatrixXd Macc = dense(A, vals);
+
+  std::vector<int> node, internal, mult;
+  for (alula_index i = 0; i < n; ++i) {
+    switch (dofs.kind[static_cast<std::size_t>(i)]) {
+      case DofKind::Position:
+      case DofKind::Rotation:
+        node.push_back(static_cast<int>(i));
+        break;
+      case DofKind::Multiplier:
+        mult.push_back(static_cast<int>(i));
+        break;
+      default:
+        internal.push_back(static_cast<int>(i));
+    }
+  }
+  // 2. Internal unknowns condensed out of the node + multiplier system.
+  std::vector<int> keep = node;
+  const Eigen::MatrixXd Ku = condense(K, keep, internal);
+  const auto nu = static_cast<Eigen::Index>(node.size());
+  Eigen::MatrixXd Mu(nu, nu), G(static_cast<Eigen::Index>(mult.size()), nu);
+  for (Eigen::Index i = 0; i < nu; ++i)
+    for (Eigen::Index j = 0; j < nu; ++j) Mu(i, j) = Macc(node[i], node[j]);
+  for (std::size_t i = 0; i < mult.size(); ++i)
+    for (Eigen::Index j = 0; j < nu; ++j)
+      G(static_cast<Eigen::Index>(i), j) = K(mult[i], node[j]);
+  // 1. Null space of G (orthonormal, from the SVD).
+  Eigen::MatrixXd Z;
+  if (G.rows() == 0) {
+    Z = Eigen::MatrixXd::Identity(nu, nu);
+  } else {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(G, Eigen::ComputeFullV);
+    const double tol = 1e-10 * std::max(1.0, svd.singularValues().maxCoeff());
+    Eigen::Index rank = 0;
+    for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k)
+      if (svd.singularValues()[k] > tol) ++rank;
+    Z = svd.matrixV().rightCols(nu - rank);
+  }
+  Eigen::MatrixXd Kr = Z.transpose() * Ku * Z, Mr = Z.transpose() * Mu * Z;
+  const double asym = (Kr - Kr.transpose()).cwiseAbs().maxCoeff() /
+                      std::max(1e-300, Kr.cwiseAbs().maxCoeff());
+  Kr = 0.5 * (Kr + Kr.transpose()).eval();
+  Mr = 0.5 * (Mr + Mr.transpose()).eval();
+  // 3. Massless directions condensed in the eigenbasis of the reduced mass.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> me(Mr);
+  const double mmax = std::max(1e-300, me.eigenvalues().cwiseAbs().maxCoeff());
+  std::vector<int> massive, massless;
+  for (Eigen::Index k = 0; k < me.eigenvalues().size(); ++k)
+    (me.eigenvalues()[k] > 1e-12 * mmax ? massive : massless)
+        .push_back(static_cast<int>(k));
+  const Eigen::MatrixXd Kv = me.eigenvectors().transpose() * Kr * me.eigenvectors();
+  const Eigen::MatrixXd Kc = condense(Kv, massive, massless);
+  Eigen::VectorXd s(static_cast<Eigen::Index>(massive.size()));
+  for (std::size_t k = 0; k < massive.size(); ++k)
+    s[static_cast<Eigen::Index>(k)] = 1.0 / std::sqrt(me.eigenvalues()[massive[k]]);
+  const Eigen::MatrixXd H = s.asDiagonal() * Kc * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H + H.transpose()));
+  nlohmann::json freqs = nlohmann::json::array();
+  std::ofstream csv(dir / "eigen.csv");
+  csv << "mode,frequency_hz,omega2\n";
+  csv.precision(12);
+  const int found = std::min<int>(modes, static_cast<int>(es.eigenvalues().size()));
+  for (int k = 0; k < found; ++k) {
+    const double w2 = es.eigenvalues()[k];
+    const double f = std::sqrt(std::max(0.0, w2)) / (2.0 * std::numbers::pi);
+    freqs.push_back(f);
+    csv << k + 1 << "," << f << "," << w2 << "\n";
+  }
+  r.details = {{"frequencies_hz", freqs}, {"stiffness_asymmetry", asym}};
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.statistics = {{"unknowns", n},
+                  {"reduced_unknowns", static_cast<long>(massive.size())},
+                  {"condensed_internal", static_cast<long>(internal.size())},
+                  {"condensed_massless", static_cast<long>(massless.size())},
+                  {"constraint_rank", static_cast<long>(nu - Z.cols())},
+                  {"eigen_wall_s", wall}};
+  log().info("eigen: {} modes; first {:.6g} Hz ({} reduced unknowns)", found,
+             found > 0 ? freqs[0].get<double>() : 0.0, massive.size());
+  return r;
+}
+
+}  // namespace alula::kernel

@@ -36,4 +36,13 @@ TEST(Eigen, CantileverFirstBendingFrequency) {
   std::getline(csv, row);
   EXPECT_EQ(header, "mode,frequency_hz,omega2");
   EXPECT_NEAR(std::stod(row.substr(row.find(',') + 1)), f1, 1e-9 * f1);
+  // Mode shapes: one probe row per mode. Mode 1 bends out of plane (the tip moves along
+  // z); mode 3 is the first in-plane bending, at (b / h) = 10 times the out-of-plane
+  // frequency by beam theory (I scales with the square of the bending depth), 100 Hz,
+  // within the same 0.5%.
+  const auto p = read_probes(out);
+  ASSERT_EQ(p.at("mode").size(), f.size());
+  EXPECT_GT(std::abs(p.at("tip_z")[0]), 100.0 * std::abs(p.at("tip_y")[0]));
+  EXPECT_GT(std::abs(p.at("tip_y")[2]), 10.0 * std::abs(p.at("tip_z")[2]));
+  EXPECT_NEAR(f[2].get<double>() / 100.0, 1.0, 0.005);
 }

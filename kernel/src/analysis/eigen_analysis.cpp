@@ -14,8 +14,8 @@
 //   4. the symmetric standard problem M^-1/2 K M^-1/2 w = omega^2 w (Eigen's
 //      SelfAdjointEigenSolver). K is symmetrised: at an unstressed reference it is
 //      symmetric, and the asymmetry found is reported.
-// Frequencies (Hz) go to summary.json (section "eigen") and eigen.csv; probes and VTU
-// mode shapes are not written yet.
+// Frequencies (Hz) go to summary.json (section "eigen") and eigen.csv; the mode shapes
+// are the output points "mode" = 1, 2, ... (probe rows, VTU frames).
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
@@ -24,8 +24,10 @@
 
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/log.hpp"
+#include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/assembler.hpp"
 #include "alula/kernel/solver/dof_map.hpp"
+#include "alula/kernel/solver/state_io.hpp"
 
 namespace alula::kernel {
 
@@ -147,6 +149,26 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
     s[static_cast<Eigen::Index>(k)] = 1.0 / std::sqrt(me.eigenvalues()[massive[k]]);
   const Eigen::MatrixXd H = s.asDiagonal() * Kc * s.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H + H.transpose()));
+  // Mode shapes: back through the condensations to the node unknowns, scaled so the
+  // largest node displacement is a tenth of the model size (or the largest rotation
+  // 0.1 rad when no node moves), written as the output points "mode" = 1, 2, ...
+  // (probe rows and VTU frames of the displaced model).
+  const Eigen::MatrixXd K0m = [&] {
+    Eigen::MatrixXd k(massless.size(), massive.size());
+    for (std::size_t i = 0; i < massless.size(); ++i)
+      for (std::size_t j = 0; j < massive.size(); ++j)
+        k(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+            Kv(massless[i], massive[j]);
+    return k;
+  }();
+  Eigen::MatrixXd K00(massless.size(), massless.size());
+  for (std::size_t i = 0; i < massless.size(); ++i)
+    for (std::size_t j = 0; j < massless.size(); ++j)
+      K00(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          Kv(massless[i], massless[j]);
+  const auto K00_lu = K00.fullPivLu();
+  Recorder rec(dir, b, "mode", 1.0, std::max(1.0, static_cast<double>(modes)));
+  const double L = m.reference_size();
   nlohmann::json freqs = nlohmann::json::array();
   std::ofstream csv(dir / "eigen.csv");
   csv << "mode,frequency_hz,omega2\n";
@@ -157,7 +179,32 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
     const double f = std::sqrt(std::max(0.0, w2)) / (2.0 * std::numbers::pi);
     freqs.push_back(f);
     csv << k + 1 << "," << f << "," << w2 << "\n";
+    const Eigen::VectorXd ym = s.asDiagonal() * es.eigenvectors().col(k);
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(me.eigenvalues().size());
+    for (std::size_t j = 0; j < massive.size(); ++j)
+      y[massive[j]] = ym[static_cast<Eigen::Index>(j)];
+    if (!massless.empty()) {
+      const Eigen::VectorXd y0 = -K00_lu.solve(K0m * ym);
+      for (std::size_t j = 0; j < massless.size(); ++j)
+        y[massless[j]] = y0[static_cast<Eigen::Index>(j)];
+    }
+    const Eigen::VectorXd u = Z * (me.eigenvectors() * y);
+    double xmax = 0.0, tmax = 0.0;
+    for (Eigen::Index i = 0; i < nu; ++i) {
+      const bool position =
+          dofs.kind[static_cast<std::size_t>(node[i])] == DofKind::Position;
+      double& largest = position ? xmax : tmax;
+      largest = std::max(largest, std::abs(u[i]));
+    }
+    const double scale = xmax > 0.0 ? 0.1 * L / xmax : (tmax > 0.0 ? 0.1 / tmax : 0.0);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < nu; ++i) d[node[i]] = scale * u[i];
+    m.reset_state_to_reference();
+    apply_static_increment(dofs, d.data(), 1.0, m);
+    rec.write(static_cast<double>(k + 1));
   }
+  m.reset_state_to_reference();
+  rec.done();
   r.details = {{"frequencies_hz", freqs}, {"stiffness_asymmetry", asym}};
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "orientation_field.hpp"
 #include "shell_geometry.hpp"
@@ -170,12 +171,7 @@ class Shell4 {
   }
 
   void residual(const alula::Eval& e, std::span<double> f) const {
-    std::array<V3<double>, 4> x;
-    std::array<M3<double>, 4> R;
-    for (std::size_t n = 0; n < 4; ++n) {
-      x[n] = e.nodes[n].x;
-      R[n] = e.nodes[n].R;
-    }
+    const auto [x, R] = pose(e);
     const double* alpha = form_.eas ? e.q.data() : nullptr;
     if (form_.eas)
       internal_forces<24 + kEasParameters>(x, R, alpha, f.data());
@@ -264,13 +260,19 @@ class Shell4 {
   }
 
  private:
-  std::array<Strain<double>, 4> evaluate_strains(const alula::Eval& e) const {
-    std::array<V3<double>, 4> x;
-    std::array<M3<double>, 4> R;
+  // Positions and orientations of the four nodes.
+  static std::pair<std::array<V3<double>, 4>, std::array<M3<double>, 4>> pose(
+      const alula::Eval& e) {
+    std::pair<std::array<V3<double>, 4>, std::array<M3<double>, 4>> p;
     for (std::size_t n = 0; n < 4; ++n) {
-      x[n] = e.nodes[n].x;
-      R[n] = e.nodes[n].R;
+      p.first[n] = e.nodes[n].x;
+      p.second[n] = e.nodes[n].R;
     }
+    return p;
+  }
+
+  std::array<Strain<double>, 4> evaluate_strains(const alula::Eval& e) const {
+    const auto [x, R] = pose(e);
     const OrientationField<double> f = orientation_field(R, A_);
     return gauss_strains<double>(geo_, form_, x, f, form_.eas ? e.q.data() : nullptr);
   }

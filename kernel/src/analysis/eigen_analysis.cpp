@@ -42,21 +42,18 @@ Eigen::MatrixXd dense(const Assembler& A, const Eigen::VectorXd& values) {
   return D;
 }
 
+// The rows `rows` and columns `cols` of K.
+Eigen::MatrixXd block(const Eigen::MatrixXd& K, const std::vector<int>& rows,
+                      const std::vector<int>& cols) {
+  return K(rows, cols);
+}
+
 // Static condensation of the index set `out` (rows and columns) into `keep`.
 Eigen::MatrixXd condense(const Eigen::MatrixXd& K, const std::vector<int>& keep,
                          const std::vector<int>& out) {
-  Eigen::MatrixXd Kkk(keep.size(), keep.size()), Kko(keep.size(), out.size()),
-      Kok(out.size(), keep.size()), Koo(out.size(), out.size());
-  for (std::size_t i = 0; i < keep.size(); ++i) {
-    for (std::size_t j = 0; j < keep.size(); ++j) Kkk(i, j) = K(keep[i], keep[j]);
-    for (std::size_t j = 0; j < out.size(); ++j) Kko(i, j) = K(keep[i], out[j]);
-  }
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    for (std::size_t j = 0; j < keep.size(); ++j) Kok(i, j) = K(out[i], keep[j]);
-    for (std::size_t j = 0; j < out.size(); ++j) Koo(i, j) = K(out[i], out[j]);
-  }
-  if (out.empty()) return Kkk;
-  return Kkk - Kko * Koo.fullPivLu().solve(Kok);
+  if (out.empty()) return block(K, keep, keep);
+  return block(K, keep, keep) -
+         block(K, keep, out) * block(K, out, out).fullPivLu().solve(block(K, out, keep));
 }
 
 }  // namespace
@@ -112,12 +109,7 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   std::vector<int> keep = node;
   const Eigen::MatrixXd Ku = condense(K, keep, internal);
   const auto nu = static_cast<Eigen::Index>(node.size());
-  Eigen::MatrixXd Mu(nu, nu), G(static_cast<Eigen::Index>(mult.size()), nu);
-  for (Eigen::Index i = 0; i < nu; ++i)
-    for (Eigen::Index j = 0; j < nu; ++j) Mu(i, j) = Macc(node[i], node[j]);
-  for (std::size_t i = 0; i < mult.size(); ++i)
-    for (Eigen::Index j = 0; j < nu; ++j)
-      G(static_cast<Eigen::Index>(i), j) = K(mult[i], node[j]);
+  const Eigen::MatrixXd Mu = block(Macc, node, node), G = block(K, mult, node);
   // 1. Null space of G (orthonormal, from the SVD).
   Eigen::MatrixXd Z;
   if (G.rows() == 0) {
@@ -153,19 +145,8 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   // largest node displacement is a tenth of the model size (or the largest rotation
   // 0.1 rad when no node moves), written as the output points "mode" = 1, 2, ...
   // (probe rows and VTU frames of the displaced model).
-  const Eigen::MatrixXd K0m = [&] {
-    Eigen::MatrixXd k(massless.size(), massive.size());
-    for (std::size_t i = 0; i < massless.size(); ++i)
-      for (std::size_t j = 0; j < massive.size(); ++j)
-        k(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-            Kv(massless[i], massive[j]);
-    return k;
-  }();
-  Eigen::MatrixXd K00(massless.size(), massless.size());
-  for (std::size_t i = 0; i < massless.size(); ++i)
-    for (std::size_t j = 0; j < massless.size(); ++j)
-      K00(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          Kv(massless[i], massless[j]);
+  const Eigen::MatrixXd K0m = block(Kv, massless, massive);
+  const Eigen::MatrixXd K00 = block(Kv, massless, massless);
   const auto K00_lu = K00.fullPivLu();
   Recorder rec(dir, b, "mode", 1.0, std::max(1.0, static_cast<double>(modes)));
   const double L = m.reference_size();

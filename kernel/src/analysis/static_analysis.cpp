@@ -278,8 +278,7 @@ class StaticSolver {
             "static {} lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
             "|dy|_inf = {:.3e}, dlambda = {:.3e}",
             path_, lambda, it, rn, F_scale_, d.lpNorm<Eigen::Infinity>(), ddl);
-      if (rn <= std::max(tol_r_ * F_scale_, roundoff_floor_) && converged_increment(d) &&
-          std::abs(ddl) <= tol_i_ * (1.0 + std::abs(lambda))) {
+      if (converged(rn, d) && std::abs(ddl) <= tol_i_ * (1.0 + std::abs(lambda))) {
         last_iterations_ = it;
         return true;
       }
@@ -466,6 +465,11 @@ class StaticSolver {
     return true;
   }
 
+  // The convergence test of one Newton iteration (residual norm rn, increment d).
+  bool converged(double rn, const Eigen::VectorXd& d) const {
+    return rn <= std::max(tol_r_ * F_scale_, roundoff_floor_) && converged_increment(d);
+  }
+
   double internal_value(alula_index g) const {
     for (std::size_t k = 0; k < m_.instances.size(); ++k) {
       const alula_index f = dofs_.first_internal[k];
@@ -509,7 +513,7 @@ class StaticSolver {
             "static lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
             "|dy|_inf = {:.3e}",
             lambda, it, rn, F_scale_, dn);
-      if (rn <= std::max(tol_r_ * F_scale_, roundoff_floor_) && converged_increment(d)) {
+      if (converged(rn, d)) {
         last_iterations_ = it;
         return true;
       }

@@ -38,6 +38,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(muparser REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # parallel assembly (libgomp, with g++)
 
 
 # Same layout as the install tree: bin/alula finds lib/alula/plugins next to it.

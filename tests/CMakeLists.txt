@@ -4,6 +4,11 @@ add_subdirectory(plugins)
 
 set(ALULA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 
+# CTest runs tests side by side (-j nproc): each gets one assembly thread so they do not
+# oversubscribe the cores (test_parallel_assembly sets its own counts). The long runs
+# labelled "full" run alone with every core.
+set(ALULA_TEST_ENV ENVIRONMENT OMP_NUM_THREADS=1)
+
 # Every tests/unit/test_*.cpp and plugins/<name>/tests/test_*.cpp is its own executable.
 # test_config_* exercise the config library alone (the fuzzer's view); the others may
 # use the kernel and tests/support.
@@ -23,7 +28,7 @@ foreach(_src ${_unit_tests})
     ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
     ALULA_PLUGIN_BUILD_DIR="${ALULA_PLUGIN_OUTPUT_DIR}"
     ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${_name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${_name} PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
   list(APPEND _test_executables ${_name})
 endforeach()
 
@@ -44,7 +49,7 @@ target_compile_definitions(test_cli PRIVATE
   ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
   ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_cli alula alula_all_plugins)
-gtest_discover_tests(test_cli PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_cli PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
 # The conformance harness itself, on the example and on test plugins that each break
 # one rule.
@@ -57,18 +62,22 @@ target_compile_definitions(test_conformance PRIVATE
   ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
   ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_conformance alula alula_all_plugins)
-gtest_discover_tests(test_conformance PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_conformance PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
 # Conformance: the same harness third parties run, on every in-tree plugin (one test
 # each; the test_* plugins break rules on purpose and are exercised above).
 foreach(_p ${_all_plugins})
   if(NOT _p MATCHES "^test_")
     add_test(NAME conformance.${_p} COMMAND alula conformance $<TARGET_FILE:${_p}>)
-    set_tests_properties(conformance.${_p} PROPERTIES LABELS conformance)
+    set_tests_properties(conformance.${_p} PROPERTIES LABELS conformance ${ALULA_TEST_ENV})
   endif()
 endforeach()
 
-# Every config under configs/ runs through `alula run`.
+# Every config under configs/ runs through `alula run`. The long ones (the fine meshes
+# of the Sze 2004 benchmarks, the full flapping runs) are labelled "full": CI runs their
+# coarse variants, `ctest -L full` the rest; their validation tests check the results.
+set(ALULA_FULL_CONFIGS
+  sze2004.sze33_10x80 sze2004.sze35_24x36 sze2004.sze36_48x48)
 file(GLOB_RECURSE _configs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.json)
 foreach(_cfg ${_configs})
   file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR}/configs ${_cfg})
@@ -76,10 +85,15 @@ foreach(_cfg ${_configs})
   string(REPLACE ".json" "" _tname ${_tname})
   add_test(NAME config.${_tname}
     COMMAND alula run ${_cfg} -o ${CMAKE_BINARY_DIR}/test_output/${_tname})
-  set_tests_properties(config.${_tname} PROPERTIES LABELS validation)
+  if(_tname IN_LIST ALULA_FULL_CONFIGS)
+    set_tests_properties(config.${_tname} PROPERTIES LABELS "validation;full" RUN_SERIAL TRUE)
+  else()
+    set_tests_properties(config.${_tname} PROPERTIES LABELS validation ${ALULA_TEST_ENV})
+  endif()
 endforeach()
 
 # Validation: published or analytic results of configs run through `alula run`.
+# test_*_full.cpp hold the checks of the long runs (label "full", run alone).
 file(GLOB _validation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/test_*.cpp)
 foreach(_src ${_validation_tests})
   get_filename_component(_name ${_src} NAME_WE)
@@ -92,5 +106,11 @@ foreach(_src ${_validation_tests})
     ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
     ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${_name} alula alula_all_plugins)
-  gtest_discover_tests(${_name} PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+  if(_name MATCHES "_full$")
+    gtest_discover_tests(${_name} PROPERTIES LABELS "validation;full" RUN_SERIAL TRUE
+      DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${_name} PROPERTIES LABELS validation ${ALULA_TEST_ENV}
+      DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()

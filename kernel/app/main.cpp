@@ -1,5 +1,5 @@
 // alula: the command line tool.
-//   alula run CONFIG [-o OUTDIR] [--set /pointer=value ...]
+//   alula run CONFIG [-o OUTDIR] [--set /pointer=value ...] [--threads N]
 //   alula validate CONFIG [--set ...]
 //   alula plugins | describe TYPE | schema | conformance [PLUGIN.so|TYPE ...]
 // Exit status 0 on success, non-zero otherwise; errors are one line on stderr.
@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", outdir, "output directory (default out/<config stem>)");
   run->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
       ->take_all();
+  run->add_option("--threads", ro.threads,
+                  "assembly threads (default: OMP_NUM_THREADS, else every core)")
+      ->check(CLI::PositiveNumber);
 
   auto* validate = app.add_subcommand("validate", "validate a config without running it");
   validate->add_option("config", ro.config, "config file (JSON)")->required();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <numbers>
 
 #include <muParser.h>
@@ -20,6 +21,8 @@ struct DriveTable::Drive {
   bool uses_lambda = false;
   double constant = 0.0;  // the value when neither t nor lambda is used
   // Variables bound into the parser: the Drive never moves (held by unique_ptr).
+  // Evaluation holds the lock: concurrent instances may share a drive.
+  mutable std::mutex lock;
   mutable double t = 0.0;
   mutable double lambda = 0.0;
   mutable mu::Parser parser;
@@ -213,6 +216,7 @@ void DriveTable::eval(alula_index id, double t, double lambda, double out[3]) co
     out[2] = 0.0;
     return;
   }
+  const std::lock_guard<std::mutex> guard(d.lock);
   if (d.cached && d.cached_t == t && d.cached_lambda == lambda) {
     std::copy(d.cached_out, d.cached_out + 3, out);
     return;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <set>
 
@@ -24,6 +25,9 @@ struct ExpressionTable::Expression {
   double constant = 0.0;  // the value when no variable is used
   // Variables bound into the parser: the Expression never moves (held by unique_ptr)
   // and vars is never resized after compile.
+  // The parser's variables and the cache are shared: evaluation holds this lock, so
+  // concurrent instances may share one expression (the table never moves an entry).
+  mutable std::mutex lock;
   mutable std::vector<double> vars;
   mutable mu::Parser parser;
   // Last evaluation.
@@ -243,6 +247,7 @@ bool ExpressionTable::eval(alula_index id, const double* vars, double* value,
     if (gradient != nullptr) std::fill(gradient, gradient + n, 0.0);
     return true;
   }
+  const std::lock_guard<std::mutex> guard(e.lock);
   if (e.cached && (gradient == nullptr || e.cached_gradient) &&
       same_bits(vars, e.cached_vars.data(), n)) {
     *value = e.cached_value;

@@ -1,5 +1,7 @@
 #include "alula/kernel/run.hpp"
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -64,6 +66,8 @@ int command_run(const RunOptions& o) {
     summary["config_hash"] = fnv1a_hex(src.root.dump());
     summary["overrides"] = applied;
     summary["status"] = "running";
+    if (o.threads > 0) omp_set_num_threads(o.threads);
+    summary["threads"] = omp_get_max_threads();
     auto finish = [&](const std::string& status) {
       summary["status"] = status;
       summary["wall_time_s"] =

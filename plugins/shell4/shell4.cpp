@@ -11,8 +11,9 @@
 //   W = sum_gp det J_gp 1/2 e_gp^T D e_gp
 // with respect to the nodal positions, the spatial virtual rotations of the nodes and
 // the EAS parameters, computed exactly by forward-mode AD (a Dual<K> over the 24 + 8
-// virtual directions). The Jacobian differentiates that residual once more with an
-// outer Dual<4>: exact, hence consistent with the residual to rounding (conformance).
+// virtual directions). The Jacobian is its exact derivative: the material part from
+// the same first-order pass, the geometric part from an outer Dual<4> over the
+// rotation columns only (see stiffness()); consistent with the residual to rounding.
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
@@ -277,12 +278,13 @@ class Shell4 {
     return gauss_strains<double>(geo_, form_, x, f, form_.eas ? e.q.data() : nullptr);
   }
 
-  // ADDS the gradient of W (24 node rows, then the EAS rows) into out. K = 24 + n_eas
-  // inner directions: 6 per node (position, spatial virtual rotation), then the EAS
-  // parameters.
+  // The strains at the Gauss points as duals over K inner directions: 6 per node
+  // (position, spatial virtual rotation), then the EAS parameters if K > 24. With
+  // alpha null the EAS strains are left out.
   template <int K, class S>
-  void internal_forces(const std::array<V3<S>, 4>& x, const std::array<M3<S>, 4>& R,
-                       const S* alpha, S* out) const {
+  std::array<Strain<Dual<K, S>>, 4> strain_duals(const std::array<V3<S>, 4>& x,
+                                                 const std::array<M3<S>, 4>& R,
+                                                 const S* alpha) const {
     using T = Dual<K, S>;
     std::array<V3<T>, 4> xd;
     std::array<M3<T>, 4> Rd;
@@ -297,83 +299,108 @@ class Shell4 {
     }
     std::array<T, kEasParameters> a{};
     if constexpr (K > 24)
-      for (int k = 0; k < kEasParameters; ++k) {
-        a[static_cast<std::size_t>(k)] = T(alpha[k]);
-        a[static_cast<std::size_t>(k)].grad[24 + k] = S(1.0);
-      }
+      if (alpha != nullptr)
+        for (int k = 0; k < kEasParameters; ++k) {
+          a[static_cast<std::size_t>(k)] = T(alpha[k]);
+          a[static_cast<std::size_t>(k)].grad[24 + k] = S(1.0);
+        }
     const OrientationField<T> field = orientation_field(Rd, A_);
-    const auto e = gauss_strains<T>(geo_, form_, xd, field, K > 24 ? a.data() : nullptr);
+    return gauss_strains<T>(geo_, form_, xd, field,
+                            K > 24 && alpha != nullptr ? a.data() : nullptr);
+  }
+
+  // ADDS the gradient of W (24 node rows, then the EAS rows) into out.
+  template <int K>
+  void internal_forces(const std::array<V3<double>, 4>& x,
+                       const std::array<M3<double>, 4>& R, const double* alpha,
+                       double* out) const {
+    const auto e = strain_duals<K, double>(x, R, alpha);
     for (std::size_t q = 0; q < 4; ++q) {
-      Eigen::Matrix<S, 12, 1> ev;
+      Strain<double> ev;
       for (int i = 0; i < 12; ++i) ev[i] = e[q][i].val;
-      const Eigen::Matrix<S, 12, 1> sigma = D_.cast<S>() * ev;
+      const Strain<double> sigma = D_ * ev;
       const double w = geo_.gauss[q].det_J;
       for (int c = 0; c < K; ++c) {
-        S acc(0.0);
+        double acc = 0.0;
         for (int i = 0; i < 12; ++i) acc += e[q][i].grad[c] * sigma[i];
         out[c] += w * acc;
       }
     }
   }
 
-  // alpha dF/dy of the internal forces: the K columns they depend on (x, theta of each
-  // node, the EAS parameters), kChunk at a time through an outer dual.
+  // alpha dF/dy of the internal forces F = sum_gp w B^T sigma, B = de/dq:
+  //   dF/dq = sum_gp w B^T D B  +  sum_gp w (dB/dq)^T sigma  (material + geometric).
+  // The material part takes one first-order pass. The strains are affine in the
+  // positions and the EAS parameters at fixed rotations, so the geometric part has no
+  // position-position or EAS entries, and its rotation-position block is the transpose
+  // of the position-rotation one (mixed partials of e(x, exp(theta) R) commute). Only
+  // its 12 rotation columns need the nested dual, kChunk at a time, over the 24 node
+  // directions with sigma held fixed; the rotation-rotation block keeps the
+  // non-symmetry of spatial increments away from equilibrium.
   template <int K>
   void stiffness(const alula::Eval& e, double alpha,
                  const alula::JacobianWriter& jw) const {
-    using S = Dual<kChunk>;
-    std::array<V3<S>, 4> x;
-    std::array<M3<S>, 4> R;
-    std::array<S, kEasParameters> q{};
-    auto reset = [&] {
-      for (std::size_t n = 0; n < 4; ++n)
-        for (int i = 0; i < 3; ++i) {
-          x[n][i] = S(e.nodes[n].x[i]);
-          for (int j = 0; j < 3; ++j) R[n](i, j) = S(e.nodes[n].R(i, j));
+    const auto [x, R] = pose(e);
+    const double* q_eas = K > 24 ? e.q.data() : nullptr;
+    Eigen::Matrix<double, K, K> Kt = Eigen::Matrix<double, K, K>::Zero();
+    std::array<Strain<double>, 4> sigma;
+    {
+      const auto eg = strain_duals<K, double>(x, R, q_eas);
+      Eigen::Matrix<double, 12, K> B;
+      for (std::size_t q = 0; q < 4; ++q) {
+        Strain<double> ev;
+        for (int i = 0; i < 12; ++i) {
+          ev[i] = eg[q][i].val;
+          B.row(i) = eg[q][i].grad.transpose();
         }
-      if constexpr (K > 24)
-        for (int k = 0; k < kEasParameters; ++k)
-          q[static_cast<std::size_t>(k)] = S(e.q[static_cast<std::size_t>(k)]);
-    };
-    // Local column of inner direction c (6 per node -> 12 per node in the ABI).
+        sigma[q] = D_ * ev;
+        Kt.noalias() += geo_.gauss[q].det_J * (B.transpose() * (D_ * B));
+      }
+    }
+    using S = Dual<kChunk>;
+    std::array<V3<S>, 4> xs;
+    std::array<M3<S>, 4> Rs;
+    for (std::size_t n = 0; n < 4; ++n)
+      for (int i = 0; i < 3; ++i) {
+        xs[n][i] = S(x[n][i]);
+        for (int j = 0; j < 3; ++j) Rs[n](i, j) = S(R[n](i, j));
+      }
+    static_assert(12 % kChunk == 0, "rotation columns come in whole chunks");
+    for (int r0 = 0; r0 < 12; r0 += kChunk) {
+      for (int j = 0; j < kChunk; ++j) {
+        const auto n = static_cast<std::size_t>((r0 + j) / 3);
+        const int k = (r0 + j) % 3;
+        for (int m = 0; m < 3; ++m) {
+          const Vec3 d = Vec3::Unit(k).cross(R[n].col(m));
+          for (int i = 0; i < 3; ++i) Rs[n](i, m).grad[j] = d[i];
+        }
+      }
+      const auto eg = strain_duals<24, S>(xs, Rs, nullptr);
+      for (int j = 0; j < kChunk; ++j) {
+        const int col = 6 * ((r0 + j) / 3) + 3 + (r0 + j) % 3;
+        for (int c = 0; c < 24; ++c) {
+          double g = 0.0;
+          for (std::size_t q = 0; q < 4; ++q) {
+            double acc = 0.0;
+            for (int i = 0; i < 12; ++i) acc += eg[q][i].grad[c].grad[j] * sigma[q][i];
+            g += geo_.gauss[q].det_J * acc;
+          }
+          Kt(c, col) += g;
+          if (c % 6 < 3) Kt(col, c) += g;  // rotation row, position column
+        }
+      }
+      for (std::size_t n = 0; n < 4; ++n)
+        for (int i = 0; i < 3; ++i)
+          for (int m = 0; m < 3; ++m) Rs[n](i, m).grad.setZero();
+    }
+    // Rows: node rows (6 per node, same as the ABI) then the EAS rows at 24; columns:
+    // 12 per node in the ABI (x, theta, v, w), the internal unknowns at 48.
     auto column = [](int c) -> alula_index {
       return c < 24 ? 12 * (c / 6) + c % 6 : 48 + (c - 24);
     };
-    std::array<S, K> out;
-    Eigen::Matrix<double, K, kChunk> block;
-    for (int c0 = 0; c0 < K; c0 += kChunk) {
-      reset();
-      const int nc = std::min(kChunk, K - c0);
-      for (int j = 0; j < nc; ++j) {
-        const int c = c0 + j;
-        if (c < 24) {
-          const auto n = static_cast<std::size_t>(c / 6);
-          const int k = c % 6;
-          if (k < 3) {
-            x[n][k].grad[j] = alpha;
-          } else {
-            M3<double> Rv = e.nodes[n].R;
-            for (int m = 0; m < 3; ++m) {
-              const Vec3 d = Vec3::Unit(k - 3).cross(Rv.col(m));
-              for (int i = 0; i < 3; ++i) R[n](i, m).grad[j] = alpha * d[i];
-            }
-          }
-        } else {
-          q[static_cast<std::size_t>(c - 24)].grad[j] = alpha;
-        }
-      }
-      out.fill(S(0.0));
-      internal_forces<K, S>(x, R, K > 24 ? q.data() : nullptr, out.data());
-      for (int j = 0; j < nc; ++j)
-        for (int r = 0; r < K; ++r)
-          block(r, j) = out[static_cast<std::size_t>(r)].grad[j];
-      // Rows: node rows (6 per node, same as the ABI) then the EAS rows at 24.
-      for (int j = 0; j < nc; ++j) {
-        const alula_index col = column(c0 + j);
-        for (int r = 0; r < K; ++r)
-          if (block(r, j) != 0.0) jw.add(r, col, block(r, j));
-      }
-    }
+    for (int c = 0; c < K; ++c)
+      for (int r = 0; r < K; ++r)
+        if (Kt(r, c) != 0.0) jw.add(r, column(c), alpha * Kt(r, c));
   }
 
   // ADDS the inertia forces of every node.

@@ -9,6 +9,9 @@ class NanAfter {
  public:
   static constexpr const char* doc = "Residual becomes NaN at t >= t_nan (tests only).";
   static constexpr const char* example = R"({"node": "n0", "t_nan": 1.0})";
+  // Evaluated serially by the kernel (tests/unit/test_parallel_assembly.cpp checks the
+  // opt-out).
+  static constexpr bool concurrent = false;
   static void declare(alula::ParamSpec& p) {
     p.node("node", "the node");
     p.real("t_nan", "s", "time from which the residual is NaN");

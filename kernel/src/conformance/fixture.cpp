@@ -57,6 +57,7 @@ std::string flag_names(uint32_t flags) {
   add(ALULA_FLAG_OBJECTIVE, "OBJECTIVE");
   add(ALULA_FLAG_BALANCED, "BALANCED");
   add(ALULA_FLAG_CONTINUUM, "CONTINUUM");
+  add(ALULA_FLAG_CONCURRENT, "CONCURRENT");
   return s.empty() ? "none" : s;
 }
 

@@ -1,7 +1,10 @@
 #include "alula/kernel/solver/assembler.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/solver/quaternion.hpp"
@@ -50,6 +53,38 @@ void check_status(const Instance& inst, alula_status s, const alula_message& msg
 Assembler::Assembler(Model& m, const DofMap& d, BlockFilter filter) : m_(m), dofs_(d) {
   build_blocks(filter);
   build_pattern();
+  // Level-0 blocks of concurrent types may be evaluated in parallel: each has its own
+  // buffers and instance. A GGL constraint's level-1 block shares the instance of its
+  // level-0 block, so it stays serial, as do the types that do not declare the flag.
+  for (std::size_t k = 0; k < blocks_.size(); ++k) {
+    const Block& b = blocks_[k];
+    const bool concurrent = (b.inst->type->decl->flags & ALULA_FLAG_CONCURRENT) != 0;
+    (concurrent && b.level == 0 ? parallel_ : serial_).push_back(k);
+  }
+  errors_.resize(parallel_.size());
+}
+
+template <class Work>
+void Assembler::for_each_block(Work&& work) {
+  const auto n = static_cast<long>(parallel_.size());
+  if (n < 2 || omp_get_max_threads() < 2) {
+    for (Block& b : blocks_) work(b);
+    return;
+  }
+  std::fill(errors_.begin(), errors_.end(), nullptr);
+  // Dynamic chunks: the blocks' costs differ by orders of magnitude (a shell against a
+  // gravity load).
+#pragma omp parallel for schedule(dynamic, 8)
+  for (long k = 0; k < n; ++k) {
+    try {
+      work(blocks_[parallel_[static_cast<std::size_t>(k)]]);
+    } catch (...) {
+      errors_[static_cast<std::size_t>(k)] = std::current_exception();
+    }
+  }
+  for (const std::exception_ptr& e : errors_)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t k : serial_) work(blocks_[k]);
 }
 
 void Assembler::build_blocks(BlockFilter filter) {
@@ -249,24 +284,28 @@ void Assembler::residual(const EvalContext& ctx, double* F) {
       for (int c = 0; c < 4; ++c) F[nd.rot + c] = r[c];
     }
   }
-  for (Block& b : blocks_) {
-    load_inputs(b, ctx);
-    const int level = (b.level == 0 && b.inst->kind() == ALULA_KIND_CONSTRAINT)
-                          ? ctx.constraint_level
-                          : b.level;
-    const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, level);
-    b.f.setZero();
-    alula_message msg{};
-    check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg), msg,
-                 "residual", ctx);
-    if (!b.f.allFinite())
-      throw HookError(ALULA_FATAL, b.inst->describe() + ": residual is not finite (t = " +
-                                       std::to_string(ctx.t) +
-                                       ", lambda = " + std::to_string(ctx.lambda) + ")");
-    transform_rows(b, ctx, false);
+  for_each_block([&](Block& b) { block_residual(b, ctx); });
+  // Serial, in block order: the sums do not depend on the number of threads.
+  for (const Block& b : blocks_)
     for (std::size_t r = 0; r < b.row_target.size(); ++r)
       F[b.row_target[r]] += b.f_tr[static_cast<alula_index>(r)];
-  }
+}
+
+void Assembler::block_residual(Block& b, const EvalContext& ctx) {
+  load_inputs(b, ctx);
+  const int level = (b.level == 0 && b.inst->kind() == ALULA_KIND_CONSTRAINT)
+                        ? ctx.constraint_level
+                        : b.level;
+  const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, level);
+  b.f.setZero();
+  alula_message msg{};
+  check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg), msg,
+               "residual", ctx);
+  if (!b.f.allFinite())
+    throw HookError(ALULA_FATAL, b.inst->describe() + ": residual is not finite (t = " +
+                                     std::to_string(ctx.t) +
+                                     ", lambda = " + std::to_string(ctx.lambda) + ")");
+  transform_rows(b, ctx, false);
 }
 
 void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta,
@@ -274,35 +313,8 @@ void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta,
   ++stats_.jacobian_evaluations;
   std::fill(values, values + nnz(), 0.0);
   const bool dyn = dofs_.dynamic();
-  for (Block& b : blocks_) {
-    load_inputs(b, ctx);
-    // Jacobians are of level 0 (and 1 for GGL's mu block); a static-layout projection
-    // of level-1/2 rows uses G = the level-0 gradient, which is their d/du and d/da.
-    const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, b.level);
-    call_jacobian(b, ev, alpha, beta, ctx);
-    if (dyn) {
-      // Rotation columns: theta_delta = (2/|q|^2) E(q) delta_q.
-      for (alula_index k = 0; k < b.inst->info.n_nodes; ++k) {
-        const NodeDofs& nd = dofs_.nodes[static_cast<std::size_t>(b.inst->info.nodes[k])];
-        const Eigen::Vector4d q = Eigen::Map<const Eigen::Vector4d>(ctx.y + nd.rot);
-        b.J_chain.middleCols(13 * k + 3, 4) =
-            b.J.middleCols(12 * k + 3, 3) * quat::tangent_of(q);
-      }
-    }
-    chain_columns(b);
-    transform_rows(b, ctx, true);
-    if (b.level == 1) {
-      // d(1/2 Xi(q) m)/dq = 1/2 Omega_L(m), m the reaction moment of mu.
-      b.f.setZero();
-      alula_message msg2{};
-      check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg2),
-                   msg2, "residual", ctx);
-      for (alula_index k = 0; k < b.inst->info.n_nodes; ++k)
-        b.J_tr.block(7 * k + 3, 13 * k + 3, 4, 4) +=
-            alpha * 0.5 * quat::omega_left(b.f.segment<3>(6 * k + 3));
-    }
-    scatter(b, values);
-  }
+  for_each_block([&](Block& b) { block_jacobian(b, ctx, alpha, beta); });
+  for (const Block& b : blocks_) scatter(b, values);
   if (dyn) {
     for (std::size_t n = 0; n < dofs_.nodes.size(); ++n) {
       const NodeDofs& nd = dofs_.nodes[n];
@@ -321,6 +333,37 @@ void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta,
       for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 4; ++i) values[s.qw[i + 4 * j]] += qw(i, j);
     }
+  }
+}
+
+void Assembler::block_jacobian(Block& b, const EvalContext& ctx, double alpha,
+                               double beta) {
+  const bool dyn = dofs_.dynamic();
+  load_inputs(b, ctx);
+  // Jacobians are of level 0 (and 1 for GGL's mu block); a static-layout projection
+  // of level-1/2 rows uses G = the level-0 gradient, which is their d/du and d/da.
+  const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, b.level);
+  call_jacobian(b, ev, alpha, beta, ctx);
+  if (dyn) {
+    // Rotation columns: theta_delta = (2/|q|^2) E(q) delta_q.
+    for (alula_index k = 0; k < b.inst->info.n_nodes; ++k) {
+      const NodeDofs& nd = dofs_.nodes[static_cast<std::size_t>(b.inst->info.nodes[k])];
+      const Eigen::Vector4d q = Eigen::Map<const Eigen::Vector4d>(ctx.y + nd.rot);
+      b.J_chain.middleCols(13 * k + 3, 4) =
+          b.J.middleCols(12 * k + 3, 3) * quat::tangent_of(q);
+    }
+  }
+  chain_columns(b);
+  transform_rows(b, ctx, true);
+  if (b.level == 1) {
+    // d(1/2 Xi(q) m)/dq = 1/2 Omega_L(m), m the reaction moment of mu.
+    b.f.setZero();
+    alula_message msg2{};
+    check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg2),
+                 msg2, "residual", ctx);
+    for (alula_index k = 0; k < b.inst->info.n_nodes; ++k)
+      b.J_tr.block(7 * k + 3, 13 * k + 3, 4, 4) +=
+          alpha * 0.5 * quat::omega_left(b.f.segment<3>(6 * k + 3));
   }
 }
 

@@ -180,9 +180,11 @@ TEST(Gravity, EnergyIsConservedWithARigidBody) {
   EXPECT_LE(std::abs(dE), 1e-7 * power) << dE;
 }
 
-TEST(Gravity, DeclaresNoFlags) {
+// Gravity is not balanced, not objective, not invariant: of the physics flags it
+// declares none; like every SDK type it may be evaluated concurrently.
+TEST(Gravity, DeclaresNoPhysicsFlags) {
   ModelFixture f = fixture();
-  EXPECT_EQ(f.instance("set").flags(), 0u);
+  EXPECT_EQ(f.instance("set").flags(), ALULA_FLAG_CONCURRENT);
 }
 
 TEST(Gravity, RefusesInconsistentParameters) {

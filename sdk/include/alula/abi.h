@@ -99,6 +99,9 @@ typedef enum alula_kind {
 #define ALULA_FLAG_CONTINUUM                                                   \
   0x10u /* an element of a continuum: the relative rotations of its nodes stay \
            below a half turn, so conformance states rotate its nodes together */
+#define ALULA_FLAG_CONCURRENT                                                  \
+  0x20u /* type flag: hooks of DISTINCT instances may run at the same time (no \
+           shared mutable state); one instance is never entered twice at once */
 
 /* ------------------------------------------------------------------- parameters */
 

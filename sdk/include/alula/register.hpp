@@ -146,6 +146,10 @@ concept HasFlags = requires {
   T::flags;
 };
 template <class T>
+concept HasConcurrent = requires {
+  { T::concurrent } -> std::convertible_to<bool>;
+};
+template <class T>
 concept HasExample = requires {
   T::example;
 };
@@ -497,6 +501,14 @@ void register_type(const char* name) {
     r.decl.flags = T::flags;
   else
     r.decl.flags = 0;
+  // The SDK's hooks are const member functions of the instance, so distinct instances
+  // share no mutable state: concurrent unless the type says `concurrent = false`
+  // (e.g. it keeps a static cache).
+  if constexpr (HasConcurrent<T>) {
+    if (T::concurrent) r.decl.flags |= ALULA_FLAG_CONCURRENT;
+  } else {
+    r.decl.flags |= ALULA_FLAG_CONCURRENT;
+  }
   r.decl.doc = r.doc.c_str();
   r.decl.n_params = static_cast<alula_index>(r.spec.decls().size());
   r.decl.params = r.spec.decls().data();

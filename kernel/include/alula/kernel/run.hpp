@@ -12,6 +12,7 @@ struct RunOptions {
   std::string config;
   std::filesystem::path output_dir;    // empty: ./out/<config stem>
   std::vector<std::string> overrides;  // "/json/pointer=value"
+  int threads = 0;                     // assembly threads; 0: OpenMP's default
 };
 
 int command_run(const RunOptions& o);

@@ -14,7 +14,8 @@
 
 namespace alula::config {
 
-// Ids are 0, 1, 2, ... in order of compilation. Single-threaded; eval does not allocate.
+// Ids are 0, 1, 2, ... in order of compilation. eval is thread-safe (one lock per entry) and
+// does not allocate.
 // Movable (ids and evaluation survive a move), not copyable.
 class ExpressionTable {
  public:

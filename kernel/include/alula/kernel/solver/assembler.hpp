@@ -11,9 +11,15 @@
 //   1/2 Xi(q); index 3: constraint rows times cj),
 // and adds the result at precomputed CSC slots. The kernel's own kinematic rows are
 // added the same way.
+//
+// Threads: the blocks of types declaring ALULA_FLAG_CONCURRENT are evaluated in
+// parallel (OpenMP, omp_get_max_threads() threads), each into its own buffers; the
+// scatter that follows is serial and in block order, so F and J are bitwise the same
+// for any number of threads.
 #pragma once
 
 #include <Eigen/Core>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -87,6 +93,12 @@ class Assembler {
     Eigen::MatrixXd J, J_chain, J_tr;
   };
   void build_blocks(BlockFilter filter);
+  // work(block) for every block: the concurrent ones in parallel, then the others.
+  // The first exception (in block order among the parallel ones) is rethrown.
+  template <class Work>
+  void for_each_block(Work&& work);
+  void block_residual(Block& b, const EvalContext& ctx);
+  void block_jacobian(Block& b, const EvalContext& ctx, double alpha, double beta);
   void build_pattern();
   void load_inputs(Block& b, const EvalContext& ctx);
   void chain_columns(Block& b, bool velocity_columns = false);
@@ -98,6 +110,8 @@ class Assembler {
   Model& m_;
   DofMap dofs_;
   std::vector<Block> blocks_;
+  std::vector<std::size_t> parallel_, serial_;  // block indices
+  std::vector<std::exception_ptr> errors_;      // per parallel block
   std::vector<alula_index> col_ptr_, row_idx_, diagonal_;
   // Kernel kinematic entries (dynamic), per node: slots of the 3x3 (x,x), (x,v), the
   // 4x4 (q,q) and 4x3 (q,w) blocks, col-major.

@@ -73,27 +73,29 @@ foreach(_p ${_all_plugins})
   endif()
 endforeach()
 
-# Every config under configs/ runs through `alula run`. The long ones (the fine meshes
-# of the Sze 2004 benchmarks, the full flapping runs) are labelled "full": CI runs their
-# coarse variants, `ctest -L full` the rest; their validation tests check the results.
-set(ALULA_FULL_CONFIGS
-  sze2004.sze33_10x80 sze2004.sze35_24x36 sze2004.sze36_48x48)
+# Every config under configs/ runs through `alula run`, except those a validation test
+# already runs (the long Sze 2004 paths: running them twice would double the cost).
+# The fine meshes among them are checked by test_*_full.cpp (label "full"): CI runs the
+# coarse variants, `ctest -L full` the rest.
+set(ALULA_CONFIGS_RUN_BY_TESTS
+  sze2004.sze33_6x30 sze2004.sze33_10x80 sze2004.sze35_16x24 sze2004.sze35_24x36
+  sze2004.sze36_40x40 sze2004.sze36_48x48 sze2004.sze36_40x40_displacement)
 file(GLOB_RECURSE _configs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.json)
 foreach(_cfg ${_configs})
   file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR}/configs ${_cfg})
   string(REPLACE "/" "." _tname ${_rel})
   string(REPLACE ".json" "" _tname ${_tname})
+  if(_tname IN_LIST ALULA_CONFIGS_RUN_BY_TESTS)
+    continue()
+  endif()
   add_test(NAME config.${_tname}
     COMMAND alula run ${_cfg} -o ${CMAKE_BINARY_DIR}/test_output/${_tname})
-  if(_tname IN_LIST ALULA_FULL_CONFIGS)
-    set_tests_properties(config.${_tname} PROPERTIES LABELS "validation;full" RUN_SERIAL TRUE)
-  else()
-    set_tests_properties(config.${_tname} PROPERTIES LABELS validation ${ALULA_TEST_ENV})
-  endif()
+  set_tests_properties(config.${_tname} PROPERTIES LABELS validation ${ALULA_TEST_ENV})
 endforeach()
 
 # Validation: published or analytic results of configs run through `alula run`.
-# test_*_full.cpp hold the checks of the long runs (label "full", run alone).
+# test_*_full.cpp hold the checks of the long runs: label "full" only (not "validation",
+# which CI runs), one at a time.
 file(GLOB _validation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/test_*.cpp)
 foreach(_src ${_validation_tests})
   get_filename_component(_name ${_src} NAME_WE)
@@ -107,7 +109,7 @@ foreach(_src ${_validation_tests})
     ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(${_name} alula alula_all_plugins)
   if(_name MATCHES "_full$")
-    gtest_discover_tests(${_name} PROPERTIES LABELS "validation;full" RUN_SERIAL TRUE
+    gtest_discover_tests(${_name} PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 14400
       DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${_name} PROPERTIES LABELS validation ${ALULA_TEST_ENV}

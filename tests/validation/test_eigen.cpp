@@ -4,8 +4,11 @@
 // with its 8x1 mesh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
+#include <vector>
 
 #include "run_alula.hpp"
 
@@ -45,4 +48,110 @@ TEST(Eigen, CantileverFirstBendingFrequency) {
   EXPECT_GT(std::abs(p.at("tip_z")[0]), 100.0 * std::abs(p.at("tip_y")[0]));
   EXPECT_GT(std::abs(p.at("tip_y")[2]), 10.0 * std::abs(p.at("tip_z")[2]));
   EXPECT_NEAR(f[2].get<double>() / 100.0, 1.0, 0.005);
+}
+
+// The seed's other route to the same frequency (2.4.1): the response of the struck
+// cantilever integrated by IDA (configs/eigen/cantilever_8x1_free_vibration.json: a
+// smooth tip pulse of 0.05 s, then free vibration). The frequency is the number of
+// periods between the first and last downward zero crossings of the tip after the
+// pulse, over their time span (10 periods, crossing times interpolated linearly
+// between steps of at most 1 ms). Issue limit: 0.1% of the direct value; BDF2's period
+// error at the steps IDA takes (~0.6 ms, 170 per period) is about 0.03%.
+TEST(Eigen, FreeVibrationFrequencyMatchesTheDirectEigenanalysis) {
+  const fs::path direct = scratch_dir("eigen") / "direct";
+  const fs::path response = scratch_dir("eigen") / "response";
+  ASSERT_EQ(run_alula("run " + config_path("eigen/cantilever_8x1.json") + " -o " +
+                      direct.string())
+                .exit_code,
+            0);
+  const RunResult r =
+      run_alula("run " + config_path("eigen/cantilever_8x1_free_vibration.json") +
+                " -o " + response.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(read_summary(response)["status"], "ok");
+  const double f_direct =
+      read_summary(direct)["eigen"]["frequencies_hz"][0].get<double>();
+  const auto p = read_probes(response);
+  const auto& t = p.at("t");
+  const auto& z = p.at("tip");
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] > 0.1 && z[i - 1] > 0.0 && z[i] <= 0.0)
+      crossings.push_back(t[i - 1] + z[i - 1] / (z[i - 1] - z[i]) * (t[i] - t[i - 1]));
+  ASSERT_GE(crossings.size(), 10u);
+  const double f_response =
+      static_cast<double>(crossings.size() - 1) / (crossings.back() - crossings.front());
+  std::cout << "  from the response " << f_response << " Hz, direct " << f_direct
+            << " Hz (seed: 10.0315 and 10.0355)\n";
+  RecordProperty("response_frequency_hz", std::to_string(f_response));
+  EXPECT_NEAR(f_response / f_direct, 1.0, 1e-3);
+  // The amplitude stays in the linear range the comparison assumes (below 1e-3 of L).
+  double amplitude = 0.0;
+  for (double v : z) amplitude = std::max(amplitude, std::abs(v));
+  EXPECT_LT(amplitude, 1e-3 * 10.0);
+  EXPECT_GT(amplitude, 1e-5);
+}
+
+namespace {
+
+nlohmann::json eigen_of(const std::string& config, const std::string& name,
+                        const std::string& extra) {
+  const fs::path out = scratch_dir("eigen") / name;
+  const RunResult r = run_alula("run " + config_path("eigen/" + config) + " -o " +
+                                out.string() + " " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = read_summary(out);
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_EQ(s["eigen"]["about"], "static");
+  return s["eigen"];
+}
+
+}  // namespace
+
+// Modes about a static equilibrium: the simply supported strip under an axial end load
+// T has f1^2 = f0^2 (1 + T / P_cr) by beam theory (the mode stays a half sine). The
+// ratio to the unloaded frequency cancels the mass and bending discretisation; what is
+// left is the geometric stiffness's, which converges as h^2 (measured: -0.25% on 16x1,
+// -0.07% on 32x1 under T = P_cr): 0.3% on 32x1.
+TEST(Eigen, AxialPrestressShiftsTheBendingFrequencyAsBeamTheory) {
+  const std::string cfg = "prestressed_strip_32x1.json";
+  const double f0 =
+      eigen_of(cfg, "strip0", "--set /constants/ratio=0")["frequencies_hz"][0]
+          .get<double>();
+  const double ft =
+      eigen_of(cfg, "strip_t", "--set /constants/ratio=1")["frequencies_hz"][0]
+          .get<double>();
+  const double fc =
+      eigen_of(cfg, "strip_c", "--set /constants/ratio=-0.5")["frequencies_hz"][0]
+          .get<double>();
+  std::cout << "  simply supported strip: f0 " << f0 << " Hz, tension P_cr " << ft
+            << " Hz, compression P_cr/2 " << fc << " Hz\n";
+  // Unloaded: the simply supported beam, (pi / 1.8751)^2 times the 10 Hz cantilever.
+  EXPECT_NEAR(f0 / (10.0 * std::pow(std::numbers::pi / 1.8751, 2)), 1.0, 0.005);
+  EXPECT_NEAR(ft / f0, std::sqrt(2.0), 0.003 * std::sqrt(2.0));
+  EXPECT_NEAR(fc / f0, std::sqrt(0.5), 0.003 * std::sqrt(0.5));
+}
+
+// A non-symmetric prestressed problem: Beck's column (cantilever under a compressive
+// tangential follower force). The straight state stays an equilibrium; the two lowest
+// bending frequencies approach each other and merge into a complex (flutter) pair at
+// P_f = 20.05 E I / L^2 (Beck 1952). Bracket: real and distinct at 0.95 P_f, a complex
+// pair at 1.05 P_f (the 32x1 mesh and its lumped rotary inertia move P_f by well under
+// 5%).
+TEST(Eigen, BecksColumnFluttersAtTheClassicalLoad) {
+  const std::string cfg = "beck_column_32x1.json";
+  const auto below = eigen_of(cfg, "beck_below", "--set /constants/ratio=0.95");
+  const auto above = eigen_of(cfg, "beck_above", "--set /constants/ratio=1.05");
+  EXPECT_EQ(below["solver"], "general");  // the follower load makes K non-symmetric
+  EXPECT_GT(below["stiffness_asymmetry"].get<double>(), 1e-6);
+  EXPECT_LT(below["largest_imaginary_part"].get<double>(), 1e-8);
+  const double b1 = below["frequencies_hz"][0].get<double>(),
+               b2 = below["frequencies_hz"][1].get<double>();
+  EXPECT_GT(b2 - b1, 0.1 * b1);  // still two distinct bending modes
+  EXPECT_GT(above["largest_imaginary_part"].get<double>(), 1e-2);
+  const double a1 = above["frequencies_hz"][0].get<double>(),
+               a2 = above["frequencies_hz"][1].get<double>();
+  EXPECT_NEAR(a1, a2, 1e-9 * a1);  // the pair shares its real part
+  std::cout << "  Beck's column: " << b1 << ", " << b2 << " Hz at 0.95 P_f; pair at "
+            << a1 << " Hz at 1.05 P_f\n";
 }

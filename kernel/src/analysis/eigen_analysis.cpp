@@ -1,7 +1,8 @@
-// Eigenanalysis about the reference configuration, dense (models up to a few thousand
-// unknowns; the sparse shift-invert path for large models is still to come).
+// Eigenanalysis about the reference configuration or a static equilibrium (`about:
+// static`: prestress), dense (models up to a few thousand unknowns; the sparse
+// shift-invert path for large models is still to come).
 //
-// The static layout gives, at the reference,
+// The static layout gives, at the reference or the equilibrium,
 //   K = dF/dy                 (node unknowns x, theta; internal unknowns; multipliers)
 //   M = dF/d(a, w_dot)        (the node block of the acceleration Jacobian)
 //   G = dg/du                 (the constraints' rows of K)
@@ -11,12 +12,15 @@
 //      K_uu - K_uq K_qq^-1 K_qu; they carry no mass;
 //   3. massless directions of Z^T M Z (rotations without rotary inertia) are condensed
 //      the same way in the eigenbasis of the reduced mass;
-//   4. the symmetric standard problem M^-1/2 K M^-1/2 w = omega^2 w (Eigen's
-//      SelfAdjointEigenSolver). K is symmetrised: at an unstressed reference it is
-//      symmetric, and the asymmetry found is reported.
+//   4. the standard problem M^-1/2 K M^-1/2 w = omega^2 w: at the unstressed reference
+//      K is symmetric and is symmetrised (Eigen's SelfAdjointEigenSolver; the asymmetry
+//      found is reported); prestressed, K is in general not symmetric (the tangent
+//      for spatial rotation increments under stress) and the general EigenSolver
+//      takes it as it is, omega^2 the real parts.
 // Frequencies (Hz) go to summary.json (section "eigen") and eigen.csv; the mode shapes
 // are the output points "mode" = 1, 2, ... (probe rows, VTU frames).
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -63,9 +67,33 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   const auto t0 = std::chrono::steady_clock::now();
   Model& m = *b.model;
   const int modes = b.analysis.params.value("modes", 10);
+  const bool prestressed = b.analysis.params.value("about", std::string()) == "static";
   m.reset_state_to_reference();
   m.time = 0.0;
   m.lambda = 0.0;
+  if (prestressed) {
+    // The equilibrium at lambda = 1 by the static solver (load stepping with this
+    // analysis's 'steps'); it leaves the model in that state.
+    std::filesystem::create_directories(dir / "static");
+    const AnalysisResult s = run_static(b, dir / "static");
+    if (!s.ok) {
+      r.ok = false;
+      r.reason = "eigen: the static solve for the prestressed state failed: " + s.reason;
+      r.where = s.where;
+      return r;
+    }
+    r.details["static"] = s.statistics;
+    m.lambda = 1.0;
+  }
+  // The state the modes are about (the reference, or the static equilibrium), to
+  // which each mode shape is added for output.
+  const std::vector<alula_node_state> base_nodes = m.state;
+  std::vector<std::vector<double>> base_q;
+  for (const auto& inst : m.instances) base_q.push_back(inst->q);
+  auto restore_base = [&] {
+    m.state = base_nodes;
+    for (std::size_t k = 0; k < m.instances.size(); ++k) m.instances[k]->q = base_q[k];
+  };
   const DofMap dofs = DofMap::build(m, Layout::Static);
   Assembler A(m, dofs);
   const alula_index n = A.n();
@@ -78,7 +106,7 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   }
   EvalContext ctx;
   ctx.analysis = ALULA_ANALYSIS_STATIC;
-  ctx.lambda = 0.0;
+  ctx.lambda = m.lambda;
   Eigen::VectorXd vals(A.nnz());
   try {
     A.jacobian(ctx, 1.0, 0.0, vals.data());
@@ -125,7 +153,11 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   Eigen::MatrixXd Kr = Z.transpose() * Ku * Z, Mr = Z.transpose() * Mu * Z;
   const double asym = (Kr - Kr.transpose()).cwiseAbs().maxCoeff() /
                       std::max(1e-300, Kr.cwiseAbs().maxCoeff());
-  Kr = 0.5 * (Kr + Kr.transpose()).eval();
+  // At the unstressed reference K is symmetric up to rounding: symmetrise and use the
+  // symmetric solver. A prestressed K is not (spatial rotation increments under
+  // stress, follower loads): keep it and use the general one.
+  const bool general = prestressed && asym > 1e-10;
+  if (!general) Kr = 0.5 * (Kr + Kr.transpose()).eval();
   Mr = 0.5 * (Mr + Mr.transpose()).eval();
   // 3. Massless directions condensed in the eigenbasis of the reduced mass.
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> me(Mr);
@@ -140,7 +172,36 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   for (std::size_t k = 0; k < massive.size(); ++k)
     s[static_cast<Eigen::Index>(k)] = 1.0 / std::sqrt(me.eigenvalues()[massive[k]]);
   const Eigen::MatrixXd H = s.asDiagonal() * Kc * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H + H.transpose()));
+  // Eigenpairs of H, ascending omega^2. The general solver's may be complex: a
+  // conservative state gives real ones up to rounding, a non-conservative load (a
+  // follower force) complex pairs past its flutter load. The frequency reported is
+  // sqrt(Re omega^2) / 2 pi, and the largest |Im omega^2| / |omega^2| among the
+  // reported modes goes to summary.json.
+  Eigen::VectorXd w2s;
+  Eigen::MatrixXd vecs;
+  double imaginary = 0.0;
+  if (!general) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (H + H.transpose()));
+    w2s = es.eigenvalues();
+    vecs = es.eigenvectors();
+  } else {
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(H);
+    const Eigen::VectorXcd ev = es.eigenvalues();
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(ev.size()));
+    for (Eigen::Index k = 0; k < ev.size(); ++k) order[static_cast<std::size_t>(k)] = k;
+    std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index c) {
+      return ev[a].real() < ev[c].real();
+    });
+    w2s.resize(ev.size());
+    vecs.resize(H.rows(), ev.size());
+    for (Eigen::Index k = 0; k < ev.size(); ++k) {
+      const Eigen::Index j = order[static_cast<std::size_t>(k)];
+      w2s[k] = ev[j].real();
+      if (k < modes)  // of the reported modes: |Im omega^2| / |omega^2|
+        imaginary = std::max(imaginary, std::abs(ev[j].imag()) / std::abs(ev[j]));
+      vecs.col(k) = es.eigenvectors().col(j).real().normalized();
+    }
+  }
   // Mode shapes: back through the condensations to the node unknowns, scaled so the
   // largest node displacement is a tenth of the model size (or the largest rotation
   // 0.1 rad when no node moves), written as the output points "mode" = 1, 2, ...
@@ -154,13 +215,13 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   std::ofstream csv(dir / "eigen.csv");
   csv << "mode,frequency_hz,omega2\n";
   csv.precision(12);
-  const int found = std::min<int>(modes, static_cast<int>(es.eigenvalues().size()));
+  const int found = std::min<int>(modes, static_cast<int>(w2s.size()));
   for (int k = 0; k < found; ++k) {
-    const double w2 = es.eigenvalues()[k];
+    const double w2 = w2s[k];
     const double f = std::sqrt(std::max(0.0, w2)) / (2.0 * std::numbers::pi);
     freqs.push_back(f);
     csv << k + 1 << "," << f << "," << w2 << "\n";
-    const Eigen::VectorXd ym = s.asDiagonal() * es.eigenvectors().col(k);
+    const Eigen::VectorXd ym = s.asDiagonal() * vecs.col(k);
     Eigen::VectorXd y = Eigen::VectorXd::Zero(me.eigenvalues().size());
     for (std::size_t j = 0; j < massive.size(); ++j)
       y[massive[j]] = ym[static_cast<Eigen::Index>(j)];
@@ -180,13 +241,17 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
     const double scale = xmax > 0.0 ? 0.1 * L / xmax : (tmax > 0.0 ? 0.1 / tmax : 0.0);
     Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
     for (Eigen::Index i = 0; i < nu; ++i) d[node[i]] = scale * u[i];
-    m.reset_state_to_reference();
+    restore_base();
     apply_static_increment(dofs, d.data(), 1.0, m);
     rec.write(static_cast<double>(k + 1));
   }
-  m.reset_state_to_reference();
+  restore_base();
   rec.done();
-  r.details = {{"frequencies_hz", freqs}, {"stiffness_asymmetry", asym}};
+  r.details["frequencies_hz"] = freqs;
+  r.details["stiffness_asymmetry"] = asym;
+  r.details["about"] = prestressed ? "static" : "reference";
+  r.details["solver"] = general ? "general" : "symmetric";
+  if (general) r.details["largest_imaginary_part"] = imaginary;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.statistics = {{"unknowns", n},

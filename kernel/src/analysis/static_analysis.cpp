@@ -65,6 +65,7 @@ class StaticSolver {
     path_ = p.value("path", std::string("load"));
     target_it_ = p.value("target_iterations", 5);
     max_steps_ = p.value("max_steps", 10000L);
+    max_increment_ = p.value("max_increment", 1000.0);
     if (path_ == "displacement") {
       const std::string node = p.value("control_node", std::string());
       const std::string comp = p.value("control_component", std::string("z"));
@@ -306,7 +307,8 @@ class StaticSolver {
     } else {
       ds = control_value_ / steps_;
     }
-    const double ds_max = 1e3 * std::abs(ds);  // a bound against runaway growth only
+    // Arc length: a bound against runaway growth (default), or a sampling density.
+    const double ds_max = (arc ? max_increment_ : 1000.0) * std::abs(ds);
     double control_done = 0.0;
     int cutbacks = 0;
     while (steps_done_ < max_steps_) {
@@ -545,6 +547,7 @@ class StaticSolver {
   std::string path_ = "load";
   int target_it_ = 5;
   long max_steps_ = 10000;
+  double max_increment_ = 1000.0;
   alula_index control_dof_ = -1;
   double control_value_ = 0.0;
   long iterations_ = 0, steps_done_ = 0;

@@ -82,6 +82,13 @@ const std::vector<AnalysisType>& analysis_types() {
       a.spec.integer("target_iterations", "arc length: Newton iterations a step aims at")
           .defaults(5.0)
           .range(1, 100);
+      a.spec
+          .real("max_increment", "",
+                "arc length: largest increment as a multiple of the first (which is "
+                "the tangent of a load step of 1/steps); 1 keeps the path sampled at "
+                "about 'steps' points per unit load")
+          .defaults(1000.0)
+          .min(1.0);
       a.spec.integer("max_steps", "arc length: step limit")
           .defaults(10000.0)
           .range(1, 1e9);
@@ -104,10 +111,20 @@ const std::vector<AnalysisType>& analysis_types() {
       AnalysisType a;
       a.name = "eigen";
       a.doc =
-          "Undamped modes about the reference: constraints eliminated (null space), "
-          "internal and massless unknowns condensed, dense symmetric solver; "
-          "frequencies to summary.json and eigen.csv.";
+          "Undamped modes about the reference or a static equilibrium (prestress): "
+          "constraints eliminated (null space), internal and massless unknowns "
+          "condensed, dense solver (symmetric, or general for a non-symmetric "
+          "prestressed stiffness); frequencies to summary.json and eigen.csv.";
       a.spec.integer("modes", "number of lowest modes reported")
+          .defaults(10.0)
+          .range(1, 1e6);
+      a.spec
+          .choice("about", "reference|static",
+                  "reference: the unloaded reference; static: the equilibrium at "
+                  "lambda = 1, found first by load stepping (its path is written to "
+                  "<output>/static/)")
+          .defaults("reference");
+      a.spec.integer("steps", "about static: load increments of the static solve")
           .defaults(10.0)
           .range(1, 1e6);
       t.push_back(std::move(a));

@@ -75,4 +75,36 @@ inline bool increasing(const std::vector<double>& x) {
   return true;
 }
 
+// The displacement-controlled path dc (the load point's column `load_point` imposed)
+// against the arc-length path arc, as functions of the load point's distance from the
+// reference (sign: +1 or -1 so that it increases), at every arc-length point up to the
+// arc path's first snap-back in that displacement (which a displacement control cannot
+// follow) or the end of dc. Tolerances: 1e-3 of full load in lambda and 0.5% of the
+// largest |other| for the column `other`, plus the interpolation error bound of dc
+// where the path turns sharply between two controlled points. Returns the number of
+// points compared.
+inline int expect_follows_arc_length(const Path& arc, const Path& dc,
+                                     const std::string& load_point,
+                                     const std::string& other, double sign) {
+  std::vector<double> s_dc, s_arc;
+  for (double a : dc.at(load_point)) s_dc.push_back(sign * a);
+  for (double a : arc.at(load_point)) s_arc.push_back(sign * a);
+  EXPECT_TRUE(increasing(s_dc));
+  double largest = 0.0;
+  for (double b : arc.at(other)) largest = std::max(largest, std::abs(b));
+  int compared = 0;
+  for (std::size_t i = 1; i < s_arc.size(); ++i) {
+    if (s_arc[i] <= s_arc[i - 1] || s_arc[i] > s_dc.back()) break;  // snap-back or end
+    const double s = s_arc[i];
+    EXPECT_NEAR(arc.at("lambda")[i], interpolate(s_dc, dc.at("lambda"), s),
+                1e-3 + interpolation_error(s_dc, dc.at("lambda"), s))
+        << "at " << load_point << " = " << arc.at(load_point)[i];
+    EXPECT_NEAR(arc.at(other)[i], interpolate(s_dc, dc.at(other), s),
+                5e-3 * largest + interpolation_error(s_dc, dc.at(other), s))
+        << "at " << load_point << " = " << arc.at(load_point)[i];
+    ++compared;
+  }
+  return compared;
+}
+
 }  // namespace alula::test

@@ -25,7 +25,7 @@ namespace {
 
 struct Comparison {
   double worst = 0.0;  // largest difference / largest magnitude, off the snap-through
-  double worst_snap = 0.0;  // the same at equal load-point displacement, on it
+  double worst_snap = 0.0;         // the same at equal load-point displacement, on it
   double worst_snap_lambda = 0.0;  // largest lambda difference there
   int compared = 0, in_snap = 0;
 };
@@ -55,8 +55,9 @@ Comparison compare(const Path& coarse, const Path& fine, const std::string& c,
       EXPECT_TRUE(monotonic) << "the coarse load point turns back: no equal-displacement "
                                 "comparison";
       const double s = sign * Pf[i];
-      r.worst_snap = std::max(
-          r.worst_snap, std::abs(interpolate(sc, coarse.at(c), s) - fine.at(c)[i]) / largest);
+      r.worst_snap =
+          std::max(r.worst_snap,
+                   std::abs(interpolate(sc, coarse.at(c), s) - fine.at(c)[i]) / largest);
       r.worst_snap_lambda =
           std::max(r.worst_snap_lambda, std::abs(interpolate(sc, Lc, s) - Lf[i]));
       ++r.in_snap;
@@ -113,21 +114,6 @@ TEST(Sze2004Meshes, PinchedCylinder48x48Against40x40) {
 TEST(Sze2004Meshes, PinchedCylinder40x40DisplacementControlMatchesArcLength) {
   const Path arc = run_sze("sze36_40x40");
   const Path dc = run_sze("sze36_40x40_displacement", "", false);
-  std::vector<double> s_dc, s_arc;
-  for (double a : dc.at("A")) s_dc.push_back(-a);
-  for (double a : arc.at("A")) s_arc.push_back(-a);
-  ASSERT_TRUE(increasing(s_dc));
-  double b_max = 0.0;
-  for (double b : arc.at("B")) b_max = std::max(b_max, std::abs(b));
-  int compared = 0;
-  for (std::size_t i = 1; i < s_arc.size(); ++i) {
-    if (s_arc[i] <= s_arc[i - 1] || s_arc[i] > s_dc.back()) break;
-    const double s = s_arc[i];
-    EXPECT_NEAR(arc.at("lambda")[i], interpolate(s_dc, dc.at("lambda"), s),
-                1e-3 + interpolation_error(s_dc, dc.at("lambda"), s));
-    EXPECT_NEAR(arc.at("B")[i], interpolate(s_dc, dc.at("B"), s),
-                5e-3 * b_max + interpolation_error(s_dc, dc.at("B"), s));
-    ++compared;
-  }
+  const int compared = expect_follows_arc_length(arc, dc, "A", "B", -1.0);
   EXPECT_GT(compared, 10);
 }

@@ -84,40 +84,22 @@ TEST(Sze36, PinchedCylinderSnapsThroughNearTheReportedLoad) {
 // length, snap-through included, where both exist: the arc-length path is compared up
 // to its first snap-back in W_A, which a control of W_A cannot follow (the 16x16 variant
 // of the same configs, for time, has several). At every arc-length point the
-// displacement-controlled path (steps of 1 in W_A) is interpolated; the tolerances are
-// 1e-3 of full load and 0.5% of the largest |U_B| (Newton and the smooth part of the
-// path err far less) plus the interpolation error bound where the path turns sharply
-// between two controlled points (interpolation_error, sze2004_paths.hpp).
+// displacement-controlled path (steps of 1 in W_A) is interpolated; tolerances in
+// expect_follows_arc_length (sze2004_paths.hpp): Newton and the smooth part of the path
+// err far less.
 TEST(Sze36, DisplacementControlFollowsTheArcLengthPath) {
   const std::string mesh16 =
       "--set /constants/n=16 --set /contributions/1/node=cyl.16.16 "
       "--set /output/probes/0/node=cyl.16.16 --set /output/probes/1/node=cyl.16.0";
   const Path arc = run_sze("sze36_40x40", mesh16);
-  const Path dc = run_sze("sze36_40x40_displacement",
-                          mesh16 +
-                              " --set /analysis/control_node=cyl.16.16 "
-                              "--set /analysis/control_value=-60 --set /analysis/steps=60",
-                          false);
+  const Path dc =
+      run_sze("sze36_40x40_displacement",
+              mesh16 +
+                  " --set /analysis/control_node=cyl.16.16 "
+                  "--set /analysis/control_value=-60 --set /analysis/steps=60",
+              false);
   ASSERT_GT(dc.at("A").size(), 50u);
   EXPECT_NEAR(dc.at("A").back(), -60.0, 1e-9);
-  // As functions of the pushed distance -W_A.
-  std::vector<double> s_dc, s_arc;
-  for (double a : dc.at("A")) s_dc.push_back(-a);
-  for (double a : arc.at("A")) s_arc.push_back(-a);
-  ASSERT_TRUE(increasing(s_dc));
-  double b_max = 0.0;
-  for (double b : arc.at("B")) b_max = std::max(b_max, std::abs(b));
-  int compared = 0;
-  for (std::size_t i = 1; i < s_arc.size(); ++i) {
-    if (s_arc[i] <= s_arc[i - 1] || s_arc[i] > s_dc.back()) break;  // snap-back or end
-    const double s = s_arc[i];
-    EXPECT_NEAR(arc.at("lambda")[i], interpolate(s_dc, dc.at("lambda"), s),
-                1e-3 + interpolation_error(s_dc, dc.at("lambda"), s))
-        << "at -W_A = " << s;
-    EXPECT_NEAR(arc.at("B")[i], interpolate(s_dc, dc.at("B"), s),
-                5e-3 * b_max + interpolation_error(s_dc, dc.at("B"), s))
-        << "at -W_A = " << s;
-    ++compared;
-  }
+  const int compared = expect_follows_arc_length(arc, dc, "A", "B", -1.0);
   EXPECT_GT(compared, 20);  // through the snap-through near lambda 0.2
 }

@@ -198,7 +198,8 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
       const Eigen::Index j = order[static_cast<std::size_t>(k)];
       w2s[k] = ev[j].real();
       if (k < modes)  // of the reported modes: |Im omega^2| / |omega^2|
-        imaginary = std::max(imaginary, std::abs(ev[j].imag()) / std::abs(ev[j]));
+        imaginary = std::max(imaginary,
+                             std::abs(ev[j].imag()) / std::max(1e-300, std::abs(ev[j])));
       vecs.col(k) = es.eigenvectors().col(j).real().normalized();
     }
   }

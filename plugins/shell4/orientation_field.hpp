@@ -87,8 +87,12 @@ OrientationField<S> orientation_field(const std::array<M3<S>, 4>& R,
   }
   OrientationField<S> f;
   f.Tbar = polar_rotation<S>(S(0.25) * mean);
-  for (std::size_t n = 0; n < 4; ++n)
-    f.phi[n] = alula::so3::log(f.Tbar.transpose() * T[n]);
+  for (std::size_t n = 0; n < 4; ++n) {
+    // Evaluated first: log() reads the entries of its argument more than once, and a
+    // product expression would recompute them each time.
+    const M3<S> Q = f.Tbar.transpose() * T[n];
+    f.phi[n] = alula::so3::log(Q);
+  }
   return f;
 }
 

@@ -10,10 +10,13 @@
 // Residual. The internal forces are the gradient of the strain energy
 //   W = sum_gp det J_gp 1/2 e_gp^T D e_gp
 // with respect to the nodal positions, the spatial virtual rotations of the nodes and
-// the EAS parameters, computed exactly by forward-mode AD (a Dual<K> over the 24 + 8
-// virtual directions). The Jacobian is its exact derivative: the material part from
-// the same first-order pass, the geometric part from an outer Dual<4> over the
-// rotation columns only (see stiffness()); consistent with the residual to rounding.
+// the EAS parameters, computed exactly by forward-mode AD: the strains are a Dual<K>
+// over the 24 + 8 virtual directions, but most of the work is in quantities of the
+// rotations alone (orientation field, triads, curvatures) or of the positions alone
+// (y,a), which carry duals over their own 12 directions (strain_duals(),
+// shell_strain.hpp). The Jacobian is its exact derivative: the material part from the
+// same first-order pass, the geometric part from an outer Dual<4> over the rotation
+// columns only (see stiffness()); consistent with the residual to rounding.
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
@@ -32,9 +35,10 @@ namespace shell4 {
 namespace {
 
 using alula::ad::Dual;
-// Outer dual width of the Jacobian. Measured (bench_shell4, one element, eas_ans):
-// 1: 9.3 ms, 2: 6.3, 3: 5.6, 4: 4.4, 8: 6.8, 16: 7.9; wider nested duals lose more to
-// memory traffic than they save in passes.
+// Outer dual width of the Jacobian, a divisor of the 12 rotation columns. Measured
+// (bench_shell4, one element, eas_ans, inner duals over 12 directions): 3: 0.50 ms,
+// 4: 0.40, 6: 0.40, 12: 0.76; wider nested duals lose more to memory traffic than they
+// save in passes.
 constexpr int kChunk = 4;
 
 // Dual seeds of a spatial virtual rotation: d R = [e_k x] R in direction `dir`.
@@ -275,38 +279,44 @@ class Shell4 {
   std::array<Strain<double>, 4> evaluate_strains(const alula::Eval& e) const {
     const auto [x, R] = pose(e);
     const OrientationField<double> f = orientation_field(R, A_);
-    return gauss_strains<double>(geo_, form_, x, f, form_.eas ? e.q.data() : nullptr);
+    return gauss_strains<double, double, double>(geo_, form_, x, f,
+                                                 form_.eas ? e.q.data() : nullptr);
   }
 
   // The strains at the Gauss points as duals over K inner directions: 6 per node
-  // (position, spatial virtual rotation), then the EAS parameters if K > 24. With
-  // alpha null the EAS strains are left out.
+  // (position, spatial virtual rotation), then the EAS parameters if K > 24. The
+  // positions and the rotations are seeded in duals over their own 12 directions, so
+  // everything that depends on one kind alone (the orientation field, the triads, the
+  // curvatures; y,a) carries 12 entries, widened to K where they meet
+  // (shell_strain.hpp). With alpha null the EAS strains are left out.
   template <int K, class S>
   std::array<Strain<Dual<K, S>>, 4> strain_duals(const std::array<V3<S>, 4>& x,
                                                  const std::array<M3<S>, 4>& R,
                                                  const S* alpha) const {
-    using T = Dual<K, S>;
-    std::array<V3<T>, 4> xd;
-    std::array<M3<T>, 4> Rd;
+    using SX = Dual<K, S>;
+    using SN = Dual<kNodalDirections, S>;  // positions or rotations alone
+    std::array<V3<SN>, 4> xd;
+    std::array<M3<SN>, 4> Rd;
     for (std::size_t n = 0; n < 4; ++n) {
-      const int c = 6 * static_cast<int>(n);
+      const int c = 3 * static_cast<int>(n);
       for (int i = 0; i < 3; ++i) {
-        xd[n][i] = T(x[n][i]);
+        xd[n][i] = SN(x[n][i]);
         xd[n][i].grad[c + i] = S(1.0);
-        for (int j = 0; j < 3; ++j) Rd[n](i, j) = T(R[n](i, j));
+        for (int j = 0; j < 3; ++j) Rd[n](i, j) = SN(R[n](i, j));
       }
-      for (int k = 0; k < 3; ++k) seed_rotation(Rd[n], R[n], k, c + 3 + k, S(1.0));
+      for (int k = 0; k < 3; ++k) seed_rotation(Rd[n], R[n], k, c + k, S(1.0));
     }
-    std::array<T, kEasParameters> a{};
-    if constexpr (K > 24)
+    std::array<SX, kEasParameters> a{};
+    if constexpr (K > kNodeDirections)
       if (alpha != nullptr)
         for (int k = 0; k < kEasParameters; ++k) {
-          a[static_cast<std::size_t>(k)] = T(alpha[k]);
-          a[static_cast<std::size_t>(k)].grad[24 + k] = S(1.0);
+          a[static_cast<std::size_t>(k)] = SX(alpha[k]);
+          a[static_cast<std::size_t>(k)].grad[kNodeDirections + k] = S(1.0);
         }
-    const OrientationField<T> field = orientation_field(Rd, A_);
-    return gauss_strains<T>(geo_, form_, xd, field,
-                            K > 24 && alpha != nullptr ? a.data() : nullptr);
+    const OrientationField<SN> field = orientation_field(Rd, A_);
+    return gauss_strains<SN, SN, SX>(
+        geo_, form_, xd, field,
+        K > kNodeDirections && alpha != nullptr ? a.data() : nullptr);
   }
 
   // ADDS the gradient of W (24 node rows, then the EAS rows) into out.
@@ -335,7 +345,8 @@ class Shell4 {
   // position-position or EAS entries, and its rotation-position block is the transpose
   // of the position-rotation one (mixed partials of e(x, exp(theta) R) commute). Only
   // its 12 rotation columns need the nested dual, kChunk at a time, over the 24 node
-  // directions with sigma held fixed; the rotation-rotation block keeps the
+  // directions with sigma held fixed (inside, the rotation-only quantities carry 12
+  // inner directions, Dual<12, Dual<kChunk>>); the rotation-rotation block keeps the
   // non-symmetry of spatial increments away from equilibrium.
   template <int K>
   void stiffness(const alula::Eval& e, double alpha,

@@ -1,6 +1,7 @@
 // shell4: exact Jacobians against central differences, rigid invariance under finite
 // rotations, objectivity, the patch tests on a distorted 2x2 mesh (linearised about the
-// reference), the seed's lumped inertia scheme, and parameter validation.
+// reference), the seed's lumped inertia scheme, parameter validation, and the first and
+// second derivatives of the polar factor (the element's average triad).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -9,6 +10,8 @@
 #include <map>
 #include <string>
 
+#include "../orientation_field.hpp"
+#include "alula/errors.hpp"
 #include "alula/rotation.hpp"
 #include "model_fixture.hpp"
 #include "plugin_checks.hpp"
@@ -313,6 +316,104 @@ TEST(Shell4Patch, ConstantTransverseShear) {
   for (int n = 0; n < 9; ++n) u[6 * n + 2] = gx * Patch::kX[n][0] + gy * Patch::kX[n][1];
   const VectorXd r = p.stiffness() * u;
   EXPECT_LE(std::abs(r[6 * 4 + 2]), 1e-10 * std::abs(Qx)) << r.segment<6>(24).transpose();
+}
+
+// -------------------------------------------------------------- polar factor
+
+// The polar factor of duals (the average triad) takes its derivative from Newton's
+// iteration, exact once the value has converged (orientation_field.hpp): its first and
+// second derivatives against central differences, h = 1e-5 (truncation ~h^2 |d3U| and
+// rounding ~1e-16 / h, both ~1e-10 here). M is a rotation times a non-symmetric
+// perturbation of the identity, det M > 0.
+Matrix3d polar_test_matrix(double scale, int seed) {
+  Matrix3d E;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) E(i, j) = std::sin(1.7 * (3 * j + i) + 0.9 * seed);
+  return scale * E;
+}
+
+TEST(Shell4Polar, DualDerivativeMatchesCentralDifferences) {
+  using D = alula::ad::Dual<9>;
+  const Matrix3d M =
+      rot(Vector3d(0.3, -1.1, 0.7)) * (Matrix3d::Identity() + polar_test_matrix(0.3, 0));
+  shell4::M3<D> Md;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) Md(i, j) = D::variable(M(i, j), 3 * j + i);
+  const shell4::M3<D> U = shell4::polar_rotation<D>(Md);
+  const Matrix3d Uv = shell4::polar_rotation<double>(M);
+  EXPECT_LE((alula::ad::values(U) - Uv).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LE((Uv.transpose() * Uv - Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-14);
+  const Matrix3d P = Uv.transpose() * M;
+  EXPECT_LE((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-14);
+  const double h = 1e-5;
+  for (int k = 0; k < 9; ++k) {
+    Matrix3d dM = Matrix3d::Zero();
+    dM(k % 3, k / 3) = h;
+    const Matrix3d fd = (shell4::polar_rotation<double>(M + dM) -
+                         shell4::polar_rotation<double>(M - dM)) /
+                        (2.0 * h);
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(U(i, j).grad[k], fd(i, j), 1e-9)
+            << "entry " << i << j << " dir " << k;
+  }
+}
+
+// Nested duals, M(eps, delta) = M + eps_k A_k + delta_l B_l with eps inner and delta
+// outer: the mixed second derivatives against central differences along B of the
+// first derivatives along A (single duals), and both kinds of first derivative.
+TEST(Shell4Polar, NestedDualSecondDerivativesMatchDifferencesOfFirstDerivatives) {
+  using Inner = alula::ad::Dual<2>;
+  using D2 = alula::ad::Dual<3, Inner>;
+  using D1 = alula::ad::Dual<3>;
+  const Matrix3d M =
+      rot(Vector3d(-0.8, 0.4, 1.9)) * (Matrix3d::Identity() + polar_test_matrix(0.25, 1));
+  const Matrix3d A[3] = {polar_test_matrix(1.0, 2), polar_test_matrix(1.0, 3),
+                         polar_test_matrix(1.0, 4)};
+  const Matrix3d B[2] = {polar_test_matrix(1.0, 5), polar_test_matrix(1.0, 6)};
+  // The polar factor at Mx and its first derivatives along A.
+  auto first = [&](const Matrix3d& Mx) {
+    shell4::M3<D1> Md;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        Md(i, j) = D1(Mx(i, j));
+        for (int k = 0; k < 3; ++k) Md(i, j).grad[k] = A[k](i, j);
+      }
+    return shell4::polar_rotation<D1>(Md);
+  };
+  shell4::M3<D2> Md;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      Inner v(M(i, j));
+      for (int l = 0; l < 2; ++l) v.grad[l] = B[l](i, j);
+      Md(i, j) = D2(v);
+      for (int k = 0; k < 3; ++k) Md(i, j).grad[k] = Inner(A[k](i, j));
+    }
+  const shell4::M3<D2> U = shell4::polar_rotation<D2>(Md);
+  const shell4::M3<D1> U1 = first(M);
+  const double h = 1e-5;
+  for (int l = 0; l < 2; ++l) {
+    const shell4::M3<D1> Up = first(M + h * B[l]), Um = first(M - h * B[l]);
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(U(i, j).val.grad[l], (Up(i, j).val - Um(i, j).val) / (2.0 * h), 1e-9)
+            << "entry " << i << j << " outer " << l;
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_NEAR(U(i, j).grad[k].val, U1(i, j).grad[k], 1e-13);
+          EXPECT_NEAR(U(i, j).grad[k].grad[l],
+                      (Up(i, j).grad[k] - Um(i, j).grad[k]) / (2.0 * h), 1e-9)
+              << "entry " << i << j << " inner " << k << " outer " << l;
+        }
+      }
+  }
+}
+
+// The errors are recoverable for duals too.
+TEST(Shell4Polar, ReflectedMeanIsRecoverableForDuals) {
+  using D = alula::ad::Dual<2>;
+  shell4::M3<D> M = shell4::M3<D>::Identity();
+  M(2, 2) = D(-1.0);
+  EXPECT_THROW(shell4::polar_rotation<D>(M), alula::Recoverable);
 }
 
 // ------------------------------------------------------------------- inertia

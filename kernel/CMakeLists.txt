@@ -31,7 +31,7 @@ include(src/solver/sources.cmake)
 target_include_directories(alula_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(alula_kernel
   PUBLIC alula_config Alula::sdk Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json
-  PRIVATE SUNDIALS::ida_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::nvecserial_shared
+  PRIVATE SUNDIALS::ida_shared SUNDIALS::sunnonlinsolnewton_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::nvecserial_shared
           SuiteSparse::KLU ${CMAKE_DL_LIBS} Threads::Threads
   PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(alula_kernel PRIVATE ${ALULA_WARNINGS})

@@ -74,12 +74,15 @@ foreach(_p ${_all_plugins})
 endforeach()
 
 # Every config under configs/ runs through `alula run`, except those a validation test
-# already runs (the long Sze 2004 paths: running them twice would double the cost).
+# already runs (the long Sze 2004 paths and flapping plates: running them twice would
+# double the cost).
 # The fine meshes among them are checked by test_*_full.cpp (label "full"): CI runs the
 # coarse variants, `ctest -L full` the rest.
 set(ALULA_CONFIGS_RUN_BY_TESTS
   sze2004.sze33_6x30 sze2004.sze33_10x80 sze2004.sze35_16x24 sze2004.sze35_24x36
-  sze2004.sze36_40x40 sze2004.sze36_48x48 sze2004.sze36_40x40_displacement)
+  sze2004.sze36_40x40 sze2004.sze36_48x48 sze2004.sze36_40x40_displacement
+  flap_plate.case4_5hz flap_plate.case4_30hz flap_plate.case4_5hz_16x6
+  flap_plate.case4_30hz_16x6)
 file(GLOB_RECURSE _configs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.json)
 foreach(_cfg ${_configs})
   file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR}/configs ${_cfg})

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "run_alula.hpp"
+#include "table_interpolation.hpp"
 
 namespace alula::test {
 
@@ -41,17 +42,6 @@ inline Path run_sze(const std::string& name, const std::string& extra = "",
   std::cout << name << ": " << s["load_steps"] << " steps, " << s["newton_iterations"]
             << " Newton iterations, " << summary["wall_time_s"] << " s\n";
   return p;
-}
-
-// y(x) by linear interpolation on a table with increasing x (x inside its range).
-inline double interpolate(const std::vector<double>& x, const std::vector<double>& y,
-                          double at) {
-  const auto it = std::upper_bound(x.begin(), x.end(), at);
-  if (it == x.begin()) return y.front();
-  if (it == x.end()) return y.back();
-  const std::size_t k = static_cast<std::size_t>(it - x.begin());
-  const double w = (at - x[k - 1]) / (x[k] - x[k - 1]);
-  return (1.0 - w) * y[k - 1] + w * y[k];
 }
 
 // A bound on the error of interpolate(x, y, at) between the table's points: linear

@@ -14,6 +14,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -21,6 +22,7 @@
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
+#include "alula/kernel/solver/aged_newton.hpp"
 #include "alula/kernel/solver/assembler.hpp"
 #include "alula/kernel/solver/initial_conditions.hpp"
 #include "alula/kernel/solver/quaternion.hpp"
@@ -44,6 +46,7 @@ class DynamicSolver {
   ~DynamicSolver() {
     if (ida_ != nullptr) IDAFree(&ida_);
     if (ls_ != nullptr) SUNLinSolFree(ls_);
+    if (nls_ != nullptr) SUNNonlinSolFree(nls_);
     if (J_ != nullptr) SUNMatDestroy(J_);
     for (N_Vector v : {y_, yp_, id_, atol_, ytmp_, yptmp_})
       if (v != nullptr) N_VDestroy(v);
@@ -67,6 +70,7 @@ class DynamicSolver {
              {"acceleration_residual", ic.acceleration_residual},
              {"iterations", ic.iterations}};
       setup(p, t_end);
+      rec_.start_time_integrals();
       rec_.write(0.0);
       double t = 0.0;
       const long max_steps = static_cast<long>(p.value("max_steps", 10000000.0));
@@ -83,9 +87,11 @@ class DynamicSolver {
                       t);
         }
         output_until(t);
+        note_largest_local_error();
         load_dynamic(dofs_, NV_DATA_S(y_), NV_DATA_S(yp_), m_);
         m_.time = t;
         commit_instances(m_, t, 1.0, ALULA_ANALYSIS_DYNAMIC);
+        rec_.commit_step();
         rec_.progress(t, steps);
       }
       rec_.done();
@@ -134,10 +140,44 @@ class DynamicSolver {
             {"error_test_failures", netf},
             {"convergence_failures", ncfn},
             {"linear_solver_setups", nsetups},
+            {"recoverable_failures", recoverable_failures_},
+            {"step_size_set_by", step_size_set_by()},
             {"last_order", order},
             {"last_step", h},
             {"unknowns", A_.n()},
             {"nonzeros", A_.nnz()}};
+  }
+
+  // Which kind of unknown had the largest weighted local error estimate of the step
+  // just accepted: the kind that sets the step size (summary.json
+  // statistics.step_size_set_by).
+  void note_largest_local_error() {
+    if (IDAGetErrWeights(ida_, ytmp_) < 0 || IDAGetEstLocalErrors(ida_, yptmp_) < 0)
+      return;
+    const double* w = NV_DATA_S(ytmp_);
+    const double* e = NV_DATA_S(yptmp_);
+    const double* id = NV_DATA_S(id_);
+    double worst = -1.0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(A_.n()); ++i) {
+      if (id[i] == 0.0) continue;  // algebraic: not in the error test
+      const double v = std::abs(e[i] * w[i]);
+      if (v > worst) {
+        worst = v;
+        at = i;
+      }
+    }
+    if (worst >= 0.0) ++largest_error_kind_[static_cast<std::size_t>(dofs_.kind[at])];
+  }
+
+  nlohmann::json step_size_set_by() const {
+    static const char* names[] = {"position",           "quaternion",       "rotation",
+                                  "velocity",           "angular_velocity", "internal",
+                                  "internal_algebraic", "multiplier"};
+    nlohmann::json j = nlohmann::json::object();
+    for (std::size_t k = 0; k < largest_error_kind_.size(); ++k)
+      if (largest_error_kind_[k] > 0) j[names[k]] = largest_error_kind_[k];
+    return j;
   }
 
   void check(int flag, const char* what) {
@@ -165,6 +205,9 @@ class DynamicSolver {
                  aw = p.value("atol_angular_velocity", 1e-6),
                  ai = p.value("atol_internal", 1e-8);
     const bool index3 = layout_ == Layout::DynamicIndex3;
+    const std::string rates = p.value("rates_in_error_test", std::string("all"));
+    const bool test_v = !index3 && rates != "none";
+    const bool test_w = !index3 && rates == "all";
     double* id = NV_DATA_S(id_);
     double* at = NV_DATA_S(atol_);
     for (sunindextype i = 0; i < n; ++i) {
@@ -179,11 +222,11 @@ class DynamicSolver {
           at[i] = ar;
           break;
         case DofKind::Velocity:
-          id[i] = index3 ? 0 : 1;
+          id[i] = test_v ? 1 : 0;
           at[i] = av;
           break;
         case DofKind::AngularVelocity:
-          id[i] = index3 ? 0 : 1;
+          id[i] = test_w ? 1 : 0;
           at[i] = aw;
           break;
         case DofKind::InternalDifferential:
@@ -215,6 +258,8 @@ class DynamicSolver {
     const double h0 = p.value("initial_step", 0.0), hmax = p.value("max_step", 0.0);
     if (h0 > 0.0) check(IDASetInitStep(ida_, h0), "IDASetInitStep");
     if (hmax > 0.0) check(IDASetMaxStep(ida_, hmax), "IDASetMaxStep");
+    check(IDASetDeltaCjLSetup(ida_, p.value("jacobian_cj_change", 0.25)),
+          "IDASetDeltaCjLSetup");
 
     J_ = SUNSparseMatrix(n, n, A_.nnz(), CSC_MAT, sun_);
     if (J_ == nullptr) throw KernelError("SUNSparseMatrix failed");
@@ -223,6 +268,11 @@ class DynamicSolver {
     if (ls_ == nullptr) throw KernelError("SUNLinSol_KLU failed");
     check(IDASetLinearSolver(ida_, ls_, J_), "IDASetLinearSolver");
     check(IDASetJacFn(ida_, &DynamicSolver::jacobian), "IDASetJacFn");
+    nls_ = make_aged_newton(y_, sun_, p.value("jacobian_max_age", 0));
+    if (nls_ == nullptr) throw KernelError("SUNNonlinSol_Newton failed");
+    check(IDASetNonlinearSolver(ida_, nls_), "IDASetNonlinearSolver");
+    check(IDASetMaxNonlinIters(ida_, p.value("max_newton_iterations", 4)),
+          "IDASetMaxNonlinIters");
   }
 
   void copy_pattern() {
@@ -274,7 +324,9 @@ class DynamicSolver {
       return 0;
     } catch (const HookError& e) {
       self->remember(e.what());
-      return e.status == ALULA_RECOVERABLE ? 1 : -1;
+      if (e.status != ALULA_RECOVERABLE) return -1;
+      ++self->recoverable_failures_;
+      return 1;
     } catch (const std::exception& e) {
       self->remember(e.what());
       return -1;
@@ -294,7 +346,9 @@ class DynamicSolver {
       return 0;
     } catch (const HookError& e) {
       self->remember(e.what());
-      return e.status == ALULA_RECOVERABLE ? 1 : -1;
+      if (e.status != ALULA_RECOVERABLE) return -1;
+      ++self->recoverable_failures_;
+      return 1;
     } catch (const std::exception& e) {
       self->remember(e.what());
       return -1;
@@ -327,8 +381,11 @@ class DynamicSolver {
            yptmp_ = nullptr;
   SUNMatrix J_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
+  SUNNonlinearSolver nls_ = nullptr;
   void* ida_ = nullptr;
   double last_output_ = 0.0;
+  long recoverable_failures_ = 0;  // residual or Jacobian evaluations a hook refused
+  std::array<long, 8> largest_error_kind_{};  // per DofKind, see step_size_set_by()
   std::string hook_error_, hook_instance_, last_ida_message_;
   nlohmann::json ic_ = nlohmann::json::object();
 };

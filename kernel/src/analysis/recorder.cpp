@@ -8,6 +8,7 @@ Recorder::Recorder(const std::filesystem::path& dir, BuiltModel& b,
                    const std::string& abscissa, double start, double end)
     : b_(b),
       probes_(dir / "probes.csv", abscissa, b.output.probes),
+      work_(b.output.probes),
       progress_(abscissa, start, end),
       interval_(b.output.interval),
       next_(start),
@@ -16,7 +17,7 @@ Recorder::Recorder(const std::filesystem::path& dir, BuiltModel& b,
 }
 
 void Recorder::write(double x) {
-  probes_.row(x, *b_.model);
+  probes_.row(x, *b_.model, &work_);
   const double vi = b_.output.vtu_interval;
   if (vtu_ && (vi <= 0.0 || x >= vtu_next_ - 1e-12 * (1.0 + std::abs(x)))) {
     vtu_->write(*b_.model, x);
@@ -32,7 +33,7 @@ void Recorder::write(double x) {
 nlohmann::json Recorder::final_values() const {
   nlohmann::json j = nlohmann::json::object();
   const auto cols = probe_columns(b_.output.probes);
-  const auto vals = probe_values(b_.output.probes, *b_.model);
+  const auto vals = probe_values(b_.output.probes, *b_.model, &work_);
   for (std::size_t i = 0; i < cols.size(); ++i) j[cols[i]] = vals[i];
   return j;
 }

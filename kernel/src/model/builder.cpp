@@ -493,7 +493,8 @@ AnalysisSettings read_analysis(const json& root, Model& m, ModelResolver& resolv
            config::suggest(t.get<std::string>(), names, "analysis type"));
 }
 
-OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver) {
+OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
+                           const std::string& analysis_type) {
   OutputSettings o;
   const json& j = member_or_null(root, "output");
   if (j.is_null()) return o;
@@ -527,6 +528,36 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver) 
       fail(m.file, ptr, "probe of " + pr.quantity + " needs a \"node\"");
     pr.component = value_named(q, "component").text;
     if (!node_quantity) pr.component = "norm";  // a scalar: one column
+    pr.scale = value_named(q, "scale").real;
+    const bool time_quantity =
+        pr.quantity == "time" || pr.quantity == "power" || pr.quantity == "work";
+    if (time_quantity && analysis_type != "dynamic")
+      fail(m.file, ptr + "/quantity",
+           "a probe of " + pr.quantity + " needs a dynamic analysis (this one is '" +
+               analysis_type + "')");
+    const alula_param_value& sel = value_named(q, "instances");
+    if (sel.given != 0) {
+      const bool summed = pr.quantity == "kinetic_energy" ||
+                          pr.quantity == "potential_energy" ||
+                          pr.quantity == "total_energy" || pr.quantity == "power" ||
+                          pr.quantity == "work";
+      if (!summed)
+        fail(m.file, ptr + "/instances",
+             "\"instances\" selects what an energy, power or work probe sums over; a "
+             "probe of " +
+                 pr.quantity + " takes none");
+      const std::string label = sel.text;
+      for (std::size_t k = 0; k < m.instances.size(); ++k) {
+        const std::string& l = m.instances[k]->label;
+        if (l == label ||
+            (l.size() > label.size() && l.compare(0, label.size(), label) == 0 &&
+             l[label.size()] == '.'))
+          pr.instances.push_back(k);
+      }
+      if (pr.instances.empty())
+        fail(m.file, ptr + "/instances",
+             "no instance is labelled '" + label + "' or '" + label + ".<...>'");
+    }
     if (!seen.insert(pr.name).second)
       fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");
     o.probes.push_back(std::move(pr));
@@ -591,7 +622,7 @@ BuiltModel build_model(const config::Source& src, const Registry& registry) {
   m.reset_state_to_reference();
   read_instances(root, m, registry);
   b.analysis = read_analysis(root, m, resolver);
-  b.output = read_output(root, m, resolver);
+  b.output = read_output(root, m, resolver, b.analysis.type);
   return b;
 }
 

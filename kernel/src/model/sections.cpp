@@ -169,6 +169,26 @@ const std::vector<AnalysisType>& analysis_types() {
           .defaults(0.0)
           .min(0.0);
       a.spec.real("max_step", "s", "largest step (0: unlimited)").defaults(0.0).min(0.0);
+      a.spec
+          .integer("max_newton_iterations",
+                   "Newton iterations per step before IDA cuts the step (IDA's maxcor)")
+          .defaults(4.0)
+          .range(1, 100);
+      a.spec
+          .real("jacobian_cj_change", "",
+                "relative change of IDA's cj that triggers a new Jacobian (IDA's dcj)")
+          .defaults(0.25)
+          .min(0.0);
+      a.spec
+          .choice("rates_in_error_test", "all|velocities|none",
+                  "ggl: which rates IDA's error test checks besides positions and "
+                  "rotations (all: velocities and angular velocities)")
+          .defaults("all");
+      a.spec
+          .integer("jacobian_max_age",
+                   "Newton solves a Jacobian serves at most (0: IDA's rule, no bound)")
+          .defaults(0.0)
+          .range(0, 1e9);
       t.push_back(std::move(a));
     }
     return t;
@@ -200,10 +220,19 @@ const ParamSpec& probe_spec() {
     p.node("node", "node to probe (node quantities)").optional();
     p.choice("quantity",
              "position|displacement|rotation_vector|velocity|angular_velocity|"
-             "kinetic_energy|potential_energy|total_energy|constraint_violation",
+             "kinetic_energy|potential_energy|total_energy|constraint_violation|time|"
+             "power|work",
              "what to record: node quantities in global components; energies summed over "
-             "the instances that report them; the largest |g| over all constraints");
+             "the instances that report them; the largest |g| over all constraints; the "
+             "time t; the power of the instances' forces on their nodes and its time "
+             "integral since t = 0 (dynamics)");
     p.choice("component", "x|y|z|norm|all", "which component").defaults("all");
+    p.string("instances",
+             "energy, power and work: the instance labelled so and those generated from "
+             "it ('<label>.<k>'); default every instance")
+        .optional();
+    p.real("scale", "", "factor applied to every column (e.g. 1/L, or f for t*f)")
+        .defaults(1.0);
     return p;
   }();
   return spec;

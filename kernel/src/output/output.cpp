@@ -9,6 +9,7 @@
 
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/evaluate.hpp"
+#include "alula/kernel/work_integrals.hpp"
 #include "alula/rotation.hpp"
 
 namespace fs = std::filesystem;
@@ -76,8 +77,34 @@ Eigen::Vector3d probe_vector(const Probe& p, const Model& m) {
 
 bool is_scalar_quantity(const std::string& q) {
   return q == "kinetic_energy" || q == "potential_energy" || q == "total_energy" ||
-         q == "constraint_violation";
+         q == "constraint_violation" || q == "time" || q == "power" || q == "work";
 }
+
+namespace {
+
+// Kinetic and potential energy of the instances a probe selects (all if none).
+std::pair<double, double> probe_energies(const Probe& p, const Model& m) {
+  double kinetic = 0.0, potential = 0.0;
+  const auto add = [&](const Instance& inst) {
+    if (inst.vt().energy == nullptr) return;
+    const InstanceEvalInput in = gather(inst, m);
+    const alula_eval ev = in.eval(m.time, m.lambda, ALULA_ANALYSIS_CHECK, 0);
+    double k = 0.0, u = 0.0;
+    alula_message msg{};
+    if (inst.vt().energy(inst.self, &ev, &k, &u, &msg) != ALULA_OK)
+      throw KernelError(inst.describe() + ": energy failed: " + msg.text);
+    kinetic += k;
+    potential += u;
+  };
+  if (p.instances.empty()) {
+    for (const auto& inst : m.instances) add(*inst);
+  } else {
+    for (std::size_t k : p.instances) add(*m.instances[k]);
+  }
+  return {kinetic, potential};
+}
+
+}  // namespace
 
 double probe_scalar(const Probe& p, const Model& m) {
   if (p.quantity == "constraint_violation") {
@@ -91,31 +118,28 @@ double probe_scalar(const Probe& p, const Model& m) {
     }
     return worst;
   }
-  double kinetic = 0.0, potential = 0.0;
-  for (const auto& inst : m.instances) {
-    if (inst->vt().energy == nullptr) continue;
-    const InstanceEvalInput in = gather(*inst, m);
-    const alula_eval ev = in.eval(m.time, m.lambda, ALULA_ANALYSIS_CHECK, 0);
-    double k = 0.0, u = 0.0;
-    alula_message msg{};
-    if (inst->vt().energy(inst->self, &ev, &k, &u, &msg) != ALULA_OK)
-      throw KernelError(inst->describe() + ": energy failed: " + msg.text);
-    kinetic += k;
-    potential += u;
-  }
+  if (p.quantity == "time") return m.time;
+  if (p.quantity == "power") return probe_power(p, m);
+  const auto [kinetic, potential] = probe_energies(p, m);
   if (p.quantity == "kinetic_energy") return kinetic;
   if (p.quantity == "potential_energy") return potential;
   return kinetic + potential;
 }
 
-std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m) {
+std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m,
+                                 const WorkIntegrals* work) {
   std::vector<double> out;
-  for (const auto& p : probes) {
-    if (is_scalar_quantity(p.quantity)) {
-      out.push_back(probe_scalar(p, m));
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    const Probe& p = probes[k];
+    if (p.quantity == "work") {
+      out.push_back(p.scale * (work != nullptr ? work->value(k, m) : 0.0));
       continue;
     }
-    const Eigen::Vector3d v = probe_vector(p, m);
+    if (is_scalar_quantity(p.quantity)) {
+      out.push_back(p.scale * probe_scalar(p, m));
+      continue;
+    }
+    const Eigen::Vector3d v = p.scale * probe_vector(p, m);
     if (p.component == "all") {
       out.insert(out.end(), {v[0], v[1], v[2]});
     } else if (p.component == "norm") {
@@ -137,9 +161,9 @@ ProbeWriter::ProbeWriter(const fs::path& file, const std::string& abscissa,
   out_ << std::setprecision(12);
 }
 
-void ProbeWriter::row(double abscissa, const Model& m) {
+void ProbeWriter::row(double abscissa, const Model& m, const WorkIntegrals* work) {
   out_ << abscissa;
-  for (double v : probe_values(*probes_, m)) out_ << "," << v;
+  for (double v : probe_values(*probes_, m, work)) out_ << "," << v;
   out_ << "\n";
   ++rows_;
 }

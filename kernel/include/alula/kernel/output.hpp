@@ -26,15 +26,18 @@ void write_summary(const std::filesystem::path& dir, const nlohmann::json& summa
 
 // Column names of the probes: "<name>" for one component, "<name>_x" ... for "all".
 std::vector<std::string> probe_columns(const std::vector<Probe>& probes);
-// Current values of the probes, in column order.
-std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m);
+class WorkIntegrals;
+// Current values of the probes, in column order (each times its scale). Work probes
+// read `work` (0 without it: the initial state).
+std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m,
+                                 const WorkIntegrals* work = nullptr);
 
 // probes.csv, buffered; flush() after every few rows keeps a failed run's rows.
 class ProbeWriter {
  public:
   ProbeWriter(const std::filesystem::path& file, const std::string& abscissa,
               const std::vector<Probe>& probes);
-  void row(double abscissa, const Model& m);
+  void row(double abscissa, const Model& m, const WorkIntegrals* work = nullptr);
   void flush() { out_.flush(); }
   std::size_t rows() const { return rows_; }
 

@@ -11,6 +11,7 @@
 #include "alula/kernel/output.hpp"
 #include "alula/kernel/progress.hpp"
 #include "alula/kernel/vtu_series.hpp"
+#include "alula/kernel/work_integrals.hpp"
 
 namespace alula::kernel {
 
@@ -26,6 +27,10 @@ class Recorder {
   // Writes the model's current state as the output point x and advances next().
   void write(double x);
   std::size_t rows() const { return probes_.rows(); }
+  // Dynamics: the work probes start at the model's current (initial) state, and
+  // advance with every accepted step (the model holding its end state).
+  void start_time_integrals() { work_.start(*b_.model); }
+  void commit_step() { work_.commit(*b_.model); }
   // Final probe values, by column, for summary.json.
   nlohmann::json final_values() const;
   // The progress line on stderr (simulated time or lambda, steps, rate, ETA).
@@ -35,6 +40,7 @@ class Recorder {
  private:
   BuiltModel& b_;
   ProbeWriter probes_;
+  WorkIntegrals work_;
   std::unique_ptr<VtuSeries> vtu_;  // when output.vtu
   Progress progress_;
   double interval_, next_, vtu_next_;

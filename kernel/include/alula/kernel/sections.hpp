@@ -30,6 +30,10 @@ struct Probe {
   alula_index node = 0;
   std::string quantity;   // position, displacement, rotation_vector, velocity, ...
   std::string component;  // x, y, z, norm
+  double scale = 1.0;     // every column is multiplied by it
+  // Instances an energy, power or work probe sums over (indices into Model::instances);
+  // empty: every instance.
+  std::vector<std::size_t> instances;
 };
 
 struct AnalysisSettings {

@@ -1,0 +1,79 @@
+// Probes of time, power and work, their instance selection and scale, through
+// `alula run`: a rigid body spun up by a driven clamp (configs/mechanisms/
+// driven_spin_up.json), where the clamp's work is the body's kinetic energy, and the
+// refusals of probes that cannot be evaluated.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "run_alula.hpp"
+
+namespace {
+
+using namespace alula::test;
+
+TEST(EnergyProbes, DrivenSpinUpWorkIsTheKineticEnergy) {
+  const auto out = scratch_dir("energy_probes") / "spin";
+  const RunResult r = run_alula("run " + config_path("mechanisms/driven_spin_up.json") +
+                                " -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto p = read_probes(out);
+  // beta = alpha t^2 / 2 about z through the origin; the centre of mass at radius
+  // 0.5 + 0.3 = 0.8: I = J_zz + m 0.8^2 = 0.03 + 1.28 = 1.31 kg m^2.
+  const double alpha = 4.0, I = 1.31;
+  const auto& t = p.at("t");
+  ASSERT_EQ(t.size(), 101u);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double w = alpha * t[i];
+    const double kinetic = 0.5 * I * w * w, power = I * w * alpha;
+    // probes.csv holds 12 significant digits.
+    EXPECT_NEAR(p.at("cycles")[i], t[i] * alpha / (4 * M_PI), 1e-11);
+    // IDA at rtol 1e-9: the rates to ~1e-8 relative.
+    EXPECT_NEAR(p.at("kinetic")[i], kinetic, 1e-7 * (1 + kinetic)) << "t = " << t[i];
+    EXPECT_NEAR(p.at("twice_kinetic")[i], 2 * p.at("kinetic")[i],
+                1e-11 * (1 + p.at("twice_kinetic")[i]));
+    // The power reads the multipliers, which are algebraic (outside the error test)
+    // and as accurate as the accelerations BDF differentiates: measured up to 1.4e-6
+    // relative, growing with the centripetal acceleration.
+    EXPECT_NEAR(p.at("power")[i], power, 1e-5 * (1 + power)) << "t = " << t[i];
+    // The trapezoidal rule over the steps: P is linear in t here, so the rule is exact
+    // but for the power's own error (above; measured 3e-7 relative on the work).
+    EXPECT_NEAR(p.at("work")[i], kinetic, 1e-5 * (1 + kinetic)) << "t = " << t[i];
+    const double beta = 0.5 * alpha * t[i] * t[i];
+    EXPECT_NEAR(p.at("x_mm")[i], 500.0 * std::cos(beta), 1e-5);
+  }
+}
+
+// A config like the spin-up with one probe replaced; the run must fail with `message`.
+void expect_refused(const std::string& probe, const std::string& analysis,
+                    const std::string& message) {
+  const auto dir = scratch_dir("energy_probes");
+  const auto file = dir / "refused.json";
+  std::ofstream(file) << R"({"alula": 1,
+    "nodes": [{"label": "hub", "position": [0.5, 0, 0]}],
+    "constraints": [{"type": "clamp", "label": "drive", "node": "hub"}],
+    "contributions": [{"type": "rigid_body", "label": "body", "node": "hub", "mass": 1,
+                       "inertia": [1, 1, 1]}],
+    "analysis": )" << analysis
+                      << R"(, "output": {"probes": [)" << probe << "]}}";
+  const RunResult r = run_alula("run " + file.string() + " -o " + (dir / "out").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/output/probes/0"), std::string::npos) << r.err;
+}
+
+TEST(EnergyProbes, RefusesWhatCannotBeEvaluated) {
+  const std::string dynamic = R"({"type": "dynamic", "t_end": 0.1})";
+  expect_refused(R"({"name": "p", "quantity": "power"})", R"({"type": "static"})",
+                 "a probe of power needs a dynamic analysis (this one is 'static')");
+  expect_refused(R"({"name": "w", "quantity": "work"})", R"({"type": "check"})",
+                 "a probe of work needs a dynamic analysis");
+  expect_refused(
+      R"({"name": "x", "node": "hub", "quantity": "position", "instances": "body"})",
+      dynamic, "a probe of position takes none");
+  expect_refused(R"({"name": "k", "quantity": "kinetic_energy", "instances": "bod"})",
+                 dynamic, "no instance is labelled 'bod' or 'bod.<...>'");
+}
+
+}  // namespace

@@ -15,6 +15,7 @@ add_library(alula_kernel STATIC
   src/model/mesh_cylindrical_sector.cpp
   src/model/mesh_spherical_sector.cpp
   src/model/mesh_gmsh.cpp
+  src/model/mesh_line.cpp
   src/model/node_sets.cpp
   src/model/evaluate.cpp
   src/model/schema_document.cpp

@@ -82,7 +82,7 @@ set(ALULA_CONFIGS_RUN_BY_TESTS
   sze2004.sze33_6x30 sze2004.sze33_10x80 sze2004.sze35_16x24 sze2004.sze35_24x36
   sze2004.sze36_40x40 sze2004.sze36_48x48 sze2004.sze36_40x40_displacement
   flap_plate.case4_5hz flap_plate.case4_30hz flap_plate.case4_5hz_16x6
-  flap_plate.case4_30hz_16x6)
+  flap_plate.case4_30hz_16x6 mav_wing.structure_drag mav_wing.structure_eigen)
 file(GLOB_RECURSE _configs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.json)
 foreach(_cfg ${_configs})
   file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR}/configs ${_cfg})

@@ -428,37 +428,17 @@ class Shell4 {
             f[6 * a + i] += inertia_.M(a, c) * nodes[static_cast<std::size_t>(c)].a[i];
   }
 
-  // alpha dF/dy + beta dF/dy' of the inertia forces: each node's body by a Dual<12>
-  // over its own columns (x, theta, v, w with alpha; a, w_dot with beta), and the
-  // consistent translational mass beta M by hand.
+  // alpha dF/dy + beta dF/dy' of the inertia forces: each node's body by
+  // alula::rigid_inertia_jacobian, and the consistent translational mass beta M by
+  // hand.
   void inertia_jacobian(const alula::Eval& e, double alpha, double beta,
                         const alula::JacobianWriter& jw) const {
-    using S = Dual<12>;
     for (std::size_t n = 0; n < 4; ++n) {
-      const alula::Node& nd = e.nodes[n];
-      alula::NodeT<S> s;
-      for (int i = 0; i < 3; ++i) {
-        s.x[i] = S(nd.x[i]);
-        s.x[i].grad[i] = alpha;
-        s.v[i] = S(nd.v[i]);
-        s.v[i].grad[6 + i] = alpha;
-        s.a[i] = S(nd.a[i]);
-        s.a[i].grad[6 + i] = beta;
-        s.w[i] = S(nd.w[i]);
-        s.w[i].grad[9 + i] = alpha;
-        s.w_dot[i] = S(nd.w_dot[i]);
-        s.w_dot[i].grad[9 + i] = beta;
-        for (int j = 0; j < 3; ++j) s.R(i, j) = S(nd.R(i, j));
-      }
-      for (int k = 0; k < 3; ++k) seed_rotation(s.R, nd.R, k, 3 + k, alpha);
       const NodeBody& b = inertia_.bodies[n];
-      std::array<S, 6> f{};
-      alula::add_rigid_inertia(s, b.m, b.c0, b.J_o, f.data());
-      Eigen::Matrix<double, 6, 12> J;
-      for (int r = 0; r < 6; ++r)
-        J.row(r) = f[static_cast<std::size_t>(r)].grad.transpose();
       const auto ni = static_cast<alula_index>(n);
-      jw.add_block(alula::row_of(ni, 0), alula::col_of(ni, 0), J);
+      jw.add_block(
+          alula::row_of(ni, 0), alula::col_of(ni, 0),
+          alula::rigid_inertia_jacobian(e.nodes[n], b.m, b.c0, b.J_o, alpha, beta));
     }
     if (!inertia_.lumped && beta != 0.0)
       for (int a = 0; a < 4; ++a)

@@ -2,6 +2,7 @@
 set(TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 alula_add_plugin(test_recording SOURCES recording.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_throwing SOURCES throwing.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+alula_add_plugin(test_node_chain SOURCES node_chain.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 foreach(bad BAD_MAJOR BAD_SIZES BAD_REAL)
   string(TOLOWER ${bad} lower)
   alula_add_plugin(test_${lower} SOURCES bad_manifest.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

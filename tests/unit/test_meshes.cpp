@@ -446,7 +446,7 @@ TEST(Meshes, SchemaKnowsMeshesNodeSetObjectsAndGenerators) {
   ModelFixture f(kPlugins, config({}));
   const nlohmann::json s = alula::kernel::config_schema(f.registry);
   const auto& types = s["properties"]["meshes"]["additionalProperties"]["oneOf"];
-  ASSERT_EQ(types.size(), 5u);  // rectangle, annular, cylindrical, spherical, gmsh
+  ASSERT_EQ(types.size(), 6u);  // rectangle, annular, cylindrical, spherical, gmsh, line
   EXPECT_EQ(types[1]["properties"]["type"]["const"], "annular_sector");
   EXPECT_EQ(types[4]["properties"]["type"]["const"], "gmsh");
   EXPECT_EQ(types[4]["required"], (nlohmann::json{"type", "file"}));
@@ -789,7 +789,9 @@ TEST(GenerationErrors, ElementsWithNodesGiven) {
 TEST(GenerationErrors, ElementsAndForEachNodeTogether) {
   expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
                 "elements": "plate", "for_each_node": "plate.x0", "mass": 1}])"},
-               "/contributions/0", {"at most one of \"elements\" and \"for_each_node\""});
+               "/contributions/0",
+               {"at most one of \"elements\", \"for_each_node\" and \"along\"",
+                "got \"elements\" and \"for_each_node\""});
 }
 
 TEST(GenerationErrors, SharedParameterNamesItsPointer) {

@@ -1,7 +1,7 @@
-// Probes of time, power and work, their instance selection and scale, through
-// `alula run`: a rigid body spun up by a driven clamp (configs/mechanisms/
-// driven_spin_up.json), where the clamp's work is the body's kinetic energy, and the
-// refusals of probes that cannot be evaluated.
+// Probes of time, power, work and reactions, their instance selection, frame and scale,
+// through `alula run`: a rigid body spun up by a driven clamp (configs/mechanisms/
+// driven_spin_up.json), where the clamp's work is the body's kinetic energy and the
+// reactions its rates of momentum, and the refusals of probes that cannot be evaluated.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,6 +42,24 @@ TEST(EnergyProbes, DrivenSpinUpWorkIsTheKineticEnergy) {
     EXPECT_NEAR(p.at("work")[i], kinetic, 1e-5 * (1 + kinetic)) << "t = " << t[i];
     const double beta = 0.5 * alpha * t[i] * t[i];
     EXPECT_NEAR(p.at("x_mm")[i], 500.0 * std::cos(beta), 1e-5);
+    // Reactions: what the hub transmits to the body (its only contribution) is the
+    // body's rate of momentum. In the hub frame (radial x, tangential y) the centre of
+    // mass at radius 0.8 accelerates by (-0.8 w^2, 0.8 alpha): F = m (-0.8 w^2,
+    // 0.8 alpha, 0). About the hub (c = 0.3 radial, hub acceleration (-0.5 w^2,
+    // 0.5 alpha)): M_z = m c x a_hub + J_o,zz alpha = 0.3 alpha + (0.03 + 2 0.09) alpha
+    // = 0.51 alpha; about the axis I alpha = 1.31 alpha. They are the residual rows of
+    // the body at the state IDA reached: as accurate as its accelerations (measured
+    // 1.7e-6 relative, like the power).
+    const double m = 2.0;
+    const auto near = [&](const char* column, double expected) {
+      EXPECT_NEAR(p.at(column)[i], expected, 1e-5 * (1 + std::abs(expected)))
+          << column << " at t = " << t[i];
+    };
+    near("reaction_x", -m * 0.8 * w * w);
+    near("reaction_y", m * 0.8 * alpha);
+    near("reaction_z", 0.0);
+    near("moment_hub", 0.51 * alpha);
+    near("moment_axis", I * alpha);
   }
 }
 
@@ -74,6 +92,14 @@ TEST(EnergyProbes, RefusesWhatCannotBeEvaluated) {
       dynamic, "a probe of position takes none");
   expect_refused(R"({"name": "k", "quantity": "kinetic_energy", "instances": "bod"})",
                  dynamic, "no instance is labelled 'bod' or 'bod.<...>'");
+  expect_refused(R"({"name": "r", "quantity": "reaction_force"})", dynamic,
+                 "probe of reaction_force needs a \"node\"");
+  expect_refused(
+      R"({"name": "r", "node": "hub", "quantity": "reaction_force", "about": "hub"})",
+      dynamic, "\"about\" is the reference point of a reaction_moment");
+  expect_refused(
+      R"({"name": "r", "node": "hub", "quantity": "position", "frame": "hub"})", dynamic,
+      "\"frame\" gives the components of a reaction");
 }
 
 }  // namespace

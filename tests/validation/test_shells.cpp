@@ -135,7 +135,7 @@ TEST_P(Sze31, EndShearMatchesTheReference) {
   EXPECT_LT(d.worst, 0.01);
 }
 
-INSTANTIATE_TEST_SUITE_P(Meshes, Sze31, ::testing::Values("16x1", "8x1"));
+INSTANTIATE_TEST_SUITE_P(Meshes, Sze31, ::testing::Values("16x1", "8x1", "beam8"));
 
 // Issue: "A Gmsh import of the 3.1 strip gives the structured-mesh result to 1e-10".
 // strip_16x1_v41.msh and _v22.msh are the 16x1 rectangle with Gmsh's numbering, so the
@@ -210,7 +210,7 @@ TEST_P(Sze32, EndMomentRollsTheStripIntoACircle) {
   EXPECT_GE(p, 1.8) << "convergence order of the last Newton iterations";
 }
 
-INSTANTIATE_TEST_SUITE_P(Meshes, Sze32, ::testing::Values("16x1", "8x1"));
+INSTANTIATE_TEST_SUITE_P(Meshes, Sze32, ::testing::Values("16x1", "8x1", "beam8"));
 
 // Shear locking: a thin strip (h/L = 1e-3) on 8x1 elements under a small end load
 // against Euler-Bernoulli, w = P L^3 / (3 E I) (shear deflection P L / (alpha G A) is

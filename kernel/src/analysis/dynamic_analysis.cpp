@@ -14,6 +14,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -88,6 +89,7 @@ class DynamicSolver {
         }
         output_until(t);
         note_largest_local_error();
+        note_newton_matrix_condition();
         load_dynamic(dofs_, NV_DATA_S(y_), NV_DATA_S(yp_), m_);
         m_.time = t;
         commit_instances(m_, t, 1.0, ALULA_ANALYSIS_DYNAMIC);
@@ -142,6 +144,7 @@ class DynamicSolver {
             {"linear_solver_setups", nsetups},
             {"recoverable_failures", recoverable_failures_},
             {"step_size_set_by", step_size_set_by()},
+            {"newton_matrix_rcond", newton_matrix_rcond()},
             {"last_order", order},
             {"last_step", h},
             {"unknowns", A_.n()},
@@ -168,6 +171,30 @@ class DynamicSolver {
       }
     }
     if (worst >= 0.0) ++largest_error_kind_[static_cast<std::size_t>(dofs_.kind[at])];
+  }
+
+  // KLU's estimate of the reciprocal condition number, min |u_ii| / max |u_ii| of the
+  // row-scaled factor (SUNLinSol_KLU keeps KLU's default scaling of each row by its
+  // largest entry), after every factorization: how well the scaled Newton matrix
+  // dF/dy + cj dF/dy' is conditioned over the run (summary.json
+  // statistics.newton_matrix_rcond). Cheap: one pass over the diagonal of U.
+  void note_newton_matrix_condition() {
+    long setups = 0;
+    IDAGetNumLinSolvSetups(ida_, &setups);
+    if (setups == last_setups_) return;
+    last_setups_ = setups;
+    sun_klu_common* c = SUNLinSol_KLUGetCommon(ls_);
+    sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(ls_);
+    sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(ls_);
+    if (c == nullptr || sym == nullptr || num == nullptr) return;
+    if (sun_klu_rcond(sym, num, c) != 1) return;
+    rcond_min_ = std::min(rcond_min_, c->rcond);
+    rcond_max_ = std::max(rcond_max_, c->rcond);
+  }
+
+  nlohmann::json newton_matrix_rcond() const {
+    if (rcond_max_ < 0.0) return nullptr;
+    return {{"smallest", rcond_min_}, {"largest", rcond_max_}};
   }
 
   nlohmann::json step_size_set_by() const {
@@ -384,6 +411,8 @@ class DynamicSolver {
   SUNNonlinearSolver nls_ = nullptr;
   void* ida_ = nullptr;
   double last_output_ = 0.0;
+  long last_setups_ = 0;
+  double rcond_min_ = 1.0, rcond_max_ = -1.0;  // over the factorizations
   long recoverable_failures_ = 0;  // residual or Jacobian evaluations a hook refused
   std::array<long, 8> largest_error_kind_{};  // per DofKind, see step_size_set_by()
   std::string hook_error_, hook_instance_, last_ida_message_;

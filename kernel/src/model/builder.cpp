@@ -275,6 +275,11 @@ void create_over_elements(Model& m, const TypeEntry& entry, const json& obj,
              config::suggest(name, names, "mesh"));
   }
   const Mesh& mesh = found->second;
+  if (mesh.type == "line")
+    fail(m.file, at,
+         "mesh '" + name + "' is a line: it has no quads; use \"along\": \"" + name +
+             ".all\" for one instance per window of consecutive nodes (the type's "
+             "'nodes' length)");
   const alula_param_decl* nodes = declared(*entry.decl, "nodes", ALULA_PARAM_NODE_LIST);
   if (nodes == nullptr)
     fail(m.file, at,
@@ -309,6 +314,11 @@ void create_over_elements(Model& m, const TypeEntry& entry, const json& obj,
 
 }  // namespace
 
+std::size_t along_window(const alula_param_decl& nodes) {
+  if (nodes.length == 0) return 2;
+  return nodes.length >= 2 ? static_cast<std::size_t>(nodes.length) : 0;
+}
+
 std::string for_each_node_parameter(const alula_type_decl& d) {
   std::string key;
   int required = 0;
@@ -326,31 +336,44 @@ std::string for_each_node_parameter(const alula_type_decl& d) {
 
 namespace {
 
+// The node set a generating key ("for_each_node", "along") names, with its name, or an
+// error at <ptr>/<key>: not a string; a mesh or a node named instead of a set (saying
+// what to give: if_node for a node); an unknown name (with a suggestion).
+std::pair<std::string, const std::vector<alula_index>&> generating_node_set(
+    const Model& m, const json& obj, const std::string& key, const std::string& ptr,
+    const std::string& if_node) {
+  const json& e = obj.at(key);
+  const std::string at = ptr + "/" + key;
+  if (!e.is_string())
+    fail(m.file, at, "expected a node set name (a string), got " + config::describe(e));
+  const std::string& name = e.get_ref<const std::string&>();
+  const auto found = m.node_sets.find(name);
+  if (found != m.node_sets.end()) return {name, found->second};
+  if (m.meshes.count(name) != 0)
+    fail(m.file, at,
+         "unknown node set " + config::quote(name) + "; " + config::quote(name) +
+             " is a mesh: give one of its node sets, e.g. \"" + name + ".all\"");
+  if (m.node_ids.count(name) != 0)
+    fail(m.file, at,
+         "unknown node set " + config::quote(name) + "; " + config::quote(name) +
+             " is a node: " + if_node);
+  std::vector<std::string> names;
+  for (const auto& [n, ignored] : m.node_sets) names.push_back(n);
+  fail(m.file, at,
+       "unknown node set " + config::quote(name) + "; " +
+           config::suggest(name, names, "node set"));
+}
+
 // "for_each_node": "<node set>": one instance per node of the set, "node" (or the only
 // required node parameter) = that node,
 // labels <label>.<node label>.
 void create_for_each_node(Model& m, const TypeEntry& entry, const json& obj,
                           const std::string& ptr, const std::string& section,
                           const std::string& label) {
-  const json& e = obj.at("for_each_node");
   const std::string at = ptr + "/for_each_node";
   const std::string type = entry.decl->name;
-  if (!e.is_string())
-    fail(m.file, at, "expected a node set name (a string), got " + config::describe(e));
-  const std::string& name = e.get_ref<const std::string&>();
-  const auto found = m.node_sets.find(name);
-  if (found == m.node_sets.end()) {
-    if (m.node_ids.count(name) != 0)
-      fail(m.file, at,
-           "unknown node set " + config::quote(name) + "; " + config::quote(name) +
-               " is a node: give it as \"node\" for one instance");
-    std::vector<std::string> names;
-    for (const auto& [n, ignored] : m.node_sets) names.push_back(n);
-    fail(m.file, at,
-         "unknown node set " + config::quote(name) + "; " +
-             config::suggest(name, names, "node set"));
-  }
-  const std::vector<alula_index>& set = found->second;
+  const auto& [name, set] = generating_node_set(m, obj, "for_each_node", ptr,
+                                                "give it as \"node\" for one instance");
   const std::string key = for_each_node_parameter(*entry.decl);
   if (key.empty())
     fail(m.file, at,
@@ -375,6 +398,64 @@ void create_for_each_node(Model& m, const TypeEntry& entry, const json& obj,
     values[slot].text = node_label.c_str();
     create_validated(m, entry, values.data(), static_cast<alula_index>(values.size()),
                      ptr, section, label + "." + node_label);
+  }
+}
+
+// "along": "<node set>": one instance per window of k consecutive nodes of the set,
+// successive windows sharing their end node, "nodes" = the window, labels <label>.<w>.
+void create_along(Model& m, const TypeEntry& entry, const json& obj,
+                  const std::string& ptr, const std::string& section,
+                  const std::string& label) {
+  const std::string at = ptr + "/along";
+  const std::string type = entry.decl->name;
+  const auto& [name, set] = generating_node_set(
+      m, obj, "along", ptr, "\"along\" takes a node set of at least 2 nodes");
+  const alula_param_decl* nodes = declared(*entry.decl, "nodes", ALULA_PARAM_NODE_LIST);
+  if (nodes == nullptr)
+    fail(m.file, at,
+         "type '" + type +
+             "' has no node-list parameter 'nodes' for \"along\" to fill with each "
+             "window of consecutive nodes");
+  const std::size_t k = along_window(*nodes);
+  if (k == 0)
+    fail(m.file, at,
+         "type '" + type +
+             "' takes 1 node in 'nodes': \"along\" needs windows of at least 2 nodes "
+             "(use \"for_each_node\" for one instance per node)");
+  if (obj.contains("nodes"))
+    fail(m.file, ptr + "/nodes",
+         "'nodes' is filled from node set '" + name +
+             "' by \"along\": remove it (or remove \"along\")");
+  const std::size_t size = set.size();
+  if (size < k || (size - 1) % (k - 1) != 0) {
+    // The admissible sizes 1 + w (k - 1), w >= 1, nearest below and above.
+    const std::size_t step = k - 1;
+    const std::size_t above = size < k ? k : 1 + ((size - 1) / step + 1) * step;
+    std::string nearest = std::to_string(above);
+    if (size > k)
+      nearest = std::to_string(1 + (size - 1) / step * step) + " or " + nearest;
+    fail(m.file, at,
+         "node set '" + name + "' has " + std::to_string(size) + " node" +
+             (size == 1 ? "" : "s") + ", but windows of " + std::to_string(k) +
+             " nodes (type '" + type + "') sharing their end nodes need 1 + w * " +
+             std::to_string(step) + " nodes for w >= 1 windows (" + std::to_string(k) +
+             ", " + std::to_string(k + step) + ", " + std::to_string(k + 2 * step) +
+             ", ...; nearest: " + nearest + ")");
+  }
+
+  json first = obj;
+  json& list = first["nodes"] = json::array();
+  for (std::size_t i = 0; i < k; ++i)
+    list.push_back(m.nodes[static_cast<std::size_t>(set[i])].label);
+  const config::ResolvedParams params = validate_once(m, entry, std::move(first), ptr);
+  std::vector<alula_param_value> values = params.values();
+  const std::size_t slot = index_of(params, "nodes");
+  const std::size_t windows = (size - 1) / (k - 1);
+  for (std::size_t w = 0; w < windows; ++w) {
+    values[slot].ids = set.data() + w * (k - 1);
+    values[slot].count = static_cast<alula_index>(k);
+    create_validated(m, entry, values.data(), static_cast<alula_index>(values.size()),
+                     ptr, section, label + "." + std::to_string(w));
   }
 }
 
@@ -406,12 +487,20 @@ void create_instance(Model& m, const Registry& registry, const json& obj,
     fail(m.file, ptr + "/label", "expected a non-empty string");
   }
   // contains(), not member_or_null: "elements": null is a bad mesh name, not absence.
-  const bool elements = obj.contains("elements");
-  const bool each_node = obj.contains("for_each_node");
-  if (elements && each_node)
-    fail(m.file, ptr, "give at most one of \"elements\" and \"for_each_node\"");
-  if (elements) return create_over_elements(m, *entry, obj, ptr, sec.name, label);
-  if (each_node) return create_for_each_node(m, *entry, obj, ptr, sec.name, label);
+  std::vector<std::string> generating;
+  for (const char* key : {"elements", "for_each_node", "along"})
+    if (obj.contains(key)) generating.emplace_back(key);
+  if (generating.size() > 1)
+    fail(m.file, ptr,
+         "give at most one of \"elements\", \"for_each_node\" and \"along\" (got \"" +
+             generating[0] + "\" and \"" + generating[1] + "\")");
+  if (!generating.empty()) {
+    if (generating[0] == "elements")
+      return create_over_elements(m, *entry, obj, ptr, sec.name, label);
+    if (generating[0] == "for_each_node")
+      return create_for_each_node(m, *entry, obj, ptr, sec.name, label);
+    return create_along(m, *entry, obj, ptr, sec.name, label);
+  }
   add_instance(m, *entry, obj, ptr, sec.name, label);
 }
 
@@ -520,8 +609,10 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
     pr.name = value_named(q, "name").text;
     pr.node = value_named(q, "node").integer;
     pr.quantity = value_named(q, "quantity").text;
+    const bool reaction =
+        pr.quantity == "reaction_force" || pr.quantity == "reaction_moment";
     const bool node_quantity =
-        pr.quantity == "position" || pr.quantity == "displacement" ||
+        reaction || pr.quantity == "position" || pr.quantity == "displacement" ||
         pr.quantity == "rotation_vector" || pr.quantity == "velocity" ||
         pr.quantity == "angular_velocity";
     if (node_quantity && pr.node < 0)
@@ -529,22 +620,36 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
     pr.component = value_named(q, "component").text;
     if (!node_quantity) pr.component = "norm";  // a scalar: one column
     pr.scale = value_named(q, "scale").real;
+    pr.analysis =
+        analysis_type == "dynamic" ? ALULA_ANALYSIS_DYNAMIC : ALULA_ANALYSIS_STATIC;
     const bool time_quantity =
         pr.quantity == "time" || pr.quantity == "power" || pr.quantity == "work";
     if (time_quantity && analysis_type != "dynamic")
       fail(m.file, ptr + "/quantity",
            "a probe of " + pr.quantity + " needs a dynamic analysis (this one is '" +
                analysis_type + "')");
+    const alula_param_value& about = value_named(q, "about");
+    const alula_param_value& frame = value_named(q, "frame");
+    if (about.given != 0 && pr.quantity != "reaction_moment")
+      fail(m.file, ptr + "/about",
+           "\"about\" is the reference point of a reaction_moment; a probe of " +
+               pr.quantity + " takes none");
+    if (frame.given != 0 && !reaction)
+      fail(m.file, ptr + "/frame",
+           "\"frame\" gives the components of a reaction; a probe of " + pr.quantity +
+               " takes none");
+    if (about.given != 0) pr.about = about.integer;
+    if (frame.given != 0) pr.frame = frame.integer;
+    const bool summed = reaction || pr.quantity == "kinetic_energy" ||
+                        pr.quantity == "potential_energy" ||
+                        pr.quantity == "total_energy" || pr.quantity == "power" ||
+                        pr.quantity == "work";
     const alula_param_value& sel = value_named(q, "instances");
     if (sel.given != 0) {
-      const bool summed = pr.quantity == "kinetic_energy" ||
-                          pr.quantity == "potential_energy" ||
-                          pr.quantity == "total_energy" || pr.quantity == "power" ||
-                          pr.quantity == "work";
       if (!summed)
         fail(m.file, ptr + "/instances",
-             "\"instances\" selects what an energy, power or work probe sums over; a "
-             "probe of " +
+             "\"instances\" selects what an energy, power, work or reaction probe sums "
+             "over; a probe of " +
                  pr.quantity + " takes none");
       const std::string label = sel.text;
       for (std::size_t k = 0; k < m.instances.size(); ++k) {
@@ -557,6 +662,12 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
       if (pr.instances.empty())
         fail(m.file, ptr + "/instances",
              "no instance is labelled '" + label + "' or '" + label + ".<...>'");
+    } else if (summed) {
+      // Default: every instance, and for a reaction every contribution, whose sum at a
+      // supported node is the reaction of its constraints.
+      for (std::size_t k = 0; k < m.instances.size(); ++k)
+        if (!reaction || m.instances[k]->kind() == ALULA_KIND_CONTRIBUTION)
+          pr.instances.push_back(k);
     }
     if (!seen.insert(pr.name).second)
       fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");

@@ -58,6 +58,20 @@ std::array<alula_index, 2> MeshReader::divisions(const char* key) const {
   return n;
 }
 
+alula_index MeshReader::count(const char* key) const {
+  const config::Where w = at(key);
+  const json& j = object_.at(key);
+  if (j.is_array())
+    w.fail("expected one integer >= 1 for '" + std::string(key) + "', got " +
+           config::describe(j));
+  const double x = c_.number(j, w);
+  if (std::floor(x) != x || x < 1.0 || x + 1.0 > kMaxNodes)
+    w.fail("expected an integer >= 1 for '" + std::string(key) + "' (at most " +
+           config::format_number(kMaxNodes) + " nodes per mesh), got " +
+           config::format_number(x));
+  return static_cast<alula_index>(x);
+}
+
 Eigen::Matrix3d MeshReader::axes(const char* key) const {
   if (!has(key)) return Eigen::Matrix3d::Identity();
   const json& j = object_.at(key);
@@ -223,6 +237,14 @@ const std::vector<MeshType>& mesh_types() {
          "{\"x\": ex, \"y\": a vector in the plane}: the frame of the file's "
          "coordinates (default global x, y)"}},
        &generate_gmsh},
+      {"line",
+       "Straight line of nodes, no quads: node i at origin + i/n (end - origin), i = "
+       "0..n. Nodes <mesh>.<i>; node sets .all, .start (node 0), .end (node n). Elements "
+       "are made on its node sets with \"along\", not \"elements\".",
+       {{"origin", K::point, true, "first node (0), global [m]"},
+        {"end", K::point, true, "last node (n), global, != origin [m]"},
+        {"divisions", K::count, true, "n >= 1: segments, so n + 1 nodes"}},
+       &generate_line},
   };
   return types;
 }
@@ -239,6 +261,8 @@ std::string expected_value(MeshKeyKind kind) {
       return "2 numbers";
     case MeshKeyKind::divisions:
       return "2 integers >= 1";
+    case MeshKeyKind::count:
+      return "an integer >= 1";
     case MeshKeyKind::axes:
       return "{\"x\": [3 numbers], \"y\": [3 numbers]}";
     case MeshKeyKind::text:
@@ -276,9 +300,13 @@ void check_keys(const MeshType& t, const json& object, const config::Where& at) 
   for (const auto& k : t.keys) names.emplace_back(k.name);
   for (const auto& [key, value] : object.items()) {
     (void)value;
-    if (std::find(names.begin(), names.end(), key) == names.end())
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      if (key == "axes")  // every surface type has axes; a line's direction is given
+        at.child(key).fail(std::string("a ") + t.name +
+                           " mesh takes no 'axes': its direction is end - origin");
       at.child(key).fail("unknown key " + config::quote(key) + " for a " + t.name +
                          " mesh; " + config::suggest(key, names, "key"));
+    }
   }
   for (const auto& k : t.keys)
     if (k.required && !object.contains(k.name))
@@ -344,6 +372,12 @@ json key_schema(const MeshKey& k) {
       s = array_of({{"anyOf", json::array({{{"type", "integer"}, {"minimum", 1}},
                                            {{"type", "string"}}})}},
                    2);
+      break;
+    case MeshKeyKind::count:
+      s = {{"anyOf",
+            json::array({{{"type", "integer"}, {"minimum", 1}},
+                         {{"type", "string"},
+                          {"description", "an expression of named constants"}}})}};
       break;
     case MeshKeyKind::axes:
       s = {{"type", "object"},
@@ -411,9 +445,10 @@ json meshes_section_schema() {
   }
   return {{"type", "object"},
           {"description",
-           "quad meshes by name (an identifier), structured (nodes <mesh>.<i>.<j>, node "
-           "sets <mesh>.all and the edges of the type) or imported from Gmsh (nodes "
-           "<mesh>.<node tag>, node sets <mesh>.all and the physical groups)"},
+           "meshes by name (an identifier): quads, structured (nodes <mesh>.<i>.<j>, "
+           "node sets <mesh>.all and the edges of the type) or imported from Gmsh (nodes "
+           "<mesh>.<node tag>, node sets <mesh>.all and the physical groups); or a line "
+           "of nodes (nodes <mesh>.<i>, node sets <mesh>.all, .start, .end; no quads)"},
           {"propertyNames", {{"pattern", "^[A-Za-z_][A-Za-z0-9_]*$"}}},
           {"additionalProperties", {{"oneOf", std::move(types)}}}};
 }

@@ -25,6 +25,7 @@ enum class MeshKeyKind {
   point,      // 3 numbers
   pair,       // 2 numbers
   divisions,  // 2 integers >= 1
+  count,      // 1 integer >= 1
   axes,       // {"x": [3 numbers], "y": [3 numbers]}
   text,       // a string
 };
@@ -57,6 +58,8 @@ class MeshReader {
   std::array<double, 2> pair(const char* key) const;
   // "divisions": two integers >= 1, at most kMaxNodes nodes in all.
   std::array<alula_index, 2> divisions(const char* key) const;
+  // One integer >= 1 ("divisions" of a line), at most kMaxNodes - 1.
+  alula_index count(const char* key) const;
   // "axes" (optional): the frame [ex ey ez] of {"x", "y"}; identity when absent.
   Eigen::Matrix3d axes(const char* key) const;
   std::string text(const char* key) const;
@@ -86,6 +89,8 @@ Mesh generate_rectangle(const MeshReader& r);
 Mesh generate_annular_sector(const MeshReader& r);
 Mesh generate_cylindrical_sector(const MeshReader& r);
 Mesh generate_spherical_sector(const MeshReader& r);
+// "line": nodes <mesh>.<i> on a segment, no quads (mesh_line.cpp).
+Mesh generate_line(const MeshReader& r);
 // "gmsh": reads a Gmsh MSH file (ASCII 4.1 or 2.2), mesh_gmsh.cpp.
 Mesh generate_gmsh(const MeshReader& r);
 

@@ -1,5 +1,9 @@
 #include "alula/kernel/schema_document.hpp"
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "alula/config/schema.hpp"
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/sections.hpp"
@@ -16,58 +20,80 @@ json spec_schema(const std::string& name, const ParamSpec& spec,
                                      reserved);
 }
 
-bool declares(const alula_type_decl& d, const char* name, int32_t type) {
+// The declaration of parameter `name` of type `type`, or NULL.
+const alula_param_decl* declared(const alula_type_decl& d, const std::string& name,
+                                 int32_t type) {
   for (alula_index k = 0; k < d.n_params; ++k)
     if (d.params[k].name != nullptr && std::string(d.params[k].name) == name &&
-        d.params[k].type == type &&
-        (type != ALULA_PARAM_NODE_LIST || d.params[k].length == 0 ||
-         d.params[k].length == 4))
-      return true;
-  return false;
+        d.params[k].type == type)
+      return &d.params[k];
+  return nullptr;
 }
 
 // The instance-generating keys a type accepts ("elements" fills a node list 'nodes' of
-// 4 or any length, "for_each_node" the node parameter for_each_node_parameter() names),
-// each exclusive with the parameter it
-// fills: a required parameter becomes "one of the two".
+// 4 or any length, "for_each_node" the node parameter for_each_node_parameter() names,
+// "along" a node list 'nodes' of any length or a fixed length >= 2), each exclusive with
+// the parameter it fills and with the other generating keys: a required parameter
+// becomes "exactly one of the parameter and the keys that fill it".
 void add_generators(json& s, const alula_type_decl& d) {
   struct Generator {
-    const char *key, *param, *doc;
-    int32_t type;
+    std::string key, param, doc;
+    bool accepted;
   };
   const std::string each = for_each_node_parameter(d);
-  const Generator generators[] = {
+  const alula_param_decl* nodes = declared(d, "nodes", ALULA_PARAM_NODE_LIST);
+  const bool quad_list = nodes != nullptr && (nodes->length == 0 || nodes->length == 4);
+  const std::size_t window = nodes != nullptr ? along_window(*nodes) : 0;
+  const std::vector<Generator> all = {
       {"elements", "nodes",
        "mesh name: one instance per quad, 'nodes' = its 4 nodes, labels <label>.<k>",
-       ALULA_PARAM_NODE_LIST},
-      {"for_each_node", each.empty() ? "node" : each.c_str(),
+       quad_list},
+      {"for_each_node", each.empty() ? "node" : each,
        "node set name: one instance per node, the node parameter = that node, labels "
        "<label>.<node label>",
-       ALULA_PARAM_NODE},
+       !each.empty() && declared(d, each, ALULA_PARAM_NODE) != nullptr},
+      {"along", "nodes",
+       "node set name: one instance per window of " + std::to_string(window) +
+           " consecutive nodes, successive windows sharing their end node, 'nodes' = "
+           "the window, labels <label>.<w>",
+       window >= 2},
   };
+  std::vector<Generator> generators;
+  for (const auto& g : all)
+    if (g.accepted) generators.push_back(g);
+  if (generators.empty()) return;
+
   json all_of = json::array();
-  std::vector<std::string> keys;
+  std::vector<std::string> params;  // each filled parameter once, in order
   for (const auto& g : generators) {
-    if (!declares(d, g.param, g.type)) continue;
-    keys.emplace_back(g.key);
     s["properties"][g.key] = {{"type", "string"}, {"description", g.doc}};
+    if (std::find(params.begin(), params.end(), g.param) == params.end())
+      params.push_back(g.param);
+  }
+  for (const auto& param : params) {
     json required = json::array();
     bool was_required = false;
     for (const auto& r : s["required"]) {
-      if (r == g.param)
+      if (r == param)
         was_required = true;
       else
         required.push_back(r);
     }
     s["required"] = required;
-    if (was_required)
-      all_of.push_back(
-          {{"oneOf", json::array({{{"required", {g.param}}}, {{"required", {g.key}}}})}});
-    else
-      all_of.push_back({{"not", {{"required", {g.param, g.key}}}}});
+    if (was_required) {
+      json one_of = json::array({{{"required", {param}}}});
+      for (const auto& g : generators)
+        if (g.param == param) one_of.push_back({{"required", {g.key}}});
+      all_of.push_back({{"oneOf", std::move(one_of)}});
+    } else {
+      for (const auto& g : generators)
+        if (g.param == param) all_of.push_back({{"not", {{"required", {param, g.key}}}}});
+    }
   }
-  if (keys.size() == 2) all_of.push_back({{"not", {{"required", keys}}}});
-  if (!all_of.empty()) s["allOf"] = all_of;
+  for (std::size_t a = 0; a < generators.size(); ++a)
+    for (std::size_t b = a + 1; b < generators.size(); ++b)
+      all_of.push_back({{"not", {{"required", {generators[a].key, generators[b].key}}}}});
+  s["allOf"] = all_of;
 }
 
 // A section schema holding any type of one kind, picked by "type".

@@ -3,10 +3,11 @@
 namespace alula::kernel {
 
 const std::vector<std::string>& instance_reserved_keys() {
-  // "elements" and "for_each_node" generate instances over a mesh's quads or a node set
-  // (builder.cpp); they are never parameters of a type.
-  static const std::vector<std::string> keys = {"type", "label", "comment", "elements",
-                                                "for_each_node"};
+  // "elements", "for_each_node" and "along" generate instances over a mesh's quads, the
+  // nodes of a node set or windows of its consecutive nodes (builder.cpp); they are
+  // never parameters of a type.
+  static const std::vector<std::string> keys = {"type",     "label",         "comment",
+                                                "elements", "for_each_node", "along"};
   return keys;
 }
 
@@ -221,15 +222,26 @@ const ParamSpec& probe_spec() {
     p.choice("quantity",
              "position|displacement|rotation_vector|velocity|angular_velocity|"
              "kinetic_energy|potential_energy|total_energy|constraint_violation|time|"
-             "power|work",
+             "power|work|reaction_force|reaction_moment",
              "what to record: node quantities in global components; energies summed over "
              "the instances that report them; the largest |g| over all constraints; the "
              "time t; the power of the instances' forces on their nodes and its time "
-             "integral since t = 0 (dynamics)");
+             "integral since t = 0 (dynamics); the force and moment the node transmits "
+             "to the selected instances (the sum of their node rows: at a support, its "
+             "reaction, from the contributions rather than the multipliers)");
     p.choice("component", "x|y|z|norm|all", "which component").defaults("all");
     p.string("instances",
-             "energy, power and work: the instance labelled so and those generated from "
-             "it ('<label>.<k>'); default every instance")
+             "energy, power, work and reactions: the instance labelled so and those "
+             "generated from it ('<label>.<k>'); default every instance (every "
+             "contribution for a reaction)")
+        .optional();
+    p.node("about",
+           "reaction_moment: the node whose current position is the reference point of "
+           "the moment; default the probed node")
+        .optional();
+    p.node("frame",
+           "reaction_force and reaction_moment: the node whose frame gives the "
+           "components; default global axes")
         .optional();
     p.real("scale", "", "factor applied to every column (e.g. 1/L, or f for t*f)")
         .defaults(1.0);

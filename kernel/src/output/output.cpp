@@ -59,7 +59,43 @@ std::vector<std::string> probe_columns(const std::vector<Probe>& probes) {
 
 namespace {
 
+// The force (rows 0..2) or moment (rows 3..5) the node transmits to the selected
+// instances: the sum of their node rows at the node (alula/abi.h: a row holds what the
+// instance subtracts from the node's balance, so the node applies the row to it). At a
+// supported node with every contribution selected, the balance of the node makes this
+// the reaction of its constraints, read from the elements' forces rather than from the
+// multipliers. The moment is referred to the node `about` by M + (x - x_about) x F.
+Eigen::Vector3d probe_reaction(const Probe& p, const Model& m) {
+  Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+  Eigen::VectorXd f;
+  for (std::size_t k : p.instances) {
+    const Instance& inst = *m.instances[k];
+    const alula_index* nodes = inst.info.nodes;
+    for (alula_index n = 0; n < inst.info.n_nodes; ++n) {
+      if (nodes[n] != p.node) continue;
+      const InstanceEvalInput in = gather(inst, m);
+      instance_residual(inst, in.eval(m.time, m.lambda, p.analysis, 0), f);
+      F += f.segment<3>(6 * n);
+      M += f.segment<3>(6 * n + 3);
+      break;
+    }
+  }
+  const auto x_of = [&](alula_index n) {
+    return Eigen::Map<const Eigen::Vector3d>(m.state[static_cast<std::size_t>(n)].x);
+  };
+  Eigen::Vector3d v = F;
+  if (p.quantity == "reaction_moment") {
+    v = M;
+    if (p.about >= 0) v += (x_of(p.node) - x_of(p.about)).cross(F);
+  }
+  if (p.frame < 0) return v;
+  const Eigen::Map<const Eigen::Matrix3d> R(m.state[static_cast<std::size_t>(p.frame)].R);
+  return R.transpose() * v;
+}
+
 Eigen::Vector3d probe_vector(const Probe& p, const Model& m) {
+  if (p.quantity == "reaction_force" || p.quantity == "reaction_moment")
+    return probe_reaction(p, m);
   const alula_node_state& s = m.state[static_cast<std::size_t>(p.node)];
   const NodeRecord& n = m.nodes[static_cast<std::size_t>(p.node)];
   const Eigen::Map<const Eigen::Vector3d> x(s.x), v(s.v), w(s.w);
@@ -82,7 +118,7 @@ bool is_scalar_quantity(const std::string& q) {
 
 namespace {
 
-// Kinetic and potential energy of the instances a probe selects (all if none).
+// Kinetic and potential energy of the instances a probe selects.
 std::pair<double, double> probe_energies(const Probe& p, const Model& m) {
   double kinetic = 0.0, potential = 0.0;
   const auto add = [&](const Instance& inst) {
@@ -96,11 +132,7 @@ std::pair<double, double> probe_energies(const Probe& p, const Model& m) {
     kinetic += k;
     potential += u;
   };
-  if (p.instances.empty()) {
-    for (const auto& inst : m.instances) add(*inst);
-  } else {
-    for (std::size_t k : p.instances) add(*m.instances[k]);
-  }
+  for (std::size_t k : p.instances) add(*m.instances[k]);
   return {kinetic, potential};
 }
 

@@ -24,11 +24,7 @@ double instance_power(const Instance& inst, const Model& m) {
 
 double probe_power(const Probe& p, const Model& m) {
   double sum = 0.0;
-  if (p.instances.empty()) {
-    for (const auto& inst : m.instances) sum += instance_power(*inst, m);
-  } else {
-    for (std::size_t k : p.instances) sum += instance_power(*m.instances[k], m);
-  }
+  for (std::size_t k : p.instances) sum += instance_power(*m.instances[k], m);
   return sum;
 }
 

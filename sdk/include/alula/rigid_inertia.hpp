@@ -13,6 +13,7 @@
 // Templated on the scalar so that the SDK's dual numbers differentiate it exactly.
 #pragma once
 
+#include "alula/autodiff.hpp"
 #include "alula/node.hpp"
 
 namespace alula {
@@ -34,6 +35,42 @@ void add_rigid_inertia(const NodeT<S>& n, double m, const Vec3& c0, const Mat3& 
     f[i] += F[i];
     f[3 + i] += M[i];
   }
+}
+
+// alpha dF/dy + beta dF/dy' of add_rigid_inertia over the node's 12 columns of the ABI
+// (x, theta, v, w; the accelerations are the rates of v and w, so they carry beta),
+// exact, by one pass of first-order duals: the positions, the spatial virtual rotations
+// (dR = [e_k x] R), the velocities and the angular velocities are seeded with alpha,
+// the accelerations with beta. For elements that lump their mass into nodal bodies.
+inline Eigen::Matrix<double, 6, 12> rigid_inertia_jacobian(const Node& nd, double m,
+                                                           const Vec3& c0,
+                                                           const Mat3& J_o, double alpha,
+                                                           double beta) {
+  using S = ad::Dual<12>;
+  NodeT<S> s;
+  for (int i = 0; i < 3; ++i) {
+    s.x[i] = S(nd.x[i]);
+    s.x[i].grad[i] = alpha;
+    s.v[i] = S(nd.v[i]);
+    s.v[i].grad[6 + i] = alpha;
+    s.a[i] = S(nd.a[i]);
+    s.a[i].grad[6 + i] = beta;
+    s.w[i] = S(nd.w[i]);
+    s.w[i].grad[9 + i] = alpha;
+    s.w_dot[i] = S(nd.w_dot[i]);
+    s.w_dot[i].grad[9 + i] = beta;
+    for (int j = 0; j < 3; ++j) s.R(i, j) = S(nd.R(i, j));
+  }
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 d = alpha * Vec3::Unit(k).cross(nd.R.col(c));
+      for (int i = 0; i < 3; ++i) s.R(i, c).grad[3 + k] = d[i];
+    }
+  S f[6];
+  add_rigid_inertia(s, m, c0, J_o, f);
+  Eigen::Matrix<double, 6, 12> J;
+  for (int r = 0; r < 6; ++r) J.row(r) = f[r].grad.transpose();
+  return J;
 }
 
 // Kinetic energy 1/2 m |v_C|^2 + 1/2 w_b^T J_cm w_b, v_C = v + w x c, w_b = R^T w.

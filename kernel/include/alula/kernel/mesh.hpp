@@ -1,5 +1,6 @@
 // Surface meshes of quadrilaterals, as the config's "meshes" section generates them or
-// imports them (Gmsh). The kernel keeps only geometry: nodes, quads, named node sets.
+// imports them (Gmsh), and lines of nodes ("line": no quads; beams are made on its node
+// sets by "along"). The kernel keeps only geometry: nodes, quads, named node sets.
 // Plugins never see a mesh: a shell element receives its four nodes through an ordinary
 // node-list parameter, filled per quad by the reserved instance key "elements".
 #pragma once

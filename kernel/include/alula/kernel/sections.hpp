@@ -31,9 +31,16 @@ struct Probe {
   std::string quantity;   // position, displacement, rotation_vector, velocity, ...
   std::string component;  // x, y, z, norm
   double scale = 1.0;     // every column is multiplied by it
-  // Instances an energy, power or work probe sums over (indices into Model::instances);
-  // empty: every instance.
+  // Instances an energy, power, work or reaction probe sums over (indices into
+  // Model::instances); the builder fills the default (every instance; every
+  // contribution for a reaction).
   std::vector<std::size_t> instances;
+  // Reaction probes: the node whose position is the moment's reference point (-1: the
+  // probed node), the node whose frame gives the components (-1: global), and the
+  // analysis the residuals are evaluated for (ALULA_ANALYSIS_*).
+  alula_index about = -1;
+  alula_index frame = -1;
+  int analysis = 0;
 };
 
 struct AnalysisSettings {

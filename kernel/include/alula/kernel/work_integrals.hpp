@@ -23,7 +23,7 @@
 
 namespace alula::kernel {
 
-// Power (W) of the instances a probe selects (every instance if it selects none).
+// Power (W) of the instances a probe selects.
 double probe_power(const Probe& p, const Model& m);
 
 class WorkIntegrals {

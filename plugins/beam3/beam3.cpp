@@ -230,15 +230,7 @@ class Beam3 {
   // m = (T, M2, M3) work-conjugate to the strains of the node line (about it, section
   // frame), elastic plus viscous, and the strains eps - eps0 (Gamma, K).
   void output(const alula::Eval& e, std::span<double> out) const {
-    std::array<Vec3, 3> x;
-    std::array<Mat3, 3> R;
-    Eigen::Matrix<double, kDirections, 1> rate;
-    for (std::size_t n = 0; n < 3; ++n) {
-      x[n] = e.nodes[n].x;
-      R[n] = e.nodes[n].R;
-      rate.segment<3>(6 * static_cast<int>(n)) = e.nodes[n].v;
-      rate.segment<3>(6 * static_cast<int>(n) + 3) = e.nodes[n].w;
-    }
+    const auto [x, R, rate] = node_states(e);
     using T = Dual<kDirections>;
     std::array<Vec3T<T>, 3> xd;
     std::array<Mat3T<T>, 3> Rd;
@@ -260,12 +252,7 @@ class Beam3 {
 
   alula::Energy energy(const alula::Eval& e) const {
     alula::Energy en;
-    std::array<Vec3, 3> x;
-    std::array<Mat3, 3> R;
-    for (std::size_t n = 0; n < 3; ++n) {
-      x[n] = e.nodes[n].x;
-      R[n] = e.nodes[n].R;
-    }
+    const auto [x, R, rate] = node_states(e);
     const Triads<double> tr = relative_rotations(R, offsets_);
     for (const Point& g : gauss_) {
       const Vec6 ev = strain(tr, x, g.s, g.J, g.eps0);
@@ -311,6 +298,23 @@ class Beam3 {
  private:
   template <class S>
   using Mat6T = Eigen::Matrix<S, 6, 6>;
+
+  // The nodes' positions, orientations and rates (v, w) in the 18 node directions.
+  struct NodeStates {
+    std::array<Vec3, 3> x;
+    std::array<Mat3, 3> R;
+    Eigen::Matrix<double, kDirections, 1> rate;
+  };
+  static NodeStates node_states(const alula::Eval& e) {
+    NodeStates s;
+    for (std::size_t n = 0; n < 3; ++n) {
+      s.x[n] = e.nodes[n].x;
+      s.R[n] = e.nodes[n].R;
+      s.rate.segment<3>(6 * static_cast<int>(n)) = e.nodes[n].v;
+      s.rate.segment<3>(6 * static_cast<int>(n) + 3) = e.nodes[n].w;
+    }
+    return s;
+  }
 
   // Positions and orientations as duals over the 18 node directions: x_n in 6n + i,
   // the spatial virtual rotation theta_n in 6n + 3 + k (dR = [e_k x] R).
@@ -486,15 +490,7 @@ class Beam3 {
                  Eigen::Matrix<double, kDirections, 36>& Jm) const {
     using Mat18 = Eigen::Matrix<double, kDirections, kDirections>;
     using B6 = Eigen::Matrix<double, 6, kDirections>;
-    std::array<Vec3, 3> x;
-    std::array<Mat3, 3> R;
-    Eigen::Matrix<double, kDirections, 1> rate;
-    for (std::size_t n = 0; n < 3; ++n) {
-      x[n] = e.nodes[n].x;
-      R[n] = e.nodes[n].R;
-      rate.segment<3>(6 * static_cast<int>(n)) = e.nodes[n].v;
-      rate.segment<3>(6 * static_cast<int>(n) + 3) = e.nodes[n].w;
-    }
+    const auto [x, R, rate] = node_states(e);
     std::array<B6, 2> B;
     std::array<Vec6, 2> sigma;
     Mat18 K = Mat18::Zero(), Kv = Mat18::Zero();

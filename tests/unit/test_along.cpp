@@ -12,6 +12,7 @@
 
 #include "alula/config/error.hpp"
 #include "alula/kernel/schema_document.hpp"
+#include "config_cases.hpp"
 #include "model_fixture.hpp"
 
 namespace {
@@ -19,29 +20,18 @@ namespace {
 using alula::config::ConfigError;
 using alula::kernel::Mesh;
 using alula::kernel::Model;
+using alula::test::config;
+using alula::test::error_of;
+using alula::test::expect_error;
 using alula::test::ModelFixture;
+using alula::test::Sections;
+using alula::test::set_labels;
 using Eigen::Vector3d;
 
 // test_node_chain: test_chain2 / test_chain3 take exactly 2 / 3 nodes in "nodes";
 // gravity takes a node list of any length.
 const std::initializer_list<std::string> kPlugins = {"test_node_chain", "gravity",
                                                      "clamp"};
-
-struct Sections {
-  std::string constants = "{}";
-  std::string nodes = "[]";
-  std::string meshes = "{}";
-  std::string node_sets = "{}";
-  std::string contributions = "[]";
-  std::string constraints = "[]";
-};
-
-std::string config(const Sections& s) {
-  return R"({"alula": 1, "constants": )" + s.constants + R"(, "nodes": )" + s.nodes +
-         R"(, "meshes": )" + s.meshes + R"(, "node_sets": )" + s.node_sets +
-         R"(, "contributions": )" + s.contributions + R"(, "constraints": )" +
-         s.constraints + R"(, "analysis": {"type": "check"}})";
-}
 
 // A spar of 6 segments (7 nodes) from (0.1, -0.2, 0.3) to (0.1 + 0.6, -0.2 + 1.2, 0.3),
 // and a plate whose edge y0 has 5 nodes.
@@ -50,32 +40,6 @@ const char* kMeshes = R"({
            "divisions": "2*3"},
   "plate": {"type": "rectangle", "origin": [0, 0, 0], "size": [4, 1],
             "divisions": [4, 1]}})";
-
-ConfigError error_of(const Sections& s) {
-  try {
-    ModelFixture f(kPlugins, config(s));
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for " << config(s);
-  return ConfigError("", "", "");
-}
-
-void expect_error(const Sections& s, const std::string& pointer,
-                  std::initializer_list<std::string> words) {
-  const ConfigError e = error_of(s);
-  EXPECT_EQ(e.pointer(), pointer) << e.what();
-  for (const auto& w : words)
-    EXPECT_NE(e.message().find(w), std::string::npos)
-        << "missing '" << w << "' in " << e.what();
-}
-
-std::vector<std::string> set_labels(const Model& m, const std::string& set) {
-  std::vector<std::string> labels;
-  for (auto id : m.node_sets.at(set))
-    labels.push_back(m.nodes[static_cast<std::size_t>(id)].label);
-  return labels;
-}
 
 // The node labels an instance received, in order.
 std::vector<std::string> nodes_of(ModelFixture& f, const std::string& label) {
@@ -148,41 +112,43 @@ TEST(LineMesh, InTheSchema) {
 }
 
 TEST(LineMeshErrors, EndEqualToOrigin) {
-  expect_error({.meshes = R"({"spar": {"type": "line", "origin": [1, 2, 3],
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "line", "origin": [1, 2, 3],
                 "end": [1, 2, "1 + 2"], "divisions": 2}})"},
                "/meshes/spar/end", {"the end must differ from the origin", "[1, 2, 3]"});
 }
 
 TEST(LineMeshErrors, Divisions) {
   for (const char* bad : {"0", "2.5", "-1", "\"1/2\"", "1e8"})
-    expect_error({.meshes = std::string(R"({"spar": {"type": "line", "origin": [0, 0, 0],
+    expect_error(kPlugins,
+                 {.meshes = std::string(R"({"spar": {"type": "line", "origin": [0, 0, 0],
                   "end": [1, 0, 0], "divisions": )") +
                             bad + "}}"},
                  "/meshes/spar/divisions", {"expected an integer >= 1 for 'divisions'"});
-  expect_error({.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
                 "end": [1, 0, 0], "divisions": [2, 1]}})"},
                "/meshes/spar/divisions", {"expected one integer >= 1", "array"});
 }
 
 TEST(LineMeshErrors, KeysAsForEveryType) {
-  expect_error({.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
                 "end": [1, 0, 0], "divisons": 2}})"},
                "/meshes/spar/divisons",
                {"unknown key 'divisons' for a line mesh", "did you mean 'divisions'"});
-  expect_error({.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
                 "divisions": 2}})"},
                "/meshes/spar",
                {"missing required key 'end' of a line mesh", "3 numbers"});
-  expect_error({.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
                 "end": [1, 0, 0], "divisions": 2, "axes": {"x": [1, 0, 0],
                 "y": [0, 1, 0]}}})"},
                "/meshes/spar/axes", {"a line mesh takes no 'axes'", "end - origin"});
-  expect_error({.meshes = R"({"spar": {"type": "lin"}})"}, "/meshes/spar/type",
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "lin"}})"}, "/meshes/spar/type",
                {"unknown mesh type 'lin'", "did you mean 'line'"});
-  expect_error({.meshes = R"({"spar": {"type": "line", "origin": [0, 0, "L"],
+  expect_error(kPlugins, {.meshes = R"({"spar": {"type": "line", "origin": [0, 0, "L"],
                 "end": [1, 0, 0], "divisions": 2}})"},
                "/meshes/spar/origin/2", {"unknown name 'L'"});
-  expect_error({.nodes = R"([{"label": "spar.1", "position": [0, 0, 0]}])",
+  expect_error(kPlugins,
+               {.nodes = R"([{"label": "spar.1", "position": [0, 0, 0]}])",
                 .meshes = R"({"spar": {"type": "line", "origin": [0, 0, 0],
                 "end": [1, 0, 0], "divisions": 2}})"},
                "/meshes/spar",
@@ -191,6 +157,7 @@ TEST(LineMeshErrors, KeysAsForEveryType) {
 
 TEST(LineMeshErrors, ElementsOnALine) {
   expect_error(
+      kPlugins,
       {.meshes = kMeshes, .contributions = R"([{"type": "gravity", "elements": "spar",
                                       "mass": 1}])"},
       "/contributions/0/elements",
@@ -290,66 +257,74 @@ TEST(Along, InTheSchema) {
 
 TEST(AlongErrors, WrongSetSize) {
   // 4 nodes for windows of 3: 3, 5, 7, ... admissible.
-  expect_error({.meshes = kMeshes,
+  expect_error(kPlugins,
+               {.meshes = kMeshes,
                 .node_sets = R"({"four": ["spar.0", "spar.1", "spar.2", "spar.3"]})",
                 .contributions = R"([{"type": "test_chain3", "along": "four"}])"},
                "/contributions/0/along",
                {"node set 'four' has 4 nodes", "windows of 3 nodes (type 'test_chain3')",
                 "1 + w * 2 nodes", "3, 5, 7, ...", "nearest: 3 or 5"});
   // Fewer nodes than one window.
-  expect_error({.meshes = kMeshes,
+  expect_error(kPlugins,
+               {.meshes = kMeshes,
                 .contributions = R"([{"type": "test_chain3", "along": "spar.end"}])"},
                "/contributions/0/along",
                {"node set 'spar.end' has 1 node,", "nearest: 3)"});
   // Windows of 2 take any size >= 2.
-  expect_error({.meshes = kMeshes,
+  expect_error(kPlugins,
+               {.meshes = kMeshes,
                 .contributions = R"([{"type": "test_chain2", "along": "spar.start"}])"},
                "/contributions/0/along", {"has 1 node,", "2, 3, 4, ..."});
 }
 
 TEST(AlongErrors, UnknownSet) {
-  expect_error({.meshes = kMeshes,
+  expect_error(kPlugins,
+               {.meshes = kMeshes,
                 .contributions = R"([{"type": "test_chain3", "along": "spar.al"}])"},
                "/contributions/0/along",
                {"unknown node set 'spar.al'", "did you mean 'spar.all'"});
-  expect_error({.meshes = kMeshes,
+  expect_error(kPlugins,
+               {.meshes = kMeshes,
                 .contributions = R"([{"type": "test_chain3", "along": "spar"}])"},
                "/contributions/0/along", {"'spar' is a mesh", "\"spar.all\""});
-  expect_error({.meshes = kMeshes,
+  expect_error(kPlugins,
+               {.meshes = kMeshes,
                 .contributions = R"([{"type": "test_chain3", "along": "spar.2"}])"},
                "/contributions/0/along", {"'spar.2' is a node"});
   expect_error(
+      kPlugins,
       {.meshes = kMeshes, .contributions = R"([{"type": "test_chain3", "along": 3}])"},
       "/contributions/0/along", {"expected a node set name (a string)"});
 }
 
 TEST(AlongErrors, NodesGivenWithAlong) {
-  expect_error({.meshes = kMeshes, .contributions = R"([{"type": "test_chain3",
+  expect_error(kPlugins, {.meshes = kMeshes, .contributions = R"([{"type": "test_chain3",
                 "along": "spar.all", "nodes": ["spar.0", "spar.1", "spar.2"]}])"},
                "/contributions/0/nodes",
                {"'nodes' is filled from node set 'spar.all' by \"along\"", "remove it"});
 }
 
 TEST(AlongErrors, TwoGeneratingKeys) {
-  expect_error({.meshes = kMeshes, .contributions = R"([{"type": "gravity",
+  expect_error(kPlugins, {.meshes = kMeshes, .contributions = R"([{"type": "gravity",
                 "elements": "plate", "along": "plate.y0", "mass": 1}])"},
                "/contributions/0",
                {"at most one of \"elements\", \"for_each_node\" and \"along\"",
                 "got \"elements\" and \"along\""});
-  expect_error({.meshes = kMeshes, .constraints = R"([{"type": "clamp",
+  expect_error(kPlugins, {.meshes = kMeshes, .constraints = R"([{"type": "clamp",
                 "for_each_node": "spar.all", "along": "spar.all"}])"},
                "/constraints/0", {"got \"for_each_node\" and \"along\""});
 }
 
 TEST(AlongErrors, TypeWithoutNodes) {
   expect_error(
+      kPlugins,
       {.meshes = kMeshes, .constraints = R"([{"type": "clamp", "along": "spar.all"}])"},
       "/constraints/0/along",
       {"type 'clamp' has no node-list parameter 'nodes' for \"along\""});
 }
 
 TEST(AlongErrors, SharedParameterNamesItsPointer) {
-  expect_error({.meshes = kMeshes, .contributions = R"([{"type": "test_chain3",
+  expect_error(kPlugins, {.meshes = kMeshes, .contributions = R"([{"type": "test_chain3",
                 "along": "spar.all", "weigth": 1}])"},
                "/contributions/0/weigth",
                {"unknown parameter 'weigth'", "did you mean 'weight'"});

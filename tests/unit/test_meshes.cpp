@@ -19,6 +19,7 @@
 
 #include "alula/config/error.hpp"
 #include "alula/kernel/schema_document.hpp"
+#include "config_cases.hpp"
 #include "model_fixture.hpp"
 
 namespace {
@@ -26,28 +27,17 @@ namespace {
 using alula::config::ConfigError;
 using alula::kernel::Mesh;
 using alula::kernel::Model;
+using alula::test::config;
+using alula::test::error_of;
+using alula::test::expect_error;
 using alula::test::ModelFixture;
+using alula::test::Sections;
+using alula::test::set_labels;
 using Eigen::Vector3d;
 
 constexpr double kPi = std::numbers::pi;
 const std::initializer_list<std::string> kPlugins = {"gravity", "clamp", "nodal_force",
                                                      "total_joint"};
-
-struct Sections {
-  std::string constants = "{}";
-  std::string nodes = "[]";
-  std::string meshes = "{}";
-  std::string node_sets = "{}";
-  std::string contributions = "[]";
-  std::string constraints = "[]";
-};
-
-std::string config(const Sections& s) {
-  return R"({"alula": 1, "constants": )" + s.constants + R"(, "nodes": )" + s.nodes +
-         R"(, "meshes": )" + s.meshes + R"(, "node_sets": )" + s.node_sets +
-         R"(, "contributions": )" + s.contributions + R"(, "constraints": )" +
-         s.constraints + R"(, "analysis": {"type": "check"}})";
-}
 
 const char* kPlate =
     R"({"plate": {"type": "rectangle", "origin": [1, 2, 3], "size": [0.3, 0.2],
@@ -57,34 +47,8 @@ const char* kSquare =
     R"({"plate": {"type": "rectangle", "origin": [0, 0, 0], "size": [2, 2],
                   "divisions": [2, 2]}})";
 
-ConfigError error_of(const Sections& s) {
-  try {
-    ModelFixture f(kPlugins, config(s));
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for " << config(s);
-  return ConfigError("", "", "");
-}
-
-void expect_error(const Sections& s, const std::string& pointer,
-                  std::initializer_list<std::string> words) {
-  const ConfigError e = error_of(s);
-  EXPECT_EQ(e.pointer(), pointer) << e.what();
-  for (const auto& w : words)
-    EXPECT_NE(e.message().find(w), std::string::npos)
-        << "missing '" << w << "' in " << e.what();
-}
-
 const Vector3d& x0(const Model& m, const std::string& label) {
   return m.nodes[static_cast<std::size_t>(m.node_ids.at(label))].x0;
-}
-
-std::vector<std::string> set_labels(const Model& m, const std::string& set) {
-  std::vector<std::string> labels;
-  for (auto id : m.node_sets.at(set))
-    labels.push_back(m.nodes[static_cast<std::size_t>(id)].label);
-  return labels;
 }
 
 // Counter-clockwise about n: the cross product of the diagonals points along n.
@@ -466,117 +430,119 @@ TEST(Meshes, SchemaKnowsMeshesNodeSetObjectsAndGenerators) {
 // ------------------------------------------------------------------ errors: meshes
 
 TEST(MeshErrors, SectionNotAnObject) {
-  expect_error({.meshes = "[]"}, "/meshes", {"expected an object"});
+  expect_error(kPlugins, {.meshes = "[]"}, "/meshes", {"expected an object"});
 }
 
 TEST(MeshErrors, NameNotAnIdentifier) {
-  expect_error({.meshes = R"({"my.plate": {"type": "rectangle"}})"}, "/meshes/my.plate",
-               {"not an identifier"});
-  expect_error({.meshes = R"({"my-plate": {"type": "rectangle"}})"}, "/meshes/my-plate",
-               {"not an identifier"});
+  expect_error(kPlugins, {.meshes = R"({"my.plate": {"type": "rectangle"}})"},
+               "/meshes/my.plate", {"not an identifier"});
+  expect_error(kPlugins, {.meshes = R"({"my-plate": {"type": "rectangle"}})"},
+               "/meshes/my-plate", {"not an identifier"});
 }
 
 TEST(MeshErrors, MeshNotAnObject) {
-  expect_error({.meshes = R"({"p": [1]})"}, "/meshes/p", {"expected a mesh object"});
+  expect_error(kPlugins, {.meshes = R"({"p": [1]})"}, "/meshes/p",
+               {"expected a mesh object"});
 }
 
 TEST(MeshErrors, MissingType) {
-  expect_error({.meshes = R"({"p": {"size": [1, 1]}})"}, "/meshes/p",
+  expect_error(kPlugins, {.meshes = R"({"p": {"size": [1, 1]}})"}, "/meshes/p",
                {"missing \"type\"", "'rectangle'", "'cylindrical_sector'"});
 }
 
 TEST(MeshErrors, TypeNotAString) {
-  expect_error({.meshes = R"({"p": {"type": 3}})"}, "/meshes/p/type",
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": 3}})"}, "/meshes/p/type",
                {"expected a mesh type"});
 }
 
 TEST(MeshErrors, UnknownTypeSuggests) {
-  expect_error({.meshes = R"({"p": {"type": "rectangel"}})"}, "/meshes/p/type",
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangel"}})"}, "/meshes/p/type",
                {"unknown mesh type 'rectangel'", "did you mean 'rectangle'"});
 }
 
 TEST(MeshErrors, UnknownKeySuggests) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisons": [1, 1]}})"},
                "/meshes/p/divisons",
                {"unknown key 'divisons'", "did you mean 'divisions'"});
 }
 
 TEST(MeshErrors, MissingRequiredKey) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "divisions": [1, 1]}})"},
                "/meshes/p", {"missing required key 'size'", "2 numbers"});
 }
 
 TEST(MeshErrors, DivisionsNotIntegral) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [2.5, 1]}})"},
                "/meshes/p/divisions/0", {"expected an integer >= 1", "2.5"});
 }
 
 TEST(MeshErrors, DivisionsZero) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [1, "0*pi"]}})"},
                "/meshes/p/divisions/1", {"expected an integer >= 1", "got 0"});
 }
 
 TEST(MeshErrors, DivisionsWrongShape) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [1, 2, 3]}})"},
                "/meshes/p/divisions", {"expected an array of 2 integers >= 1"});
 }
 
 TEST(MeshErrors, TooManyNodes) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [10000, 10000]}})"},
                "/meshes/p/divisions", {"nodes; at most"});
 }
 
 TEST(MeshErrors, SizeNotPositive) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, -1], "divisions": [1, 1]}})"},
                "/meshes/p/size/1", {"expected a length > 0", "-1"});
 }
 
 TEST(MeshErrors, SizeWrongShape) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": 1, "divisions": [1, 1]}})"},
                "/meshes/p/size", {"expected an array of 2 numbers"});
 }
 
 TEST(MeshErrors, OriginWrongShape) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0],
                 "size": [1, 1], "divisions": [1, 1]}})"},
                "/meshes/p/origin", {"expected an array of 3 numbers"});
 }
 
 TEST(MeshErrors, UnknownConstantInANumber) {
-  expect_error({.constants = R"({"L": 1})",
+  expect_error(kPlugins,
+               {.constants = R"({"L": 1})",
                 .meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": ["LL", 1], "divisions": [1, 1]}})"},
                "/meshes/p/size/0", {"unknown name 'LL'", "did you mean 'L'"});
 }
 
 TEST(MeshErrors, AxesParallel) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [1, 1], "axes": {"x": [1, 0, 0], "y": [2, 0, 0]}}})"},
                "/meshes/p/axes", {"not parallel"});
 }
 
 TEST(MeshErrors, AxesUnknownKey) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [1, 1], "axes": {"x": [1, 0, 0], "yy": [0, 1, 0]}}})"},
                "/meshes/p/axes/yy", {"unknown key 'yy'", "did you mean 'y'"});
 }
 
 TEST(MeshErrors, AxesMissingY) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [1, 1], "axes": {"x": [1, 0, 0]}}})"},
                "/meshes/p/axes", {"missing 'y'"});
 }
 
 TEST(MeshErrors, AxesNotAnObject) {
-  expect_error({.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
+  expect_error(kPlugins, {.meshes = R"({"p": {"type": "rectangle", "origin": [0, 0, 0],
                 "size": [1, 1], "divisions": [1, 1], "axes": [1, 0, 0]}})"},
                "/meshes/p/axes", {"expected {\"x\": [3 numbers], \"y\": [3 numbers]}"});
 }
@@ -585,26 +551,26 @@ const std::string kRing = R"({"r": {"type": "annular_sector", "centre": [0, 0, 0
     "divisions": [1, 1], )";
 
 TEST(MeshErrors, InnerRadiusNegative) {
-  expect_error({.meshes = kRing + R"("inner_radius": -0.1, "outer_radius": 1,
+  expect_error(kPlugins, {.meshes = kRing + R"("inner_radius": -0.1, "outer_radius": 1,
                 "angles": [0, 1]}})"},
                "/meshes/r/inner_radius", {"expected an inner radius >= 0", "-0.1"});
 }
 
 TEST(MeshErrors, OuterRadiusNotAboveInner) {
-  expect_error({.meshes = kRing + R"("inner_radius": 1, "outer_radius": 1,
+  expect_error(kPlugins, {.meshes = kRing + R"("inner_radius": 1, "outer_radius": 1,
                 "angles": [0, 1]}})"},
                "/meshes/r/outer_radius",
                {"expected an outer radius > the inner radius 1"});
 }
 
 TEST(MeshErrors, AnglesEqual) {
-  expect_error({.meshes = kRing + R"("inner_radius": 0, "outer_radius": 1,
+  expect_error(kPlugins, {.meshes = kRing + R"("inner_radius": 0, "outer_radius": 1,
                 "angles": ["pi", "pi"]}})"},
                "/meshes/r/angles", {"the angles must be distinct"});
 }
 
 TEST(MeshErrors, AnglesBeyondAFullTurn) {
-  expect_error({.meshes = kRing + R"("inner_radius": 0, "outer_radius": 1,
+  expect_error(kPlugins, {.meshes = kRing + R"("inner_radius": 0, "outer_radius": 1,
                 "angles": [0, "2.01*pi"]}})"},
                "/meshes/r/angles", {"|th1 - th0| <= 2 pi"});
 }
@@ -613,30 +579,33 @@ const std::string kTube = R"({"t": {"type": "cylindrical_sector", "centre": [0, 
     "divisions": [1, 1], "angles": [0, 1], )";
 
 TEST(MeshErrors, CylinderRadiusNotPositive) {
-  expect_error({.meshes = kTube + R"("radius": 0, "length": 1}})"}, "/meshes/t/radius",
-               {"expected a radius > 0"});
+  expect_error(kPlugins, {.meshes = kTube + R"("radius": 0, "length": 1}})"},
+               "/meshes/t/radius", {"expected a radius > 0"});
 }
 
 TEST(MeshErrors, CylinderLengthNotPositive) {
-  expect_error({.meshes = kTube + R"("radius": 1, "length": -2}})"}, "/meshes/t/length",
-               {"expected a length > 0", "-2"});
+  expect_error(kPlugins, {.meshes = kTube + R"("radius": 1, "length": -2}})"},
+               "/meshes/t/length", {"expected a length > 0", "-2"});
 }
 
 TEST(MeshErrors, CylinderAnglesEqual) {
-  expect_error({.meshes = R"({"t": {"type": "cylindrical_sector", "centre": [0, 0, 0],
+  expect_error(kPlugins,
+               {.meshes = R"({"t": {"type": "cylindrical_sector", "centre": [0, 0, 0],
                 "divisions": [1, 1], "angles": [1, 1], "radius": 1, "length": 1}})"},
                "/meshes/t/angles", {"distinct"});
 }
 
 TEST(MeshErrors, SphereLatitudeAtAPole) {
-  expect_error({.meshes = R"({"s": {"type": "spherical_sector", "centre": [0, 0, 0],
+  expect_error(kPlugins,
+               {.meshes = R"({"s": {"type": "spherical_sector", "centre": [0, 0, 0],
                 "radius": 1, "latitudes": [0, "pi/2"], "angles": [0, 1],
                 "divisions": [2, 2]}})"},
                "/meshes/s/latitudes/1", {"strictly between -pi/2 and pi/2", "hole"});
 }
 
 TEST(MeshErrors, GeneratedLabelCollidesWithANode) {
-  expect_error({.nodes = R"([{"label": "n", "position": [0, 0, 0]},
+  expect_error(kPlugins,
+               {.nodes = R"([{"label": "n", "position": [0, 0, 0]},
                              {"label": "plate.1.2", "position": [0, 0, 0]}])",
                 .meshes = kPlate},
                "/meshes/plate", {"'plate.1.2'", "/nodes/1"});
@@ -645,115 +614,126 @@ TEST(MeshErrors, GeneratedLabelCollidesWithANode) {
 // ------------------------------------------------------------------ errors: node sets
 
 TEST(NodeSetErrors, NameTakenByAGeneratedSet) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"plate.x0": ["plate.0.0"]})"},
-               "/node_sets/plate.x0",
-               {"already generated by mesh 'plate'", "/meshes/plate"});
+  expect_error(
+      kPlugins, {.meshes = kSquare, .node_sets = R"({"plate.x0": ["plate.0.0"]})"},
+      "/node_sets/plate.x0", {"already generated by mesh 'plate'", "/meshes/plate"});
 }
 
 TEST(NodeSetErrors, NeitherArrayNorObject) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": "plate.x0"})"}, "/node_sets/s",
-               {"expected an array of node labels or {\"where\""});
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": "plate.x0"})"},
+               "/node_sets/s", {"expected an array of node labels or {\"where\""});
 }
 
 TEST(NodeSetErrors, UnknownLabel) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": ["plate.0.0", "plate.9.0"]})"},
+  expect_error(kPlugins,
+               {.meshes = kSquare, .node_sets = R"({"s": ["plate.0.0", "plate.9.0"]})"},
                "/node_sets/s/1", {"unknown node 'plate.9.0'"});
 }
 
 TEST(NodeSetErrors, UnknownKeySuggests) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"wher": "x > 0"}})"},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": {"wher": "x > 0"}})"},
                "/node_sets/s/wher", {"unknown key 'wher'", "did you mean 'where'"});
 }
 
 TEST(NodeSetErrors, NoSelection) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plate"}})"},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plate"}})"},
                "/node_sets/s", {"missing the selection", "\"nearest\""});
 }
 
 TEST(NodeSetErrors, TwoSelections) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare, .node_sets = R"({"s": {"where": "1", "nearest": [0, 0, 0]}})"},
       "/node_sets/s", {"give one selection"});
 }
 
 TEST(NodeSetErrors, UnionWithMesh) {
-  expect_error({.meshes = kSquare,
+  expect_error(kPlugins,
+               {.meshes = kSquare,
                 .node_sets = R"({"s": {"mesh": "plate", "union": ["plate.x0"]}})"},
                "/node_sets/s/mesh", {"does not apply to a union"});
 }
 
 TEST(NodeSetErrors, UnknownMeshSuggests) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plat", "where": "1"}})"},
       "/node_sets/s/mesh", {"unknown mesh 'plat'", "did you mean 'plate'"});
 }
 
 TEST(NodeSetErrors, MeshNotAString) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"mesh": 1, "where": "1"}})"},
+  expect_error(kPlugins,
+               {.meshes = kSquare, .node_sets = R"({"s": {"mesh": 1, "where": "1"}})"},
                "/node_sets/s/mesh", {"expected a mesh name"});
 }
 
 TEST(NodeSetErrors, WhereNotAString) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": 1}})"},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": {"where": 1}})"},
                "/node_sets/s/where", {"expected an expression of x, y, z"});
 }
 
 TEST(NodeSetErrors, WhereSelectsNothing) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare, .node_sets = R"({"s": {"mesh": "plate", "where": "x < -1"}})"},
       "/node_sets/s/where", {"no node of mesh 'plate' satisfies", "empty", "tolerance"});
 }
 
 TEST(NodeSetErrors, WhereSyntaxError) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": "x < (1"}})"},
+  expect_error(kPlugins,
+               {.meshes = kSquare, .node_sets = R"({"s": {"where": "x < (1"}})"},
                "/node_sets/s/where", {"cannot evaluate expression"});
 }
 
 TEST(NodeSetErrors, WhereUnknownName) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": "w < 1"}})"},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": {"where": "w < 1"}})"},
                "/node_sets/s/where", {"unknown name 'w'"});
 }
 
 TEST(NodeSetErrors, WhereConstantHidesCoordinate) {
-  expect_error({.constants = R"({"y": 1})",
+  expect_error(kPlugins,
+               {.constants = R"({"y": 1})",
                 .meshes = kSquare,
                 .node_sets = R"({"s": {"where": "x < 1"}})"},
                "/node_sets/s/where", {"constant 'y' hides the coordinate y"});
 }
 
 TEST(NodeSetErrors, WhereNotFinite) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"where": "1/x"}})"},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": {"where": "1/x"}})"},
                "/node_sets/s/where", {"at node 'plate.0.0'", "expected a finite number"});
 }
 
 TEST(NodeSetErrors, WhereOverAModelWithoutNodes) {
-  expect_error({.node_sets = R"({"s": {"where": "1"}})"}, "/node_sets/s",
+  expect_error(kPlugins, {.node_sets = R"({"s": {"where": "1"}})"}, "/node_sets/s",
                {"the model has no nodes"});
 }
 
 TEST(NodeSetErrors, NearestWrongShape) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"nearest": [0, 0]}})"},
+  expect_error(kPlugins,
+               {.meshes = kSquare, .node_sets = R"({"s": {"nearest": [0, 0]}})"},
                "/node_sets/s/nearest", {"expected an array of 3 numbers"});
 }
 
 TEST(NodeSetErrors, UnionUnknownSetSuggests) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare, .node_sets = R"({"s": {"union": ["plate.x0", "plate.y"]}})"},
       "/node_sets/s/union/1", {"unknown node set 'plate.y'", "did you mean"});
 }
 
 TEST(NodeSetErrors, UnionEmpty) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"union": []}})"},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"s": {"union": []}})"},
                "/node_sets/s/union", {"expected a non-empty array of node set names"});
 }
 
 TEST(NodeSetErrors, UnionItemNotAString) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"s": {"union": ["plate.x0", 2]}})"},
+  expect_error(kPlugins,
+               {.meshes = kSquare, .node_sets = R"({"s": {"union": ["plate.x0", 2]}})"},
                "/node_sets/s/union/1", {"expected a node set name"});
 }
 
 TEST(NodeSetErrors, UnionCycle) {
-  expect_error({.meshes = kSquare, .node_sets = R"({"a": {"union": ["b"]},
+  expect_error(kPlugins, {.meshes = kSquare, .node_sets = R"({"a": {"union": ["b"]},
                                                     "b": {"union": ["plate.x0", "a"]}})"},
                "/node_sets/a/union", {"cycle of unions", "'b'"});
 }
@@ -762,6 +742,7 @@ TEST(NodeSetErrors, UnionCycle) {
 
 TEST(GenerationErrors, ElementsNotAString) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare,
        .contributions = R"([{"type": "gravity", "elements": ["plate"], "mass": 1}])"},
       "/contributions/0/elements", {"expected a mesh name (a string)"});
@@ -769,6 +750,7 @@ TEST(GenerationErrors, ElementsNotAString) {
 
 TEST(GenerationErrors, ElementsUnknownMeshSuggests) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare,
        .contributions = R"([{"type": "gravity", "elements": "plat", "mass": 1}])"},
       "/contributions/0/elements", {"unknown mesh 'plat'", "did you mean 'plate'"});
@@ -776,18 +758,19 @@ TEST(GenerationErrors, ElementsUnknownMeshSuggests) {
 
 TEST(GenerationErrors, ElementsTypeWithoutNodes) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare, .constraints = R"([{"type": "clamp", "elements": "plate"}])"},
       "/constraints/0/elements", {"type 'clamp' has no node-list parameter 'nodes'"});
 }
 
 TEST(GenerationErrors, ElementsWithNodesGiven) {
-  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+  expect_error(kPlugins, {.meshes = kSquare, .contributions = R"([{"type": "gravity",
                 "elements": "plate", "nodes": ["plate.0.0"], "mass": 1}])"},
                "/contributions/0/nodes", {"filled from mesh 'plate' by \"elements\""});
 }
 
 TEST(GenerationErrors, ElementsAndForEachNodeTogether) {
-  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+  expect_error(kPlugins, {.meshes = kSquare, .contributions = R"([{"type": "gravity",
                 "elements": "plate", "for_each_node": "plate.x0", "mass": 1}])"},
                "/contributions/0",
                {"at most one of \"elements\", \"for_each_node\" and \"along\"",
@@ -796,23 +779,25 @@ TEST(GenerationErrors, ElementsAndForEachNodeTogether) {
 
 TEST(GenerationErrors, SharedParameterNamesItsPointer) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare,
        .contributions = R"([{"type": "gravity", "elements": "plate", "mass": -1}])"},
       "/contributions/0/mass", {"out of range", ">= 0"});
-  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+  expect_error(kPlugins, {.meshes = kSquare, .contributions = R"([{"type": "gravity",
                 "elements": "plate", "mass": 1, "mas": 2}])"},
                "/contributions/0/mas",
                {"unknown parameter 'mas'", "did you mean", "'mass'"});
 }
 
 TEST(GenerationErrors, PluginRefusalNamesTheGeneratedInstance) {
-  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity", "label": "w",
+  expect_error(kPlugins,
+               {.meshes = kSquare, .contributions = R"([{"type": "gravity", "label": "w",
                 "elements": "plate", "masses": [1]}])"},
                "/contributions/0", {"'w.0'", "refused its parameters", "'masses'"});
 }
 
 TEST(GenerationErrors, GeneratedLabelDuplicatesAnInstance) {
-  expect_error({.meshes = kSquare, .contributions = R"([
+  expect_error(kPlugins, {.meshes = kSquare, .contributions = R"([
                 {"type": "gravity", "label": "w.2", "nodes": ["plate.0.0"], "mass": 1},
                 {"type": "gravity", "label": "w", "elements": "plate", "mass": 1}])"},
                "/contributions/1/label", {"duplicate label 'w.2'", "/contributions/0"});
@@ -820,25 +805,28 @@ TEST(GenerationErrors, GeneratedLabelDuplicatesAnInstance) {
 
 TEST(GenerationErrors, ForEachNodeNotAString) {
   expect_error(
+      kPlugins,
       {.meshes = kSquare, .constraints = R"([{"type": "clamp", "for_each_node": 1}])"},
       "/constraints/0/for_each_node", {"expected a node set name (a string)"});
 }
 
 TEST(GenerationErrors, ForEachNodeUnknownSetSuggests) {
-  expect_error({.meshes = kSquare,
+  expect_error(kPlugins,
+               {.meshes = kSquare,
                 .constraints = R"([{"type": "clamp", "for_each_node": "plate.x"}])"},
                "/constraints/0/for_each_node",
                {"unknown node set 'plate.x'", "did you mean", "'plate.x0'"});
 }
 
 TEST(GenerationErrors, ForEachNodeGivenANode) {
-  expect_error({.meshes = kSquare,
+  expect_error(kPlugins,
+               {.meshes = kSquare,
                 .constraints = R"([{"type": "clamp", "for_each_node": "plate.0.0"}])"},
                "/constraints/0/for_each_node", {"'plate.0.0' is a node"});
 }
 
 TEST(GenerationErrors, ForEachNodeTypeWithoutNode) {
-  expect_error({.meshes = kSquare, .contributions = R"([{"type": "gravity",
+  expect_error(kPlugins, {.meshes = kSquare, .contributions = R"([{"type": "gravity",
                 "for_each_node": "plate.x0", "mass": 1}])"},
                "/contributions/0/for_each_node",
                {"type 'gravity' has neither a node parameter 'node'"});
@@ -858,14 +846,15 @@ TEST(Meshes, ForEachNodeFillsTheOnlyRequiredNodeParameter) {
 }
 
 TEST(GenerationErrors, ForEachNodeWithNodeGiven) {
-  expect_error({.meshes = kSquare, .constraints = R"([{"type": "clamp",
+  expect_error(kPlugins, {.meshes = kSquare, .constraints = R"([{"type": "clamp",
                 "for_each_node": "plate.x0", "node": "plate.0.0"}])"},
                "/constraints/0/node",
                {"filled from node set 'plate.x0' by \"for_each_node\""});
 }
 
 TEST(GenerationErrors, ForEachNodeEmptySet) {
-  expect_error({.meshes = kSquare,
+  expect_error(kPlugins,
+               {.meshes = kSquare,
                 .node_sets = R"({"none": []})",
                 .constraints = R"([{"type": "clamp", "for_each_node": "none"}])"},
                "/constraints/0/for_each_node", {"node set 'none' is empty"});
@@ -980,7 +969,7 @@ std::string first_lines(const std::string& text, int n) {
 void expect_gmsh_error(const std::string& name, const std::string& text,
                        std::initializer_list<std::string> words) {
   const std::string file = write_msh(name, text);
-  const ConfigError e = error_of({.meshes = gmsh("m", file)});
+  const ConfigError e = error_of(kPlugins, {.meshes = gmsh("m", file)});
   EXPECT_EQ(e.pointer(), "/meshes/m/file") << e.what();
   for (const auto& w : words)
     EXPECT_NE(e.message().find(w), std::string::npos)
@@ -1099,7 +1088,8 @@ TEST(Gmsh, Format22UnnamedGroupAndPhysicalTagZero) {
 // ------------------------------------------------------------------ errors: gmsh
 
 TEST(GmshErrors, MissingFile) {
-  const ConfigError e = error_of({.meshes = gmsh("m", "/nonexistent/alula/none.msh")});
+  const ConfigError e =
+      error_of(kPlugins, {.meshes = gmsh("m", "/nonexistent/alula/none.msh")});
   EXPECT_EQ(e.pointer(), "/meshes/m/file");
   EXPECT_NE(e.message().find("/nonexistent/alula/none.msh: no such file"),
             std::string::npos)
@@ -1188,13 +1178,13 @@ TEST(GmshErrors, NoQuadrangle) {
 }
 
 TEST(GmshErrors, ScaleNotPositive) {
-  expect_error({.meshes = gmsh("m", strip_file("41"), R"(, "scale": 0)")},
+  expect_error(kPlugins, {.meshes = gmsh("m", strip_file("41"), R"(, "scale": 0)")},
                "/meshes/m/scale", {"expected a scale > 0", "got 0"});
 }
 
 TEST(GmshErrors, FileNotAString) {
-  expect_error({.meshes = R"({"m": {"type": "gmsh", "file": 3}})"}, "/meshes/m/file",
-               {"expected a string for 'file'"});
-  expect_error({.meshes = R"({"m": {"type": "gmsh"}})"}, "/meshes/m",
+  expect_error(kPlugins, {.meshes = R"({"m": {"type": "gmsh", "file": 3}})"},
+               "/meshes/m/file", {"expected a string for 'file'"});
+  expect_error(kPlugins, {.meshes = R"({"m": {"type": "gmsh"}})"}, "/meshes/m",
                {"missing required key 'file'"});
 }

@@ -281,6 +281,7 @@ class StaticSolver {
             path_, lambda, it, rn, F_scale_, d.lpNorm<Eigen::Infinity>(), ddl);
       if (converged(rn, d) && std::abs(ddl) <= tol_i_ * (1.0 + std::abs(lambda))) {
         last_iterations_ = it;
+        accepted_residual_ = rn;
         return true;
       }
       if (rn > 1e12 * F_scale_) {
@@ -386,6 +387,10 @@ class StaticSolver {
             {"residual_evaluations", A_.stats().residual_evaluations},
             {"jacobian_evaluations", A_.stats().jacobian_evaluations},
             {"factorizations", lu_.factorisations()},
+            // |F|_inf the convergence test accepted at the last converged step, and the
+            // load scale F_scale it was measured against (see the top of this file).
+            {"final_residual", accepted_residual_},
+            {"load_scale", F_scale_},
             {"unknowns", A_.n()},
             {"nonzeros", A_.nnz()}};
   }
@@ -517,6 +522,7 @@ class StaticSolver {
             lambda, it, rn, F_scale_, dn);
       if (converged(rn, d)) {
         last_iterations_ = it;
+        accepted_residual_ = rn;
         return true;
       }
       if (rn > 1e12 * F_scale_) {
@@ -543,6 +549,7 @@ class StaticSolver {
   Recorder rec_;
   int steps_ = 10, max_it_ = 25, max_cut_ = 10;
   double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
+  double accepted_residual_ = 0.0;  // |F|_inf at the last convergence
   bool predictor_ = true, log_it_ = false, have_factor_ = false, linear_ = false;
   std::string path_ = "load";
   int target_it_ = 5;

@@ -5,27 +5,11 @@ add_library(alula_kernel STATIC
   src/log.cpp
   src/plugin/loader.cpp
   src/plugin/registry.cpp
-  src/model/model.cpp
-  src/model/sections.cpp
-  src/model/builder.cpp
-  src/model/readers.cpp
-  src/model/mesh.cpp
-  src/model/mesh_rectangle.cpp
-  src/model/mesh_annular_sector.cpp
-  src/model/mesh_cylindrical_sector.cpp
-  src/model/mesh_spherical_sector.cpp
-  src/model/mesh_gmsh.cpp
-  src/model/mesh_line.cpp
-  src/model/node_sets.cpp
-  src/model/evaluate.cpp
-  src/model/schema_document.cpp
-  src/analysis/check.cpp
-  src/analysis/eigen_analysis.cpp
-  src/analysis/recorder.cpp
-  src/analysis/static_analysis.cpp
-  src/analysis/dynamic_analysis.cpp
   src/run.cpp)
 # Each area lists its own sources (so parallel work on them touches separate files).
+include(src/model/sources.cmake)
+include(src/mesh/sources.cmake)
+include(src/analysis/sources.cmake)
 include(src/output/sources.cmake)
 include(src/conformance/sources.cmake)
 include(src/solver/sources.cmake)

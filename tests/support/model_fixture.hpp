@@ -25,11 +25,13 @@ struct ModelFixture {
   kernel::Loader loader;
   kernel::Registry registry;
   kernel::BuiltModel built;
+  kernel::State state;  // what input() gathers from: the reference, unless changed
 
   // plugins: names as in libalula_<name>.so (in-tree or test plugins).
   ModelFixture(std::initializer_list<std::string> plugins, const std::string& config) {
     for (const auto& p : plugins) registry.add(loader.load(plugin_file(p)));
     built = kernel::build_model(config::parse_text(config, "test.json"), registry);
+    state = built.model->reference_state();
   }
   kernel::Model& model() { return *built.model; }
   kernel::Instance& instance(const std::string& label) {
@@ -37,9 +39,9 @@ struct ModelFixture {
     if (i == nullptr) throw std::runtime_error("no instance " + label);
     return *i;
   }
-  // The instance's inputs at the model's current state (reference, unless changed).
+  // The instance's inputs at `state`.
   kernel::InstanceEvalInput input(const std::string& label) {
-    return kernel::gather(instance(label), model());
+    return kernel::gather(instance(label), state);
   }
   Eigen::VectorXd residual(const std::string& label, const kernel::InstanceEvalInput& in,
                            double t = 0.0, double lambda = 1.0,

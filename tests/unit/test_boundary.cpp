@@ -125,7 +125,7 @@ TEST(Boundary, ResidualAndJacobianArguments) {
   Captured cap;
   Fixture f;
   Instance& rec = *f.m().find_instance("rec");
-  InstanceEvalInput in = gather(rec, f.m());
+  InstanceEvalInput in = gather(rec, f.m().reference_state());
   in.nodes[0].v[0] = 7;
   in.nodes[0].w[1] = 8;
   in.nodes[0].a[2] = 9;
@@ -159,10 +159,12 @@ TEST(Boundary, ResidualAndJacobianArguments) {
 TEST(Boundary, CommitUsesHostServices) {
   Captured cap;
   Fixture f;
-  f.m().time = 1.25;
-  f.m().lambda = 0.75;
+  State st = f.m().reference_state();
+  st.t = 1.25;
+  st.lambda = 0.75;
+  const EvaluationScope scope(f.m(), st);  // what the host's time and lambda report
   Instance& rec = *f.m().find_instance("rec");
-  const InstanceEvalInput in = gather(rec, f.m());
+  const InstanceEvalInput in = gather(rec, st);
   const alula_eval ev = in.eval(1.25, 0.75, ALULA_ANALYSIS_DYNAMIC, 0);
   alula_message msg{};
   ASSERT_EQ(rec.vt().commit(rec.self, &ev, &msg), ALULA_OK) << msg.text;
@@ -176,7 +178,7 @@ TEST(Boundary, CommitUsesHostServices) {
 TEST(Boundary, StateOutputEnergyMass) {
   Fixture f;
   Instance& rec = *f.m().find_instance("rec");
-  const InstanceEvalInput in = gather(rec, f.m());
+  const InstanceEvalInput in = gather(rec, f.m().reference_state());
   const alula_eval ev = in.eval(0.5, 1.0, ALULA_ANALYSIS_DYNAMIC, 0);
   const alula_type_vtable& v = rec.vt();
   alula_message msg{};
@@ -213,7 +215,7 @@ TEST(Boundary, ConstraintLevels) {
   Captured cap;
   Fixture f;
   Instance& con = *f.m().find_instance("con");
-  InstanceEvalInput in = gather(con, f.m());
+  InstanceEvalInput in = gather(con, f.m().reference_state());
   in.q = {4.0};
   in.nodes[0].v[2] = 0.75;
   Eigen::VectorXd r;
@@ -310,7 +312,7 @@ TEST(Boundary, ExampleSpringJacobianMatchesDifferences) {
                                                        "spring.json"),
                              registry);
   Instance& s = *b.model->find_instance("s");
-  InstanceEvalInput in = gather(s, *b.model);
+  InstanceEvalInput in = gather(s, b.model->reference_state());
   in.nodes[1].x[0] += 0.1;
   in.nodes[1].v[1] = 0.6;
   in.nodes[0].v[2] = -0.2;
@@ -362,7 +364,7 @@ struct AdFixture {
   }
   // A non-trivial state of both nodes.
   InstanceEvalInput state(const Instance& inst) const {
-    InstanceEvalInput in = gather(inst, *b.model);
+    InstanceEvalInput in = gather(inst, b.model->reference_state());
     const double v[2][3] = {{0.1, -0.2, 0.3}, {-0.4, 0.6, 0.2}};
     const double a[2][3] = {{1.0, 0.5, -0.3}, {0.2, -1.1, 0.7}};
     for (int n = 0; n < 2; ++n)

@@ -46,18 +46,19 @@ TEST_P(DynamicJacobian, MatchesCentralDifferencesOfTheResidual) {
 
   // A deformed, moving state; then every unknown and rate nudged by a smooth pattern
   // (quaternions off unit length, multipliers and mu non-zero).
-  for (std::size_t k = 0; k < m.state.size(); ++k) {
+  alula::kernel::State st = f.state;
+  for (std::size_t k = 0; k < st.nodes.size(); ++k) {
     const double s = static_cast<double>(k);
-    m.state[k].x[2] += 2e-5 * std::sin(0.9 * s);
-    m.state[k].v[2] = 0.3 * std::cos(0.4 * s);
-    m.state[k].w[0] = 2.0 * std::sin(1.1 * s);
+    st.nodes[k].x[2] += 2e-5 * std::sin(0.9 * s);
+    st.nodes[k].v[2] = 0.3 * std::cos(0.4 * s);
+    st.nodes[k].w[0] = 2.0 * std::sin(1.1 * s);
   }
   std::vector<Eigen::Vector4d> quats;
-  for (const auto& s : m.state)
+  for (const auto& s : st.nodes)
     quats.push_back(
         alula::kernel::quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(s.R)));
   std::vector<double> y(n), yp(n);
-  alula::kernel::store_dynamic(dofs, m, quats, y.data(), yp.data());
+  alula::kernel::store_dynamic(dofs, m, st, quats, y.data(), yp.data());
   // Positions, rotations and the EAS parameters are nudged little (1e-6 m, 1e-5 rad,
   // 1e-6: strains ~1e-4 keep the internal forces, and so the differences' round-off,
   // moderate).
@@ -77,7 +78,6 @@ TEST_P(DynamicJacobian, MatchesCentralDifferencesOfTheResidual) {
   const auto context = [&](const std::vector<double>& yy,
                            const std::vector<double>& yyp) {
     EvalContext c;
-    c.t = t;
     c.analysis = ALULA_ANALYSIS_DYNAMIC;
     c.y = yy.data();
     c.yp = yyp.data();
@@ -86,17 +86,15 @@ TEST_P(DynamicJacobian, MatchesCentralDifferencesOfTheResidual) {
   };
   const auto residual = [&](const std::vector<double>& yy,
                             const std::vector<double>& yyp) {
-    alula::kernel::load_dynamic(dofs, yy.data(), yyp.data(), m);
-    m.time = t;
+    alula::kernel::load_dynamic(dofs, m, t, yy.data(), yyp.data(), st);
     std::vector<double> F(n);
-    A.residual(context(yy, yyp), F.data());
+    A.residual(st, context(yy, yyp), F.data());
     return F;
   };
 
-  alula::kernel::load_dynamic(dofs, y.data(), yp.data(), m);
-  m.time = t;
+  alula::kernel::load_dynamic(dofs, m, t, y.data(), yp.data(), st);
   std::vector<double> J(static_cast<std::size_t>(A.nnz()));
-  A.jacobian(context(y, yp), 1.0, cj, J.data());
+  A.jacobian(st, context(y, yp), 1.0, cj, J.data());
   Eigen::MatrixXd Jd =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   for (std::size_t c = 0; c < n; ++c)

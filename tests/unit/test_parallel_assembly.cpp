@@ -44,21 +44,22 @@ Assembled assemble(alula::test::ModelFixture& f, int threads) {
   const DofMap dofs = DofMap::build(f.model(), Layout::Static);
   Assembler a(f.model(), dofs);
   EvalContext ctx;
-  ctx.lambda = 0.7;
+  alula::kernel::State s = f.state;
+  s.lambda = 0.7;
   Assembled r;
   r.F.resize(static_cast<std::size_t>(a.n()));
   r.J.resize(static_cast<std::size_t>(a.nnz()));
-  a.residual(ctx, r.F.data());
-  a.jacobian(ctx, 1.0, 0.0, r.J.data());
+  a.residual(s, ctx, r.F.data());
+  a.jacobian(s, ctx, 1.0, 0.0, r.J.data());
   return r;
 }
 
 // Moves every node off the reference so that every block has non-trivial entries.
-void deform(alula::kernel::Model& m) {
-  for (std::size_t n = 0; n < m.state.size(); ++n) {
+void deform(alula::kernel::State& s) {
+  for (std::size_t n = 0; n < s.nodes.size(); ++n) {
     const double k = static_cast<double>(n);
-    m.state[n].x[2] += 0.002 * std::sin(0.7 * k);
-    m.state[n].x[0] += 0.001 * std::cos(1.3 * k);
+    s.nodes[n].x[2] += 0.002 * std::sin(0.7 * k);
+    s.nodes[n].x[0] += 0.001 * std::cos(1.3 * k);
   }
 }
 
@@ -79,7 +80,7 @@ TEST(ParallelAssembly, TypesDeclareWhetherTheyMayRunConcurrently) {
 
 TEST(ParallelAssembly, ResidualAndJacobianDoNotDependOnTheThreadCount) {
   alula::test::ModelFixture f({"shell4", "clamp", "test_nan_residual"}, kConfig);
-  deform(f.model());
+  deform(f.state);
   const Assembled one = assemble(f, 1);
   const Assembled two = assemble(f, 2);
   const Assembled three = assemble(f, 3);
@@ -101,13 +102,13 @@ TEST(ParallelAssembly, ResidualAndJacobianDoNotDependOnTheThreadCount) {
 TEST(ParallelAssembly, AFailureOnAWorkerThreadNamesTheInstance) {
   alula::test::ModelFixture f({"shell4", "clamp", "test_nan_residual"}, kConfig);
   // A NaN position makes the shells at that node non-finite; they run in parallel.
-  f.model().state[17].x[1] = std::numeric_limits<double>::quiet_NaN();
+  f.state.nodes[17].x[1] = std::numeric_limits<double>::quiet_NaN();
   omp_set_num_threads(2);
   const DofMap dofs = DofMap::build(f.model(), Layout::Static);
   Assembler a(f.model(), dofs);
   std::vector<double> F(static_cast<std::size_t>(a.n()));
   try {
-    a.residual(EvalContext{}, F.data());
+    a.residual(f.state, EvalContext{}, F.data());
     ADD_FAILURE() << "a non-finite residual must throw";
   } catch (const alula::kernel::HookError& e) {
     EXPECT_NE(std::string(e.what()).find("(type shell4"), std::string::npos) << e.what();

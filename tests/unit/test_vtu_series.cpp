@@ -177,14 +177,15 @@ TEST(VtuSeries, PartsPointsCellsArraysAndCollections) {
   EXPECT_EQ(vtu.part_names(),
             (std::vector<std::string>{"example_spring", "rec_contribution", "wing"}));
 
-  vtu.write(m, 0.0);
+  alula::kernel::State& st = fx.state;
+  vtu.write(m, st, 0.0);
   // Step 1: c moved to (1, 1.5, 0) (s2 stretched by 0.5), b turned 90 deg about z.
-  m.time = 0.5;
-  m.state[2].x[1] = 1.5;
-  m.state[2].v[0] = 7.0;
+  st.t = 0.5;
+  st.nodes[2].x[1] = 1.5;
+  st.nodes[2].v[0] = 7.0;
   const Eigen::Matrix3d Rz = alula::so3::exp(Eigen::Vector3d(0, 0, std::numbers::pi / 2));
-  Eigen::Map<Eigen::Matrix3d>(m.state[1].R) = Rz;
-  vtu.write(m, 0.5);
+  Eigen::Map<Eigen::Matrix3d>(st.nodes[1].R) = Rz;
+  vtu.write(m, st, 0.5);
   EXPECT_EQ(vtu.steps(), 2u);
 
   for (const std::string part : {"example_spring", "rec_contribution", "wing"}) {
@@ -292,6 +293,7 @@ struct SyntheticModel {
   TypeEntry entry;
   std::vector<std::unique_ptr<Quad>> quads;
   Model m;
+  alula::kernel::State state;
 
   // nx x ny quads on the unit grid in the xy plane.
   SyntheticModel(int nx, int ny) {
@@ -330,7 +332,11 @@ struct SyntheticModel {
         m.instances.push_back(std::move(inst));
         quads.push_back(std::move(q));
       }
-    m.reset_state_to_reference();
+    for (const auto& inst : m.instances) {
+      inst->q_first = m.n_internal_total;
+      m.n_internal_total += static_cast<std::size_t>(inst->info.n_internal);
+    }
+    state = m.reference_state();
   }
 };
 
@@ -340,8 +346,8 @@ TEST(VtuSeries, NodeFieldsAreAveragedOverTheInstancesSharingAPoint) {
   SyntheticModel sm(3, 2);
   const fs::path dir = fresh_dir("average");
   VtuSeries vtu(dir, sm.m, "lambda");
-  sm.m.time = 0.25;
-  vtu.write(sm.m, 1.0);
+  sm.state.t = 0.25;
+  vtu.write(sm.m, sm.state, 1.0);
   const Vtu v(dir / "vtu" / "synthetic_quad_000000.vtu");
   EXPECT_EQ(v.n_points, 12);
   EXPECT_EQ(v.n_cells, 6);
@@ -362,10 +368,10 @@ TEST(VtuSeries, AFailingHookNamesTheInstance) {
   SyntheticModel sm(2, 1);
   const fs::path dir = fresh_dir("fail");
   VtuSeries vtu(dir, sm.m, "t");
-  vtu.write(sm.m, 0.0);
+  vtu.write(sm.m, sm.state, 0.0);
   sm.quads[1]->fail = true;
   try {
-    vtu.write(sm.m, 0.1);
+    vtu.write(sm.m, sm.state, 0.1);
     FAIL() << "a failing output hook was not reported";
   } catch (const KernelError& e) {
     const std::string w = e.what();
@@ -382,10 +388,10 @@ TEST(VtuSeries, TimingOfAWriteOf2000Quads) {
   SyntheticModel sm(50, 40);  // 2000 quads, 2091 nodes
   const fs::path dir = fresh_dir("timing");
   VtuSeries vtu(dir, sm.m, "t");
-  for (auto& s : sm.m.state) s.x[2] = 0.01 * s.x[0];
+  for (auto& s : sm.state.nodes) s.x[2] = 0.01 * s.x[0];
   const int n = 50;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < n; ++k) vtu.write(sm.m, 0.01 * k);
+  for (int k = 0; k < n; ++k) vtu.write(sm.m, sm.state, 0.01 * k);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
           .count() /

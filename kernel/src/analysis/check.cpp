@@ -19,9 +19,11 @@ AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir) {
 AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
   Model& m = *b.model;
   AnalysisResult r;
-  m.time = b.analysis.params.value("time", 0.0);
-  m.lambda = b.analysis.params.value("lambda", 1.0);
-  m.reset_state_to_reference();
+  const CheckSettings& settings = b.analysis.get<CheckSettings>();
+  State st = m.reference_state();
+  st.t = settings.time;
+  st.lambda = settings.lambda;
+  const EvaluationScope scope(m, st);
 
   ProbeWriter probes(dir / "probes.csv", "lambda", b.output.probes);
   json per = json::array();
@@ -31,8 +33,8 @@ AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
   for (const auto& inst : m.instances) {
     if (inst->kind() != ALULA_KIND_CONTRIBUTION && inst->kind() != ALULA_KIND_CONSTRAINT)
       continue;
-    const InstanceEvalInput in = gather(*inst, m);
-    const alula_eval ev = in.eval(m.time, m.lambda, ALULA_ANALYSIS_CHECK, 0);
+    const InstanceEvalInput in = gather(*inst, st);
+    const alula_eval ev = in.eval(st.t, st.lambda, ALULA_ANALYSIS_CHECK, 0);
     try {
       instance_residual(*inst, ev, f);
       ++residual_calls;
@@ -41,10 +43,9 @@ AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
     } catch (const HookError& e) {
       r.ok = false;
       r.reason = e.what();
-      r.where = {{"instance", inst->label},
-                 {"pointer", inst->pointer},
-                 {"time", m.time},
-                 {"lambda", m.lambda}};
+      r.where = e.where();
+      r.where["time"] = st.t;
+      r.where["lambda"] = st.lambda;
       break;
     }
     if (!f.allFinite()) {
@@ -58,12 +59,11 @@ AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
                    {"residual_norm", f.norm()},
                    {"jacobian_norm", J.norm()}});
   }
-  probes.row(m.lambda, m);
+  const std::vector<double>& vals = probes.row(st.lambda, m, st);
   probes.flush();
   r.statistics = {{"residual_evaluations", residual_calls},
                   {"jacobian_evaluations", jacobian_calls}};
   const auto cols = probe_columns(b.output.probes);
-  const auto vals = probe_values(b.output.probes, m);
   for (std::size_t i = 0; i < cols.size(); ++i) r.final_probes[cols[i]] = vals[i];
   r.details = {{"instances", per}};
   return r;

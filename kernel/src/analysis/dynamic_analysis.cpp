@@ -21,6 +21,7 @@
 #include <cstring>
 
 #include "alula/kernel/analysis.hpp"
+#include "alula/kernel/analysis/error_test.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/aged_newton.hpp"
@@ -37,12 +38,13 @@ class DynamicSolver {
   DynamicSolver(BuiltModel& b, const std::filesystem::path& dir)
       : b_(b),
         m_(*b.model),
-        layout_(b.analysis.params.value("formulation", std::string("ggl")) == "index3"
+        s_(b.analysis.get<DynamicSettings>()),
+        layout_(s_.formulation == DynamicSettings::Formulation::Index3
                     ? Layout::DynamicIndex3
                     : Layout::DynamicGGL),
         dofs_(DofMap::build(m_, layout_)),
         A_(m_, dofs_),
-        rec_(dir, b, "t", 0.0, b.analysis.params.value("t_end", 1.0)) {}
+        rec_(dir, b, "t", 0.0, s_.t_end) {}
 
   ~DynamicSolver() {
     if (ida_ != nullptr) IDAFree(&ida_);
@@ -56,25 +58,25 @@ class DynamicSolver {
 
   AnalysisResult run() {
     AnalysisResult r;
-    const auto& p = b_.analysis.params;
-    const double t_end = p.value("t_end", 1.0);
-    m_.reset_state_to_reference();
-    m_.time = 0.0;
-    m_.lambda = 1.0;
+    const double t_end = s_.t_end;
+    state_ = m_.reference_state();
+    state_.t = 0.0;
+    state_.lambda = 1.0;
+    iterate_ = out_ = state_;  // sized once: the callbacks unpack into them
     try {
       const InitialConditionReport ic =
-          consistent_initial_conditions(m_, 0.0, m_.reference_size());
+          consistent_initial_conditions(m_, state_, m_.reference_size());
       ic_ = {{"position_violation_before", ic.position_violation_before},
              {"position_violation_after", ic.position_violation_after},
              {"velocity_violation_before", ic.velocity_violation_before},
              {"velocity_violation_after", ic.velocity_violation_after},
              {"acceleration_residual", ic.acceleration_residual},
              {"iterations", ic.iterations}};
-      setup(p, t_end);
-      rec_.start_time_integrals();
-      rec_.write(0.0);
+      setup(t_end);
+      rec_.start_time_integrals(state_);
+      rec_.write(state_, 0.0);
       double t = 0.0;
-      const long max_steps = static_cast<long>(p.value("max_steps", 10000000.0));
+      const long max_steps = s_.max_steps;
       long steps = 0;
       while (t < t_end) {
         if (steps >= max_steps)
@@ -90,19 +92,21 @@ class DynamicSolver {
         output_until(t);
         note_largest_local_error();
         note_newton_matrix_condition();
-        load_dynamic(dofs_, NV_DATA_S(y_), NV_DATA_S(yp_), m_);
-        m_.time = t;
-        commit_instances(m_, t, 1.0, ALULA_ANALYSIS_DYNAMIC);
-        rec_.commit_step();
+        load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), state_);
+        commit_instances(m_, state_, ALULA_ANALYSIS_DYNAMIC);
+        rec_.commit_step(state_);
         rec_.progress(t, steps);
       }
       rec_.done();
       if (rec_.rows() == 0 || last_output_ < t_end - 1e-12 * (1.0 + t_end)) {
-        m_.time = t_end;
-        rec_.write(t_end);
+        state_.t = t_end;
+        rec_.write(state_, t_end);
       }
+    } catch (const HookError& e) {
+      remember(e);
+      return fail(r, e.what(), state_.t);
     } catch (const std::exception& e) {
-      return fail(r, e.what(), m_.time);
+      return fail(r, e.what(), state_.t);
     }
     r.statistics = statistics();
     r.final_probes = rec_.final_values();
@@ -114,8 +118,8 @@ class DynamicSolver {
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
     r.ok = false;
     r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;
-    r.where = {{"time", t}};
-    if (!hook_instance_.empty()) r.where["instance"] = hook_instance_;
+    r.where = hook_where_.is_object() ? hook_where_ : nlohmann::json::object();
+    r.where["time"] = t;
     if (ida_ != nullptr) r.statistics = statistics();
     r.final_probes = rec_.final_values();
     r.details = {{"formulation", layout_name(layout_)}, {"initial_conditions", ic_}};
@@ -211,7 +215,7 @@ class DynamicSolver {
     if (flag < 0) throw KernelError(std::string("IDA setup failed in ") + what);
   }
 
-  void setup(const nlohmann::json& p, double t_end) {
+  void setup(double t_end) {
     if (SUNContext_Create(nullptr, &sun_) != 0)
       throw KernelError("SUNContext_Create failed");
     const sunindextype n = A_.n();
@@ -223,53 +227,10 @@ class DynamicSolver {
     yptmp_ = N_VNew_Serial(n, sun_);
 
     std::vector<Eigen::Vector4d> quats;
-    for (const auto& s : m_.state)
-      quats.push_back(quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(s.R)));
-    store_dynamic(dofs_, m_, quats, NV_DATA_S(y_), NV_DATA_S(yp_));
-
-    const double ax = p.value("atol_position", 1e-8), ar = p.value("atol_rotation", 1e-8),
-                 av = p.value("atol_velocity", 1e-6),
-                 aw = p.value("atol_angular_velocity", 1e-6),
-                 ai = p.value("atol_internal", 1e-8);
-    const bool index3 = layout_ == Layout::DynamicIndex3;
-    const std::string rates = p.value("rates_in_error_test", std::string("all"));
-    const bool test_v = !index3 && rates != "none";
-    const bool test_w = !index3 && rates == "all";
-    double* id = NV_DATA_S(id_);
-    double* at = NV_DATA_S(atol_);
-    for (sunindextype i = 0; i < n; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      switch (dofs_.kind[k]) {
-        case DofKind::Position:
-          id[i] = 1;
-          at[i] = ax;
-          break;
-        case DofKind::Quaternion:
-          id[i] = 1;
-          at[i] = ar;
-          break;
-        case DofKind::Velocity:
-          id[i] = test_v ? 1 : 0;
-          at[i] = av;
-          break;
-        case DofKind::AngularVelocity:
-          id[i] = test_w ? 1 : 0;
-          at[i] = aw;
-          break;
-        case DofKind::InternalDifferential:
-          id[i] = 1;
-          at[i] = ai * dofs_.scale[k];
-          break;
-        case DofKind::InternalAlgebraic:
-          id[i] = 0;
-          at[i] = ai * dofs_.scale[k];
-          break;
-        default:
-          id[i] = 0;
-          at[i] = 1.0;
-          break;  // multipliers: excluded from the test
-      }
-    }
+    for (const auto& ns : state_.nodes)
+      quats.push_back(quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(ns.R)));
+    store_dynamic(dofs_, m_, state_, quats, NV_DATA_S(y_), NV_DATA_S(yp_));
+    error_test_vectors(dofs_, s_, NV_DATA_S(id_), NV_DATA_S(atol_));
 
     ida_ = IDACreate(sun_);
     if (ida_ == nullptr) throw KernelError("IDACreate failed");
@@ -277,16 +238,15 @@ class DynamicSolver {
           "IDASetErrHandlerFn");
     check(IDAInit(ida_, &DynamicSolver::residual, 0.0, y_, yp_), "IDAInit");
     check(IDASetUserData(ida_, this), "IDASetUserData");
-    check(IDASVtolerances(ida_, p.value("rtol", 1e-6), atol_), "IDASVtolerances");
+    check(IDASVtolerances(ida_, s_.rtol, atol_), "IDASVtolerances");
     check(IDASetId(ida_, id_), "IDASetId");
     check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
-    check(IDASetMaxOrd(ida_, p.value("max_order", 2)), "IDASetMaxOrd");
+    check(IDASetMaxOrd(ida_, s_.max_order), "IDASetMaxOrd");
     check(IDASetStopTime(ida_, t_end), "IDASetStopTime");
-    const double h0 = p.value("initial_step", 0.0), hmax = p.value("max_step", 0.0);
+    const double h0 = s_.initial_step, hmax = s_.max_step;
     if (h0 > 0.0) check(IDASetInitStep(ida_, h0), "IDASetInitStep");
     if (hmax > 0.0) check(IDASetMaxStep(ida_, hmax), "IDASetMaxStep");
-    check(IDASetDeltaCjLSetup(ida_, p.value("jacobian_cj_change", 0.25)),
-          "IDASetDeltaCjLSetup");
+    check(IDASetDeltaCjLSetup(ida_, s_.jacobian_cj_change), "IDASetDeltaCjLSetup");
 
     J_ = SUNSparseMatrix(n, n, A_.nnz(), CSC_MAT, sun_);
     if (J_ == nullptr) throw KernelError("SUNSparseMatrix failed");
@@ -295,11 +255,10 @@ class DynamicSolver {
     if (ls_ == nullptr) throw KernelError("SUNLinSol_KLU failed");
     check(IDASetLinearSolver(ida_, ls_, J_), "IDASetLinearSolver");
     check(IDASetJacFn(ida_, &DynamicSolver::jacobian), "IDASetJacFn");
-    nls_ = make_aged_newton(y_, sun_, p.value("jacobian_max_age", 0));
+    nls_ = make_aged_newton(y_, sun_, s_.jacobian_max_age);
     if (nls_ == nullptr) throw KernelError("SUNNonlinSol_Newton failed");
     check(IDASetNonlinearSolver(ida_, nls_), "IDASetNonlinearSolver");
-    check(IDASetMaxNonlinIters(ida_, p.value("max_newton_iterations", 4)),
-          "IDASetMaxNonlinIters");
+    check(IDASetMaxNonlinIters(ida_, s_.max_newton_iterations), "IDASetMaxNonlinIters");
   }
 
   void copy_pattern() {
@@ -309,10 +268,8 @@ class DynamicSolver {
     for (std::size_t k = 0; k < A_.row_idx().size(); ++k) idx[k] = A_.row_idx()[k];
   }
 
-  EvalContext context(double t, const double* y, const double* yp) const {
+  EvalContext context(const double* y, const double* yp) const {
     EvalContext c;
-    c.t = t;
-    c.lambda = 1.0;
     c.analysis = ALULA_ANALYSIS_DYNAMIC;
     c.y = y;
     c.yp = yp;
@@ -329,15 +286,13 @@ class DynamicSolver {
       const double to = rec_.next();
       IDAGetDky(ida_, to, 0, ytmp_);
       IDAGetDky(ida_, to, 1, yptmp_);
-      load_dynamic(dofs_, NV_DATA_S(ytmp_), NV_DATA_S(yptmp_), m_);
-      m_.time = to;
-      rec_.write(to);
+      load_dynamic(dofs_, m_, to, NV_DATA_S(ytmp_), NV_DATA_S(yptmp_), out_);
+      rec_.write(out_, to);
       last_output_ = to;
     }
     if (b_.output.interval <= 0.0) {
-      load_dynamic(dofs_, NV_DATA_S(y_), NV_DATA_S(yp_), m_);
-      m_.time = t;
-      rec_.write(t);
+      load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), out_);
+      rec_.write(out_, t);
       last_output_ = t;
     }
   }
@@ -345,12 +300,12 @@ class DynamicSolver {
   static int residual(double t, N_Vector y, N_Vector yp, N_Vector rr, void* user) {
     auto* self = static_cast<DynamicSolver*>(user);
     try {
-      load_dynamic(self->dofs_, NV_DATA_S(y), NV_DATA_S(yp), self->m_);
-      self->m_.time = t;
-      self->A_.residual(self->context(t, NV_DATA_S(y), NV_DATA_S(yp)), NV_DATA_S(rr));
+      load_dynamic(self->dofs_, self->m_, t, NV_DATA_S(y), NV_DATA_S(yp), self->iterate_);
+      self->A_.residual(self->iterate_, self->context(NV_DATA_S(y), NV_DATA_S(yp)),
+                        NV_DATA_S(rr));
       return 0;
     } catch (const HookError& e) {
-      self->remember(e.what());
+      self->remember(e);
       if (e.status != ALULA_RECOVERABLE) return -1;
       ++self->recoverable_failures_;
       return 1;
@@ -364,15 +319,14 @@ class DynamicSolver {
                       void* user, N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<DynamicSolver*>(user);
     try {
-      load_dynamic(self->dofs_, NV_DATA_S(y), NV_DATA_S(yp), self->m_);
-      self->m_.time = t;
+      load_dynamic(self->dofs_, self->m_, t, NV_DATA_S(y), NV_DATA_S(yp), self->iterate_);
       self->copy_pattern();
-      EvalContext c = self->context(t, NV_DATA_S(y), NV_DATA_S(yp));
+      EvalContext c = self->context(NV_DATA_S(y), NV_DATA_S(yp));
       if (self->layout_ == Layout::DynamicIndex3) c.cj = cj;
-      self->A_.jacobian(c, 1.0, cj, SUNSparseMatrix_Data(J));
+      self->A_.jacobian(self->iterate_, c, 1.0, cj, SUNSparseMatrix_Data(J));
       return 0;
     } catch (const HookError& e) {
-      self->remember(e.what());
+      self->remember(e);
       if (e.status != ALULA_RECOVERABLE) return -1;
       ++self->recoverable_failures_;
       return 1;
@@ -382,12 +336,13 @@ class DynamicSolver {
     }
   }
 
-  void remember(const std::string& what) {
-    hook_error_ = what;
-    const auto q = what.find('\'');
-    const auto q2 = q == std::string::npos ? q : what.find('\'', q + 1);
-    if (q2 != std::string::npos) hook_instance_ = what.substr(q + 1, q2 - q - 1);
+  // The last error of a hook inside IDA's callbacks: its message for the failure's
+  // reason, its fields for summary.json's "where".
+  void remember(const HookError& e) {
+    hook_error_ = e.what();
+    hook_where_ = e.where();
   }
+  void remember(const std::string& what) { hook_error_ = what; }
 
   static void on_ida_error(int code, const char* module, const char* function, char* msg,
                            void* user) {
@@ -399,6 +354,7 @@ class DynamicSolver {
 
   BuiltModel& b_;
   Model& m_;
+  const DynamicSettings s_;
   Layout layout_;
   DofMap dofs_;
   Assembler A_;
@@ -415,7 +371,11 @@ class DynamicSolver {
   double rcond_min_ = 1.0, rcond_max_ = -1.0;  // over the factorizations
   long recoverable_failures_ = 0;  // residual or Jacobian evaluations a hook refused
   std::array<long, 8> largest_error_kind_{};  // per DofKind, see step_size_set_by()
-  std::string hook_error_, hook_instance_, last_ida_message_;
+  // The state of the last accepted step, IDA's current iterate (unpacked in the
+  // callbacks) and the state of an interpolated output point.
+  State state_, iterate_, out_;
+  std::string hook_error_, last_ida_message_;
+  nlohmann::json hook_where_;
   nlohmann::json ic_ = nlohmann::json::object();
 };
 

@@ -66,16 +66,19 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   AnalysisResult r;
   const auto t0 = std::chrono::steady_clock::now();
   Model& m = *b.model;
-  const int modes = b.analysis.params.value("modes", 10);
-  const bool prestressed = b.analysis.params.value("about", std::string()) == "static";
-  m.reset_state_to_reference();
-  m.time = 0.0;
-  m.lambda = 0.0;
+  const EigenSettings& settings = b.analysis.get<EigenSettings>();
+  const int modes = settings.modes;
+  const bool prestressed = settings.about == EigenSettings::About::Static;
+  // The state the modes are about (the reference, or the static equilibrium), to
+  // which each mode shape is added for output.
+  State base = m.reference_state();
   if (prestressed) {
     // The equilibrium at lambda = 1 by the static solver (load stepping with this
-    // analysis's 'steps'); it leaves the model in that state.
+    // analysis's 'steps', the static defaults otherwise).
     std::filesystem::create_directories(dir / "static");
-    const AnalysisResult s = run_static(b, dir / "static");
+    StaticSettings st;
+    st.steps = settings.steps;
+    const AnalysisResult s = run_static(b, st, dir / "static", base);
     if (!s.ok) {
       r.ok = false;
       r.reason = "eigen: the static solve for the prestressed state failed: " + s.reason;
@@ -83,17 +86,8 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
       return r;
     }
     r.details["static"] = s.statistics;
-    m.lambda = 1.0;
+    base.lambda = 1.0;
   }
-  // The state the modes are about (the reference, or the static equilibrium), to
-  // which each mode shape is added for output.
-  const std::vector<alula_node_state> base_nodes = m.state;
-  std::vector<std::vector<double>> base_q;
-  for (const auto& inst : m.instances) base_q.push_back(inst->q);
-  auto restore_base = [&] {
-    m.state = base_nodes;
-    for (std::size_t k = 0; k < m.instances.size(); ++k) m.instances[k]->q = base_q[k];
-  };
   const DofMap dofs = DofMap::build(m, Layout::Static);
   Assembler A(m, dofs);
   const alula_index n = A.n();
@@ -106,17 +100,16 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   }
   EvalContext ctx;
   ctx.analysis = ALULA_ANALYSIS_STATIC;
-  ctx.lambda = m.lambda;
   Eigen::VectorXd vals(A.nnz());
   try {
-    A.jacobian(ctx, 1.0, 0.0, vals.data());
+    A.jacobian(base, ctx, 1.0, 0.0, vals.data());
   } catch (const HookError& e) {
     r.ok = false;
     r.reason = std::string("eigen: stiffness at the reference: ") + e.what();
     return r;
   }
   const Eigen::MatrixXd K = dense(A, vals);
-  A.acceleration_jacobian(ctx, vals.data());
+  A.acceleration_jacobian(base, ctx, vals.data());
   const Eigen::MatrixXd Macc = dense(A, vals);
 
   std::vector<int> node, internal, mult;
@@ -242,11 +235,10 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
     const double scale = xmax > 0.0 ? 0.1 * L / xmax : (tmax > 0.0 ? 0.1 / tmax : 0.0);
     Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
     for (Eigen::Index i = 0; i < nu; ++i) d[node[i]] = scale * u[i];
-    restore_base();
-    apply_static_increment(dofs, d.data(), 1.0, m);
-    rec.write(static_cast<double>(k + 1));
+    State shape = base;
+    apply_static_increment(dofs, m, d.data(), 1.0, shape);
+    rec.write(shape, static_cast<double>(k + 1));
   }
-  restore_base();
   rec.done();
   r.details["frequencies_hz"] = freqs;
   r.details["stiffness_asymmetry"] = asym;

@@ -16,11 +16,11 @@ Recorder::Recorder(const std::filesystem::path& dir, BuiltModel& b,
   if (b.output.vtu) vtu_ = std::make_unique<VtuSeries>(dir, *b.model, abscissa);
 }
 
-void Recorder::write(double x) {
-  probes_.row(x, *b_.model, &work_);
+void Recorder::write(const State& s, double x) {
+  probes_.row(x, *b_.model, s, &work_);
   const double vi = b_.output.vtu_interval;
   if (vtu_ && (vi <= 0.0 || x >= vtu_next_ - 1e-12 * (1.0 + std::abs(x)))) {
-    vtu_->write(*b_.model, x);
+    vtu_->write(*b_.model, s, x);
     if (vi > 0.0)
       while (vtu_next_ <= x + 1e-12 * (1.0 + std::abs(x))) vtu_next_ += vi;
   }
@@ -33,8 +33,8 @@ void Recorder::write(double x) {
 nlohmann::json Recorder::final_values() const {
   nlohmann::json j = nlohmann::json::object();
   const auto cols = probe_columns(b_.output.probes);
-  const auto vals = probe_values(b_.output.probes, *b_.model, &work_);
-  for (std::size_t i = 0; i < cols.size(); ++i) j[cols[i]] = vals[i];
+  const auto& vals = probes_.last();
+  for (std::size_t i = 0; i < cols.size() && i < vals.size(); ++i) j[cols[i]] = vals[i];
   return j;
 }
 

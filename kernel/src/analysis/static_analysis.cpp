@@ -27,23 +27,10 @@
 namespace alula::kernel {
 namespace {
 
-struct Snapshot {
-  std::vector<alula_node_state> state;
-  std::vector<std::vector<double>> q;
-  void take(const Model& m) {
-    state = m.state;
-    q.clear();
-    for (const auto& i : m.instances) q.push_back(i->q);
-  }
-  void restore(Model& m) const {
-    m.state = state;
-    for (std::size_t k = 0; k < m.instances.size(); ++k) m.instances[k]->q = q[k];
-  }
-};
-
 class StaticSolver {
  public:
-  StaticSolver(BuiltModel& b, const std::filesystem::path& dir)
+  StaticSolver(BuiltModel& b, const StaticSettings& settings,
+               const std::filesystem::path& dir)
       : b_(b),
         m_(*b.model),
         dofs_(DofMap::build(m_, Layout::Static)),
@@ -52,37 +39,31 @@ class StaticSolver {
         F_(A_.n()),
         J_(A_.nnz()),
         dF_(A_.n()),
-        rec_(dir, b, "lambda", 0.0, 1.0) {
-    const auto& p = b.analysis.params;
-    steps_ = p.value("steps", 10);
-    max_it_ = p.value("max_iterations", 25);
-    max_cut_ = p.value("max_cutbacks", 10);
-    tol_r_ = p.value("residual_tolerance", 1e-9);
-    tol_i_ = p.value("increment_tolerance", 1e-9);
-    predictor_ = p.value("predictor", true);
-    log_it_ = p.value("log_iterations", false);
-    linear_ = p.value("linear", false);
-    path_ = p.value("path", std::string("load"));
-    target_it_ = p.value("target_iterations", 5);
-    max_steps_ = p.value("max_steps", 10000L);
-    max_increment_ = p.value("max_increment", 1000.0);
-    if (path_ == "displacement") {
-      const std::string node = p.value("control_node", std::string());
-      const std::string comp = p.value("control_component", std::string("z"));
-      const auto id = static_cast<std::size_t>(m_.node_ids.at(node));
-      control_dof_ = dofs_.nodes[id].x + (comp[0] - 'x');
-      control_value_ = p.value("control_value", 0.0);
+        rec_(dir, b, "lambda", 0.0, 1.0),
+        s_(settings),
+        steps_(settings.steps),
+        max_it_(settings.max_iterations),
+        max_cut_(settings.max_cutbacks),
+        tol_r_(settings.residual_tolerance),
+        tol_i_(settings.increment_tolerance),
+        path_(settings.path_name()) {
+    if (s_.path == StaticSettings::Path::Displacement) {
+      const auto id = static_cast<std::size_t>(s_.control_node);
+      control_dof_ = dofs_.nodes[id].x + s_.control_component;
+      control_value_ = s_.control_value;
     }
     L_ = m_.reference_size();
   }
 
+  // The converged state at the end of the run (the last accepted point).
+  const State& state() const { return y_; }
+
   AnalysisResult run() {
     AnalysisResult r;
     const auto t0 = std::chrono::steady_clock::now();
-    m_.reset_state_to_reference();
-    m_.time = 0.0;
+    y_ = m_.reference_state();
     try {
-      if (linear_) return linear(r, t0);
+      if (s_.linear) return linear(r, t0);
       load_scale(0.0);
       if (!newton(0.0)) return fail(r, "no equilibrium at lambda = 0", 0.0);
       accept(0.0);
@@ -91,14 +72,13 @@ class StaticSolver {
       int cutbacks = 0;
       while (lambda < 1.0) {
         const double target = (lambda + dl >= 1.0 - 1e-12) ? 1.0 : lambda + dl;
-        Snapshot snap;
-        snap.take(m_);
-        if (predictor_ && have_factor_) {
+        const State snap = y_;
+        if (s_.predictor && have_factor_) {
           try {
             predict(lambda, target);
           } catch (const HookError& e) {
             if (e.status != ALULA_RECOVERABLE) throw;
-            snap.restore(m_);  // no prediction: Newton starts from the last step
+            y_ = snap;  // no prediction: Newton starts from the last step
           }
         }
         if (newton(target)) {
@@ -110,7 +90,7 @@ class StaticSolver {
             dl = std::min(2.0 * dl, dl_max);
           cutbacks_in_row_ = 0;
         } else {
-          snap.restore(m_);
+          y_ = snap;
           have_factor_ = false;
           ++cutbacks;
           ++cutbacks_in_row_;
@@ -127,13 +107,20 @@ class StaticSolver {
       r.statistics = statistics(cutbacks, t0);
       rec_.done();
     } catch (const HookError& e) {
-      return fail(r, e.what(), m_.lambda);
+      return fail(r, e, y_.lambda);
     }
     r.final_probes = rec_.final_values();
     return r;
   }
 
  private:
+  // A hook's error: where it happened comes from its fields.
+  AnalysisResult& fail(AnalysisResult& r, const HookError& e, double lambda) {
+    fail(r, e.what(), lambda);
+    r.where.update(e.where());
+    r.where["lambda"] = lambda;
+    return r;
+  }
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double lambda) {
     r.ok = false;
     r.reason =
@@ -149,13 +136,13 @@ class StaticSolver {
   // their rotation vector, positions add it: exactly the linearised solution.
   AnalysisResult& linear(AnalysisResult& r, std::chrono::steady_clock::time_point t0) {
     accept(0.0);
-    m_.lambda = 1.0;
-    A_.residual(ctx(1.0), F_.data());
+    y_.lambda = 1.0;
+    A_.residual(y_, ctx(), F_.data());
     if (!factor()) return fail(r, last_failure_, 1.0);
     Eigen::VectorXd d = -F_;
     lu_.solve(d.data());
     if (!d.allFinite()) return fail(r, "non-finite solution of the linear system", 1.0);
-    apply_static_increment(dofs_, d.data(), 1.0, m_);
+    apply_static_increment(dofs_, m_, d.data(), 1.0, y_);
     ++iterations_;
     ++steps_done_;
     accept(1.0);
@@ -202,7 +189,7 @@ class StaticSolver {
 
   // Tangent b = -J^{-1} dF/dlambda at the current state (factorises J).
   bool tangent(double lambda, Eigen::VectorXd& b) {
-    m_.lambda = lambda;
+    y_.lambda = lambda;
     if (!factor()) return false;
     dF_dlambda(lambda);
     b = -dF_;
@@ -214,7 +201,7 @@ class StaticSolver {
   // control increment; on success lambda and the state are the new point and Dy the
   // step's increment.
   bool path_step(double& lambda, double ds, Eigen::VectorXd& Dy, double& dl_total) {
-    const bool arc = path_ == "arc_length";
+    const bool arc = s_.path == StaticSettings::Path::ArcLength;
     Eigen::VectorXd b(A_.n()), a(A_.n()), d(A_.n());
     if (!tangent(lambda, b)) {
       last_failure_ = "singular tangent at the start of the step (" + last_failure_ + ")";
@@ -239,11 +226,11 @@ class StaticSolver {
     }
     Dy = dl * b;
     dl_total = dl;
-    apply_static_increment(dofs_, Dy.data(), 1.0, m_);
+    apply_static_increment(dofs_, m_, Dy.data(), 1.0, y_);
     lambda += dl;
     for (int it = 1; it <= max_it_; ++it) {
-      m_.lambda = lambda;
-      A_.residual(ctx(lambda), F_.data());
+      y_.lambda = lambda;
+      A_.residual(y_, ctx(), F_.data());
       const double rn = F_.lpNorm<Eigen::Infinity>();
       if (!tangent(lambda, b)) return false;
       a = -F_;
@@ -269,12 +256,12 @@ class StaticSolver {
         last_failure_ = "non-finite Newton increment";
         return false;
       }
-      apply_static_increment(dofs_, d.data(), 1.0, m_);
+      apply_static_increment(dofs_, m_, d.data(), 1.0, y_);
       Dy += d;
       lambda += ddl;
       dl_total += ddl;
       ++iterations_;
-      if (log_it_)
+      if (s_.log_iterations)
         log().info(
             "static {} lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
             "|dy|_inf = {:.3e}, dlambda = {:.3e}",
@@ -295,7 +282,7 @@ class StaticSolver {
 
   AnalysisResult& follow_path(AnalysisResult& r,
                               std::chrono::steady_clock::time_point t0) {
-    const bool arc = path_ == "arc_length";
+    const bool arc = s_.path == StaticSettings::Path::ArcLength;
     double lambda = 0.0;
     Eigen::VectorXd Dy;  // the last step's increment (empty before the first)
     // Initial increment: arc length of the first load step of size 1/steps along the
@@ -309,12 +296,11 @@ class StaticSolver {
       ds = control_value_ / steps_;
     }
     // Arc length: a bound against runaway growth (default), or a sampling density.
-    const double ds_max = (arc ? max_increment_ : 1000.0) * std::abs(ds);
+    const double ds_max = (arc ? s_.max_increment : 1000.0) * std::abs(ds);
     double control_done = 0.0;
     int cutbacks = 0;
-    while (steps_done_ < max_steps_) {
-      Snapshot snap;
-      snap.take(m_);
+    while (steps_done_ < s_.max_steps) {
+      const State snap = y_;
       const double lambda0 = lambda;
       Eigen::VectorXd Dy_try = Dy;
       double dl = 0.0;
@@ -328,17 +314,17 @@ class StaticSolver {
       if (ok && arc && lambda > 1.0 && lambda0 < 1.0) {
         // Overshot lambda = 1: redo the step in load control to exactly 1 (with the
         // tangent predictor).
-        snap.restore(m_);
+        y_ = snap;
         predict(lambda0, 1.0);
         ok = newton(1.0);
         lambda = 1.0;
         if (!ok) {
-          snap.restore(m_);
+          y_ = snap;
           lambda = lambda0;
         }
       }
       if (!ok) {
-        snap.restore(m_);
+        y_ = snap;
         lambda = lambda0;
         ++cutbacks;
         ++cutbacks_in_row_;
@@ -367,11 +353,11 @@ class StaticSolver {
         continue;
       }
       // Adapt the arc length to the Newton effort of this step.
-      const double f =
-          std::sqrt(static_cast<double>(target_it_) / std::max(1, last_iterations_));
+      const double f = std::sqrt(static_cast<double>(s_.target_iterations) /
+                                 std::max(1, last_iterations_));
       ds = std::min(ds_max, ds * std::clamp(f, 0.5, 2.0));
     }
-    if (steps_done_ >= max_steps_ && lambda < 1.0 && arc)
+    if (steps_done_ >= s_.max_steps && lambda < 1.0 && arc)
       return fail(r, "max_steps reached before lambda = 1", lambda);
     r.statistics = statistics(cutbacks, t0);
     r.statistics["path"] = path_;
@@ -395,36 +381,35 @@ class StaticSolver {
             {"nonzeros", A_.nnz()}};
   }
 
-  EvalContext ctx(double lambda) const {
+  static EvalContext ctx() {
     EvalContext c;
-    c.t = 0.0;
-    c.lambda = lambda;
     c.analysis = ALULA_ANALYSIS_STATIC;
     return c;
   }
 
-  // dF/dlambda by a central residual difference (the kernel's, so no plugin has to).
+  // dF/dlambda by a central residual difference (the kernel's, so no plugin has to):
+  // the iterate with its load parameter moved by +-h.
   void dF_dlambda(double lambda) {
     const double h = 1e-6;
     Eigen::VectorXd Fp(A_.n()), Fm(A_.n());
-    m_.lambda = lambda + h;
-    A_.residual(ctx(lambda + h), Fp.data());
-    m_.lambda = lambda - h;
-    A_.residual(ctx(lambda - h), Fm.data());
-    m_.lambda = lambda;
+    y_.lambda = lambda + h;
+    A_.residual(y_, ctx(), Fp.data());
+    y_.lambda = lambda - h;
+    A_.residual(y_, ctx(), Fm.data());
+    y_.lambda = lambda;
     dF_ = (Fp - Fm) / (2.0 * h);
   }
 
   void load_scale(double lambda) {
     dF_dlambda(lambda);
-    m_.lambda = lambda;
-    A_.residual(ctx(lambda), F_.data());
+    y_.lambda = lambda;
+    A_.residual(y_, ctx(), F_.data());
     F_scale_ =
         std::max({dF_.lpNorm<Eigen::Infinity>(), F_.lpNorm<Eigen::Infinity>(), 1e-300});
   }
 
   bool factor() {
-    A_.jacobian(ctx(m_.lambda), 1.0, 0.0, J_.data());
+    A_.jacobian(y_, ctx(), 1.0, 0.0, J_.data());
     // The residual cannot be computed more accurately than its largest stiffness times
     // the model size times eps: a load small against the stiffness (a linear-range
     // check) would otherwise ask for a residual below round-off.
@@ -446,7 +431,7 @@ class StaticSolver {
     dF_dlambda(lambda);
     Eigen::VectorXd d = -(target - lambda) * dF_;
     lu_.solve(d.data());
-    if (d.allFinite()) apply_static_increment(dofs_, d.data(), 1.0, m_);
+    if (d.allFinite()) apply_static_increment(dofs_, m_, d.data(), 1.0, y_);
   }
 
   bool converged_increment(const Eigen::VectorXd& d) const {
@@ -481,7 +466,7 @@ class StaticSolver {
     for (std::size_t k = 0; k < m_.instances.size(); ++k) {
       const alula_index f = dofs_.first_internal[k];
       if (f >= 0 && g >= f && g < f + m_.instances[k]->info.n_internal)
-        return m_.instances[k]->q[static_cast<std::size_t>(g - f)];
+        return y_.q_of(*m_.instances[k])[g - f];
     }
     return 0.0;
   }
@@ -500,10 +485,10 @@ class StaticSolver {
   }
 
   bool newton_iterations(double lambda) {
-    m_.lambda = lambda;
+    y_.lambda = lambda;
     Eigen::VectorXd d(A_.n());
     for (int it = 1; it <= max_it_; ++it) {
-      A_.residual(ctx(lambda), F_.data());
+      A_.residual(y_, ctx(), F_.data());
       const double rn = F_.lpNorm<Eigen::Infinity>();
       if (!factor()) return false;
       d = -F_;
@@ -512,10 +497,10 @@ class StaticSolver {
         last_failure_ = "non-finite Newton increment";
         return false;
       }
-      apply_static_increment(dofs_, d.data(), 1.0, m_);
+      apply_static_increment(dofs_, m_, d.data(), 1.0, y_);
       ++iterations_;
       const double dn = d.lpNorm<Eigen::Infinity>();
-      if (log_it_)
+      if (s_.log_iterations)
         log().info(
             "static lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
             "|dy|_inf = {:.3e}",
@@ -535,9 +520,9 @@ class StaticSolver {
   }
 
   void accept(double lambda) {
-    m_.lambda = lambda;
-    commit_instances(m_, 0.0, lambda, ALULA_ANALYSIS_STATIC);
-    if (rec_.due(lambda) || lambda >= 1.0) rec_.write(lambda);
+    y_.lambda = lambda;
+    commit_instances(m_, y_, ALULA_ANALYSIS_STATIC);
+    if (rec_.due(lambda) || lambda >= 1.0) rec_.write(y_, lambda);
   }
 
   BuiltModel& b_;
@@ -547,14 +532,15 @@ class StaticSolver {
   SparseLU lu_;
   Eigen::VectorXd F_, J_, dF_;
   Recorder rec_;
-  int steps_ = 10, max_it_ = 25, max_cut_ = 10;
-  double tol_r_ = 1e-9, tol_i_ = 1e-9, L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
+  const StaticSettings s_;
+  State y_;  // the iterate: the point being converged, or the last accepted one
+  // Copies of the settings the iterations read most.
+  const int steps_, max_it_, max_cut_;
+  const double tol_r_, tol_i_;
+  const std::string path_;
+  double L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
   double accepted_residual_ = 0.0;  // |F|_inf at the last convergence
-  bool predictor_ = true, log_it_ = false, have_factor_ = false, linear_ = false;
-  std::string path_ = "load";
-  int target_it_ = 5;
-  long max_steps_ = 10000;
-  double max_increment_ = 1000.0;
+  bool have_factor_ = false;
   alula_index control_dof_ = -1;
   double control_value_ = 0.0;
   long iterations_ = 0, steps_done_ = 0;
@@ -565,8 +551,16 @@ class StaticSolver {
 }  // namespace
 
 AnalysisResult run_static(BuiltModel& b, const std::filesystem::path& dir) {
-  StaticSolver s(b, dir);
+  StaticSolver s(b, b.analysis.get<StaticSettings>(), dir);
   return s.run();
+}
+
+AnalysisResult run_static(BuiltModel& b, const StaticSettings& settings,
+                          const std::filesystem::path& dir, State& final_state) {
+  StaticSolver s(b, settings, dir);
+  AnalysisResult r = s.run();
+  final_state = s.state();
+  return r;
 }
 
 }  // namespace alula::kernel

@@ -26,8 +26,6 @@ nlohmann::json example_params(const TypeEntry& e) {
 Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params) {
   Fixture f;
   f.model = conformance_model();
-  f.model->time = kTime;
-  f.model->lambda = 1.0;
   f.inst = &add_instance(*f.model, e, params, "/example", "conformance", "example");
   return f;
 }
@@ -61,44 +59,55 @@ std::string flag_names(uint32_t flags) {
   return s.empty() ? "none" : s;
 }
 
-alula_eval bind(Instance& inst, const Probe& p) {
-  Model& m = *inst.model;
+namespace {
+
+State state_at(const Instance& inst, const Probe& p) {
+  State s = inst.model->reference_state();
   for (alula_index k = 0; k < inst.info.n_nodes; ++k)
-    m.state[static_cast<std::size_t>(inst.info.nodes[k])] =
+    s.nodes[static_cast<std::size_t>(inst.info.nodes[k])] =
         p.nodes[static_cast<std::size_t>(k)];
-  m.time = p.t;
-  m.lambda = 1.0;
-  alula_eval e{};
-  e.t = p.t;
-  e.lambda = 1.0;
-  e.analysis = ALULA_ANALYSIS_DYNAMIC;
-  e.level = inst.kind() == ALULA_KIND_CONSTRAINT ? p.level : 0;
-  e.n_nodes = static_cast<alula_index>(p.nodes.size());
-  e.nodes = p.nodes.data();
-  e.n_internal = static_cast<alula_index>(p.q.size());
-  e.q = p.q.empty() ? nullptr : p.q.data();
-  e.q_dot = p.q_dot.empty() ? nullptr : p.q_dot.data();
-  return e;
+  const auto ni = static_cast<std::size_t>(inst.info.n_internal);
+  for (std::size_t k = 0; k < ni && k < p.q.size(); ++k) {
+    s.q_of(inst)[k] = p.q[k];
+    s.q_dot_of(inst)[k] = k < p.q_dot.size() ? p.q_dot[k] : 0.0;
+  }
+  s.t = p.t;
+  s.lambda = 1.0;
+  return s;
+}
+
+}  // namespace
+
+Binding::Binding(const Instance& inst, const Probe& p)
+    : state_(state_at(inst, p)), scope_(*inst.model, state_) {
+  ev_.t = p.t;
+  ev_.lambda = 1.0;
+  ev_.analysis = ALULA_ANALYSIS_DYNAMIC;
+  ev_.level = inst.kind() == ALULA_KIND_CONSTRAINT ? p.level : 0;
+  ev_.n_nodes = static_cast<alula_index>(p.nodes.size());
+  ev_.nodes = p.nodes.data();
+  ev_.n_internal = static_cast<alula_index>(p.q.size());
+  ev_.q = p.q.empty() ? nullptr : p.q.data();
+  ev_.q_dot = p.q_dot.empty() ? nullptr : p.q_dot.data();
 }
 
 Eigen::VectorXd residual(Instance& inst, const Probe& p) {
   Eigen::VectorXd f;
-  instance_residual(inst, bind(inst, p), f);
+  const Binding b(inst, p);
+  instance_residual(inst, b.eval(), f);
   return f;
 }
 
 Eigen::MatrixXd jacobian(Instance& inst, const Probe& p, double alpha, double beta) {
   Eigen::MatrixXd J;
-  instance_jacobian(inst, bind(inst, p), alpha, beta, J);
+  const Binding b(inst, p);
+  instance_jacobian(inst, b.eval(), alpha, beta, J);
   return J;
 }
 
 void check_status(const Instance& inst, alula_status s, const alula_message& msg,
                   const char* hook) {
-  if (s == ALULA_OK) return;
-  throw HookError(s, inst.describe() + ": " + hook + " returned " +
-                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + ": " +
-                         (msg.text[0] != '\0' ? msg.text : "no message"));
+  check_hook(inst, s, msg, hook);
 }
 
 std::vector<double> output(Instance& inst, const Probe& p) {
@@ -112,7 +121,8 @@ std::vector<double> output(Instance& inst, const Probe& p) {
   }
   std::vector<double> v(n, 0.0);
   alula_message msg{};
-  const alula_eval e = bind(inst, p);
+  const Binding b(inst, p);
+  const alula_eval& e = b.eval();
   check_status(inst, inst.vt().output(inst.self, &e, v.data(), &msg), msg, "output");
   return v;
 }
@@ -121,7 +131,8 @@ std::vector<double> energy(Instance& inst, const Probe& p) {
   if (inst.vt().energy == nullptr) return {};
   std::vector<double> v(2, 0.0);
   alula_message msg{};
-  const alula_eval e = bind(inst, p);
+  const Binding b(inst, p);
+  const alula_eval& e = b.eval();
   check_status(inst, inst.vt().energy(inst.self, &e, &v[0], &v[1], &msg), msg, "energy");
   return v;
 }
@@ -130,7 +141,8 @@ std::vector<double> mass(Instance& inst, const Probe& p) {
   if (inst.vt().mass == nullptr) return {};
   std::vector<double> v(13, 0.0);
   alula_message msg{};
-  const alula_eval e = bind(inst, p);
+  const Binding b(inst, p);
+  const alula_eval& e = b.eval();
   check_status(inst, inst.vt().mass(inst.self, &e, &v[0], &v[1], &v[4], &msg), msg,
                "mass");
   return v;
@@ -139,7 +151,8 @@ std::vector<double> mass(Instance& inst, const Probe& p) {
 void commit(Instance& inst, const Probe& p) {
   if (inst.vt().commit == nullptr) return;
   alula_message msg{};
-  const alula_eval e = bind(inst, p);
+  const Binding b(inst, p);
+  const alula_eval& e = b.eval();
   check_status(inst, inst.vt().commit(inst.self, &e, &msg), msg, "commit");
 }
 
@@ -148,7 +161,7 @@ std::vector<std::byte> save(Instance& inst) {
   alula_index n = 0;
   check_status(inst, inst.vt().state_size(inst.self, &n, &msg), msg, "state_size");
   if (n < 0)
-    throw HookError(ALULA_FATAL, inst.describe() + ": state_size returned " +
+    throw HookError(ALULA_FATAL, inst, "state_size", "state_size returned " +
                                      std::to_string(n) + " bytes");
   std::vector<std::byte> b(static_cast<std::size_t>(n));
   check_status(inst, inst.vt().save_state(inst.self, b.data(), n, &msg), msg,

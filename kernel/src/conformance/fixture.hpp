@@ -1,7 +1,8 @@
 // One instance of the type under test on the conformance model, made from the type's
-// example parameters, and its hooks called at a Probe. Binding a probe also writes its
-// node states into the model, so the host's node_state service reports the state the
-// instance is evaluated at.
+// example parameters, and its hooks called at a Probe. A hook is called inside a
+// Binding: the probe's node states placed in a State of the model (the other nodes at
+// the reference) and bound, so the host's node_state, time and load_parameter report
+// the state the instance is evaluated at.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,7 +36,17 @@ bool has_equations(const Instance& inst);  // contribution or constraint
 bool has_state_hooks(const Instance& inst);
 std::string flag_names(uint32_t flags);  // "RIGID_INVARIANT|BALANCED", "none"
 
-alula_eval bind(Instance& inst, const Probe& p);
+// The evaluation of inst at p, and the state the host services report meanwhile.
+class Binding {
+ public:
+  Binding(const Instance& inst, const Probe& p);
+  const alula_eval& eval() const { return ev_; }
+
+ private:
+  State state_;
+  alula_eval ev_{};
+  EvaluationScope scope_;
+};
 
 Eigen::VectorXd residual(Instance& inst, const Probe& p);
 Eigen::MatrixXd jacobian(Instance& inst, const Probe& p, double alpha, double beta);

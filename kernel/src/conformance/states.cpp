@@ -23,7 +23,6 @@ std::unique_ptr<Model> conformance_model() {
     m->node_ids[n.label] = i;
     m->nodes.push_back(n);
   }
-  m->reset_state_to_reference();
   return m;
 }
 
@@ -81,8 +80,8 @@ Probe reference_probe(const Instance& inst) {
     mat(s.R) = n.R0;
     p.nodes.push_back(s);
   }
-  p.q = inst.q;
-  p.q_dot.assign(inst.q.size(), 0.0);
+  p.q.assign(static_cast<std::size_t>(inst.info.n_internal), 0.0);
+  p.q_dot.assign(p.q.size(), 0.0);
   return p;
 }
 
@@ -125,7 +124,7 @@ Probe random_probe(const Instance& inst, std::uint64_t seed, int index) {
     p.nodes.push_back(s);
   }
   Rng r(base * 131ull + 977ull);
-  const std::size_t ni = inst.q.size();
+  const auto ni = static_cast<std::size_t>(inst.info.n_internal);
   p.q.resize(ni);
   p.q_dot.resize(ni);
   for (std::size_t k = 0; k < ni; ++k) {

@@ -19,24 +19,51 @@ alula_eval InstanceEvalInput::eval(double t, double lambda, int analysis,
   return e;
 }
 
-InstanceEvalInput gather(const Instance& inst, const Model& m) {
+InstanceEvalInput gather(const Instance& inst, const State& s) {
   InstanceEvalInput in;
   for (alula_index k = 0; k < inst.info.n_nodes; ++k)
-    in.nodes.push_back(m.state[static_cast<std::size_t>(inst.info.nodes[k])]);
-  in.q = inst.q;
-  in.q_dot = inst.q_dot;
+    in.nodes.push_back(s.nodes[static_cast<std::size_t>(inst.info.nodes[k])]);
+  const std::size_t ni = static_cast<std::size_t>(inst.info.n_internal);
+  in.q.assign(s.q_of(inst), s.q_of(inst) + ni);
+  in.q_dot.assign(s.q_dot_of(inst), s.q_dot_of(inst) + ni);
   return in;
 }
 
-namespace {
-
-void check(const Instance& inst, alula_status s, const alula_message& msg,
-           const char* hook) {
-  if (s == ALULA_OK) return;
-  throw HookError(s, inst.describe() + ": " + hook + " returned " +
-                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + ": " +
-                         (msg.text[0] != '\0' ? msg.text : "no message"));
+HookError::HookError(alula_status s, const Instance& inst, std::string hook_name,
+                     const std::string& detail, const State* at)
+    : KernelError(inst.describe() + ": " + detail),
+      status(s),
+      instance(inst.label),
+      pointer(inst.pointer),
+      hook(std::move(hook_name)) {
+  if (at != nullptr) {
+    t = at->t;
+    lambda = at->lambda;
+  }
 }
+
+nlohmann::json HookError::where() const {
+  nlohmann::json w = {{"instance", instance}, {"pointer", pointer}, {"hook", hook}};
+  if (t) w["time"] = *t;
+  if (lambda) w["lambda"] = *lambda;
+  return w;
+}
+
+void check_hook(const Instance& inst, alula_status s, const alula_message& msg,
+                const char* hook, const State* at) {
+  if (s == ALULA_OK) return;
+  std::string when;
+  if (at != nullptr)
+    when = " (t = " + std::to_string(at->t) + ", lambda = " + std::to_string(at->lambda) +
+           ")";
+  throw HookError(s, inst, hook,
+                  std::string(hook) + " returned " +
+                      (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + when + ": " +
+                      (msg.text[0] != '\0' ? msg.text : "no message"),
+                  at);
+}
+
+namespace {
 
 struct DenseWriter {
   const Instance* inst;
@@ -75,7 +102,7 @@ struct DenseWriter {
 void instance_residual(const Instance& inst, const alula_eval& ev, Eigen::VectorXd& f) {
   f.setZero(inst.n_rows());
   alula_message msg{};
-  check(inst, inst.vt().residual(inst.self, &ev, f.data(), &msg), msg, "residual");
+  check_hook(inst, inst.vt().residual(inst.self, &ev, f.data(), &msg), msg, "residual");
 }
 
 void instance_jacobian(const Instance& inst, const alula_eval& ev, double alpha,
@@ -88,9 +115,9 @@ void instance_jacobian(const Instance& inst, const alula_eval& ev, double alpha,
   DenseWriter w{&inst, &J, inst.info.n_pattern >= 0 ? &pattern : nullptr, {}};
   alula_jacobian_writer jw{&w, &DenseWriter::add, &DenseWriter::add_block};
   alula_message msg{};
-  check(inst, inst.vt().jacobian(inst.self, &ev, alpha, beta, &jw, &msg), msg,
-        "jacobian");
-  if (!w.error.empty()) throw HookError(ALULA_FATAL, inst.describe() + ": " + w.error);
+  check_hook(inst, inst.vt().jacobian(inst.self, &ev, alpha, beta, &jw, &msg), msg,
+             "jacobian");
+  if (!w.error.empty()) throw HookError(ALULA_FATAL, inst, "jacobian", w.error);
 }
 
 }  // namespace alula::kernel

@@ -23,16 +23,41 @@ Model::~Model() {
   }
 }
 
-void Model::reset_state_to_reference() {
-  state.assign(nodes.size(), alula_node_state{});
+State Model::reference_state() const {
+  State st;
+  st.nodes.assign(nodes.size(), alula_node_state{});
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const NodeRecord& n = nodes[i];
-    alula_node_state& s = state[i];
+    alula_node_state& s = st.nodes[i];
     Eigen::Map<Eigen::Vector3d>(s.x) = n.x0;
     Eigen::Map<Eigen::Matrix3d>(s.R) = n.R0;
     Eigen::Map<Eigen::Vector3d>(s.v) = n.v0;
     Eigen::Map<Eigen::Vector3d>(s.w) = n.w0;
   }
+  st.q.assign(n_internal_total, 0.0);
+  st.q_dot.assign(n_internal_total, 0.0);
+  return st;
+}
+
+double* State::q_of(const Instance& inst) {
+  return q.data() + inst.q_first;
+}
+const double* State::q_of(const Instance& inst) const {
+  return q.data() + inst.q_first;
+}
+double* State::q_dot_of(const Instance& inst) {
+  return q_dot.data() + inst.q_first;
+}
+const double* State::q_dot_of(const Instance& inst) const {
+  return q_dot.data() + inst.q_first;
+}
+
+EvaluationScope::EvaluationScope(const Model& m, const State& s)
+    : m_(m), previous_(m.bound_) {
+  m_.bound_ = &s;
+}
+EvaluationScope::~EvaluationScope() {
+  m_.bound_ = previous_;
 }
 
 double Model::reference_size() const {
@@ -79,11 +104,22 @@ void host_log(void* ctx, int32_t level, const char* message) {
   }
 }
 
+// Outside an evaluation (e.g. in create) the host reports the reference.
 alula_status host_node_state(void* ctx, alula_index node, alula_node_state* out) {
   const Model& m = *self_of(ctx).model;
-  if (node < 0 || static_cast<std::size_t>(node) >= m.state.size() || out == nullptr)
+  if (node < 0 || static_cast<std::size_t>(node) >= m.nodes.size() || out == nullptr)
     return ALULA_FATAL;
-  *out = m.state[static_cast<std::size_t>(node)];
+  const std::size_t n = static_cast<std::size_t>(node);
+  if (const State* s = m.bound_state(); s != nullptr && n < s->nodes.size()) {
+    *out = s->nodes[n];
+    return ALULA_OK;
+  }
+  const NodeRecord& r = m.nodes[n];
+  *out = alula_node_state{};
+  Eigen::Map<Eigen::Vector3d>(out->x) = r.x0;
+  Eigen::Map<Eigen::Matrix3d>(out->R) = r.R0;
+  Eigen::Map<Eigen::Vector3d>(out->v) = r.v0;
+  Eigen::Map<Eigen::Vector3d>(out->w) = r.w0;
   return ALULA_OK;
 }
 
@@ -98,10 +134,12 @@ alula_status host_node_reference(void* ctx, alula_index node, alula_real x0[3],
 }
 
 alula_real host_time(void* ctx) {
-  return self_of(ctx).model->time;
+  const State* s = self_of(ctx).model->bound_state();
+  return s != nullptr ? s->t : 0.0;
 }
 alula_real host_lambda(void* ctx) {
-  return self_of(ctx).model->lambda;
+  const State* s = self_of(ctx).model->bound_state();
+  return s != nullptr ? s->lambda : 0.0;
 }
 
 alula_status host_drive(void* ctx, alula_index drive, alula_real t, alula_real lambda,

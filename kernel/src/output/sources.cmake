@@ -1,4 +1,6 @@
 target_sources(alula_kernel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/output/output.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/output/output_section.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/output/probes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/output/vtu_series.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/output/progress.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/output/work_integrals.cpp)

@@ -111,14 +111,6 @@ void append_number(std::string& s, T v) {
   s.append(buf, r.ptr);
 }
 
-void check_hook(const Instance& inst, alula_status s, const alula_message& msg,
-                const char* hook) {
-  if (s == ALULA_OK) return;
-  throw HookError(s, inst.describe() + ": " + hook + " returned " +
-                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + ": " +
-                         (msg.text[0] != '\0' ? msg.text : "no message"));
-}
-
 }  // namespace
 
 namespace vtu_detail {
@@ -175,21 +167,21 @@ struct VtuSeries::Part {
 
 namespace {
 
-alula_eval make_eval(const Instance& inst, const Model& m,
+alula_eval make_eval(const Instance& inst, const State& st,
                      std::vector<alula_node_state>& buf, int analysis) {
   const auto nn = static_cast<std::size_t>(inst.info.n_nodes);
   for (std::size_t k = 0; k < nn; ++k)
-    buf[k] = m.state[static_cast<std::size_t>(inst.info.nodes[k])];
+    buf[k] = st.nodes[static_cast<std::size_t>(inst.info.nodes[k])];
   alula_eval e{};
-  e.t = m.time;
-  e.lambda = m.lambda;
+  e.t = st.t;
+  e.lambda = st.lambda;
   e.analysis = analysis;
   e.level = 0;
   e.n_nodes = inst.info.n_nodes;
   e.nodes = buf.data();
   e.n_internal = inst.info.n_internal;
-  e.q = inst.q.empty() ? nullptr : inst.q.data();
-  e.q_dot = inst.q_dot.empty() ? nullptr : inst.q_dot.data();
+  e.q = inst.info.n_internal > 0 ? st.q_of(inst) : nullptr;
+  e.q_dot = inst.info.n_internal > 0 ? st.q_dot_of(inst) : nullptr;
   return e;
 }
 
@@ -372,19 +364,20 @@ std::vector<std::string> VtuSeries::part_names() const {
   return r;
 }
 
-void VtuSeries::write(const Model& m, double abscissa) {
-  if (m.state.size() != m.nodes.size())
-    throw KernelError("internal: VTU output of a model whose node states are not set (" +
-                      std::to_string(m.state.size()) + " states, " +
+void VtuSeries::write(const Model& m, const State& st, double abscissa) {
+  if (st.nodes.size() != m.nodes.size())
+    throw KernelError("internal: VTU output of a state that is not the model's (" +
+                      std::to_string(st.nodes.size()) + " node states, " +
                       std::to_string(m.nodes.size()) + " nodes)");
+  const EvaluationScope scope(m, st);
   char step[24];
   std::snprintf(step, sizeof step, "_%06zu.vtu", steps_);
   for (auto& pp : parts_) {
     Part& p = *pp;
     if (p.visual != nullptr)
-      fill_visual(p, m);
+      fill_visual(p, m, st);
     else
-      fill_structural(p, m);
+      fill_structural(p, m, st);
     const std::string file = p.name + step;
     write_vtu(p, dir_ / "vtu" / file, abscissa);
     write_pvd(p, abscissa, file);
@@ -392,10 +385,10 @@ void VtuSeries::write(const Model& m, double abscissa) {
   ++steps_;
 }
 
-void VtuSeries::fill_structural(Part& p, const Model& m) {
+void VtuSeries::fill_structural(Part& p, const Model& m, const State& st) {
   for (std::size_t k = 0; k < p.nodes.size(); ++k) {
     const auto id = static_cast<std::size_t>(p.nodes[k]);
-    const alula_node_state& s = m.state[id];
+    const alula_node_state& s = st.nodes[id];
     const NodeRecord& n = m.nodes[id];
     const Eigen::Map<const Eigen::Matrix3d> R(s.R);
     const Eigen::Vector3d th = so3::log(Eigen::Matrix3d(R * n.R0.transpose()));
@@ -413,7 +406,7 @@ void VtuSeries::fill_structural(Part& p, const Model& m) {
     const Member& mb = p.members[c];
     if (mb.n_values == 0) continue;
     const Instance& inst = *mb.inst;
-    const alula_eval ev = make_eval(inst, m, node_buf_, analysis_);
+    const alula_eval ev = make_eval(inst, st, node_buf_, analysis_);
     std::fill_n(out_buf_.data(), mb.n_values, kNaN);  // what the hook leaves is NaN
     alula_message msg{};
     check_hook(inst, inst.vt().output(inst.self, &ev, out_buf_.data(), &msg), msg,
@@ -442,9 +435,9 @@ void VtuSeries::fill_structural(Part& p, const Model& m) {
   }
 }
 
-void VtuSeries::fill_visual(Part& p, const Model& m) {
+void VtuSeries::fill_visual(Part& p, const Model&, const State& st) {
   const Instance& inst = *p.visual;
-  const alula_eval ev = make_eval(inst, m, node_buf_, analysis_);
+  const alula_eval ev = make_eval(inst, st, node_buf_, analysis_);
   alula_message msg{};
   alula_index np = 0, nc = 0, nconn = 0;
   check_hook(inst, inst.vt().visual_size(inst.self, &ev, &np, &nc, &nconn, &msg), msg,

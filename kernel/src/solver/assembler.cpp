@@ -38,19 +38,9 @@ struct LocalWriter {
   }
 };
 
-void check_status(const Instance& inst, alula_status s, const alula_message& msg,
-                  const char* hook, const EvalContext& ctx) {
-  if (s == ALULA_OK) return;
-  const std::string when =
-      " (t = " + std::to_string(ctx.t) + ", lambda = " + std::to_string(ctx.lambda) + ")";
-  throw HookError(s, inst.describe() + ": " + hook + " returned " +
-                         (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + when +
-                         ": " + (msg.text[0] != '\0' ? msg.text : "no message"));
-}
-
 }  // namespace
 
-Assembler::Assembler(Model& m, const DofMap& d, BlockFilter filter) : m_(m), dofs_(d) {
+Assembler::Assembler(const Model& m, const DofMap& d, BlockFilter filter) : m_(m), dofs_(d) {
   build_blocks(filter);
   build_pattern();
   // Level-0 blocks of concurrent types may be evaluated in parallel: each has its own
@@ -90,7 +80,7 @@ void Assembler::for_each_block(Work&& work) {
 void Assembler::build_blocks(BlockFilter filter) {
   const bool dyn = dofs_.dynamic();
   for (std::size_t i = 0; i < m_.instances.size(); ++i) {
-    Instance& inst = *m_.instances[i];
+    const Instance& inst = *m_.instances[i];
     const int kind = inst.kind();
     if (kind != ALULA_KIND_CONTRIBUTION && kind != ALULA_KIND_CONSTRAINT) continue;
     if (filter == BlockFilter::ConstraintsOnly && kind != ALULA_KIND_CONSTRAINT) continue;
@@ -204,14 +194,15 @@ void Assembler::build_pattern() {
   }
 }
 
-void Assembler::load_inputs(Block& b, const EvalContext& ctx) {
+void Assembler::load_inputs(Block& b, const State& s, const EvalContext& ctx) {
   const Instance& inst = *b.inst;
   for (alula_index k = 0; k < inst.info.n_nodes; ++k)
     b.in.nodes[static_cast<std::size_t>(k)] =
-        m_.state[static_cast<std::size_t>(inst.info.nodes[k])];
+        s.nodes[static_cast<std::size_t>(inst.info.nodes[k])];
   if (b.level == 0) {
-    std::copy(inst.q.begin(), inst.q.end(), b.in.q.begin());
-    std::copy(inst.q_dot.begin(), inst.q_dot.end(), b.in.q_dot.begin());
+    const std::size_t ni = b.in.q.size();
+    std::copy(s.q_of(inst), s.q_of(inst) + ni, b.in.q.begin());
+    std::copy(s.q_dot_of(inst), s.q_dot_of(inst) + ni, b.in.q_dot.begin());
   } else {
     for (std::size_t k = 0; k < b.in.q.size(); ++k) {
       b.in.q[k] = ctx.y[static_cast<std::size_t>(b.multiplier_first) + k];
@@ -270,7 +261,8 @@ void Assembler::transform_rows(Block& b, const EvalContext& ctx, bool jacobian) 
   }
 }
 
-void Assembler::residual(const EvalContext& ctx, double* F) {
+void Assembler::residual(const State& s, const EvalContext& ctx, double* F) {
+  const EvaluationScope scope(m_, s);
   ++stats_.residual_evaluations;
   std::fill(F, F + dofs_.n, 0.0);
   const bool dyn = dofs_.dynamic();
@@ -284,36 +276,38 @@ void Assembler::residual(const EvalContext& ctx, double* F) {
       for (int c = 0; c < 4; ++c) F[nd.rot + c] = r[c];
     }
   }
-  for_each_block([&](Block& b) { block_residual(b, ctx); });
+  for_each_block([&](Block& b) { block_residual(b, s, ctx); });
   // Serial, in block order: the sums do not depend on the number of threads.
   for (const Block& b : blocks_)
     for (std::size_t r = 0; r < b.row_target.size(); ++r)
       F[b.row_target[r]] += b.f_tr[static_cast<alula_index>(r)];
 }
 
-void Assembler::block_residual(Block& b, const EvalContext& ctx) {
-  load_inputs(b, ctx);
+void Assembler::block_residual(Block& b, const State& s, const EvalContext& ctx) {
+  load_inputs(b, s, ctx);
   const int level = (b.level == 0 && b.inst->kind() == ALULA_KIND_CONSTRAINT)
                         ? ctx.constraint_level
                         : b.level;
-  const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, level);
+  const alula_eval ev = b.in.eval(s.t, s.lambda, ctx.analysis, level);
   b.f.setZero();
   alula_message msg{};
-  check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg), msg,
-               "residual", ctx);
+  check_hook(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg), msg,
+             "residual", &s);
   if (!b.f.allFinite())
-    throw HookError(ALULA_FATAL, b.inst->describe() + ": residual is not finite (t = " +
-                                     std::to_string(ctx.t) +
-                                     ", lambda = " + std::to_string(ctx.lambda) + ")");
+    throw HookError(ALULA_FATAL, *b.inst, "residual",
+                    "residual is not finite (t = " + std::to_string(s.t) +
+                        ", lambda = " + std::to_string(s.lambda) + ")",
+                    &s);
   transform_rows(b, ctx, false);
 }
 
-void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta,
-                         double* values) {
+void Assembler::jacobian(const State& s, const EvalContext& ctx, double alpha,
+                         double beta, double* values) {
+  const EvaluationScope scope(m_, s);
   ++stats_.jacobian_evaluations;
   std::fill(values, values + nnz(), 0.0);
   const bool dyn = dofs_.dynamic();
-  for_each_block([&](Block& b) { block_jacobian(b, ctx, alpha, beta); });
+  for_each_block([&](Block& b) { block_jacobian(b, s, ctx, alpha, beta); });
   for (const Block& b : blocks_) scatter(b, values);
   if (dyn) {
     for (std::size_t n = 0; n < dofs_.nodes.size(); ++n) {
@@ -336,14 +330,14 @@ void Assembler::jacobian(const EvalContext& ctx, double alpha, double beta,
   }
 }
 
-void Assembler::block_jacobian(Block& b, const EvalContext& ctx, double alpha,
-                               double beta) {
+void Assembler::block_jacobian(Block& b, const State& s, const EvalContext& ctx,
+                               double alpha, double beta) {
   const bool dyn = dofs_.dynamic();
-  load_inputs(b, ctx);
+  load_inputs(b, s, ctx);
   // Jacobians are of level 0 (and 1 for GGL's mu block); a static-layout projection
   // of level-1/2 rows uses G = the level-0 gradient, which is their d/du and d/da.
-  const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, b.level);
-  call_jacobian(b, ev, alpha, beta, ctx);
+  const alula_eval ev = b.in.eval(s.t, s.lambda, ctx.analysis, b.level);
+  call_jacobian(b, ev, alpha, beta, s);
   if (dyn) {
     // Rotation columns: theta_delta = (2/|q|^2) E(q) delta_q.
     for (alula_index k = 0; k < b.inst->info.n_nodes; ++k) {
@@ -359,8 +353,8 @@ void Assembler::block_jacobian(Block& b, const EvalContext& ctx, double alpha,
     // d(1/2 Xi(q) m)/dq = 1/2 Omega_L(m), m the reaction moment of mu.
     b.f.setZero();
     alula_message msg2{};
-    check_status(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg2),
-                 msg2, "residual", ctx);
+    check_hook(*b.inst, b.inst->vt().residual(b.inst->self, &ev, b.f.data(), &msg2), msg2,
+               "residual", &s);
     for (alula_index k = 0; k < b.inst->info.n_nodes; ++k)
       b.J_tr.block(7 * k + 3, 13 * k + 3, 4, 4) +=
           alpha * 0.5 * quat::omega_left(b.f.segment<3>(6 * k + 3));
@@ -368,16 +362,16 @@ void Assembler::block_jacobian(Block& b, const EvalContext& ctx, double alpha,
 }
 
 void Assembler::call_jacobian(Block& b, const alula_eval& ev, double alpha, double beta,
-                              const EvalContext& ctx) {
+                              const State& s) {
   b.J.setZero();
   LocalWriter w{&b.J};
   alula_jacobian_writer jw{&w, &LocalWriter::add, &LocalWriter::add_block};
   alula_message msg{};
-  check_status(*b.inst, b.inst->vt().jacobian(b.inst->self, &ev, alpha, beta, &jw, &msg),
-               msg, "jacobian", ctx);
+  check_hook(*b.inst, b.inst->vt().jacobian(b.inst->self, &ev, alpha, beta, &jw, &msg),
+             msg, "jacobian", &s);
   if (w.out_of_range)
-    throw HookError(ALULA_FATAL,
-                    b.inst->describe() + ": Jacobian entry outside its local range");
+    throw HookError(ALULA_FATAL, *b.inst, "jacobian",
+                    "Jacobian entry outside its local range", &s);
 }
 
 void Assembler::scatter(const Block& b, double* values) const {
@@ -386,25 +380,27 @@ void Assembler::scatter(const Block& b, double* values) const {
   for (std::size_t k = 0; k < n; ++k) values[b.slot[k]] += src[k];
 }
 
-void Assembler::acceleration_jacobian(const EvalContext& ctx, double* values) {
+void Assembler::acceleration_jacobian(const State& s, const EvalContext& ctx,
+                                      double* values) {
   if (dofs_.dynamic())
     throw KernelError("internal: acceleration_jacobian needs the static layout");
+  const EvaluationScope scope(m_, s);
   ++stats_.jacobian_evaluations;
   std::fill(values, values + nnz(), 0.0);
   for (Block& b : blocks_) {
-    load_inputs(b, ctx);
-    const alula_eval ev = b.in.eval(ctx.t, ctx.lambda, ctx.analysis, 0);
+    load_inputs(b, s, ctx);
+    const alula_eval ev = b.in.eval(s.t, s.lambda, ctx.analysis, 0);
     const alula_index ni = b.inst->info.n_internal;
     if (b.inst->kind() == ALULA_KIND_CONSTRAINT) {
       // d(d2g/dt2)/da = G, reactions G^T: both from the level-0 Jacobian.
-      call_jacobian(b, ev, 1.0, 0.0, ctx);
+      call_jacobian(b, ev, 1.0, 0.0, s);
       chain_columns(b, false);
     } else {
-      call_jacobian(b, ev, 1.0, 0.0, ctx);  // d/dq of algebraic internals
+      call_jacobian(b, ev, 1.0, 0.0, s);  // d/dq of algebraic internals
       if (b.J2.rows() != b.J.rows() || b.J2.cols() != b.J.cols())
         b.J2.resize(b.J.rows(), b.J.cols());
       b.J2 = b.J;
-      call_jacobian(b, ev, 0.0, 1.0, ctx);  // d/da, d/dq' of differential internals
+      call_jacobian(b, ev, 0.0, 1.0, s);  // d/da, d/dq' of differential internals
       chain_columns(b, true);
       const int32_t* cls = b.inst->info.internal_class;
       for (alula_index k = 0; k < ni; ++k) {

@@ -18,10 +18,8 @@
 namespace alula::kernel {
 namespace {
 
-EvalContext context(double t, int level) {
+EvalContext context(int level) {
   EvalContext c;
-  c.t = t;
-  c.lambda = 1.0;
   c.analysis = ALULA_ANALYSIS_DYNAMIC;
   c.constraint_level = level;
   return c;
@@ -36,27 +34,35 @@ double constraint_norm(const DofMap& d, const Eigen::VectorXd& F) {
 }
 
 // Newton step of the weighted projection at the given constraint level.
-void project(Model& m, double t, int level, double tolerance, int max_iterations,
+// Zeroes the multipliers of every constraint (their rates too, with `rates`).
+void zero_multipliers(const Model& m, State& s, bool rates) {
+  for (const auto& inst : m.instances) {
+    const auto ni = static_cast<std::size_t>(inst->info.n_internal);
+    if (rates) std::fill(s.q_dot_of(*inst), s.q_dot_of(*inst) + ni, 0.0);
+    if (inst->kind() == ALULA_KIND_CONSTRAINT)
+      std::fill(s.q_of(*inst), s.q_of(*inst) + ni, 0.0);
+  }
+}
+
+void project(const Model& m, State& s, int level, double tolerance, int max_iterations,
              InitialConditionReport& rep) {
   const DofMap d = DofMap::build(m, Layout::Static);
   Assembler A(m, d, BlockFilter::ConstraintsOnly);
   SparseLU lu(A.n(), A.col_ptr(), A.row_idx());
   Eigen::VectorXd F(A.n()), J(A.nnz()), dx(A.n());
-  for (auto& inst : m.instances)
-    if (inst->kind() == ALULA_KIND_CONSTRAINT)
-      std::fill(inst->q.begin(), inst->q.end(), 0.0);
+  zero_multipliers(m, s, false);
   double& before =
       level == 0 ? rep.position_violation_before : rep.velocity_violation_before;
   double& after =
       level == 0 ? rep.position_violation_after : rep.velocity_violation_after;
   for (int it = 0; it <= max_iterations; ++it) {
-    A.residual(context(t, level), F.data());
+    A.residual(s, context(level), F.data());
     const double g = constraint_norm(d, F);
     if (it == 0) before = g;
     after = g;
     if (g <= tolerance) return;
     if (it == max_iterations) break;
-    A.jacobian(context(t, 0), 1.0, 0.0, J.data());
+    A.jacobian(s, context(0), 1.0, 0.0, J.data());
     for (alula_index i = 0; i < d.n; ++i) {
       const DofKind k = d.kind[static_cast<std::size_t>(i)];
       if (k == DofKind::Position || k == DofKind::Rotation)
@@ -71,9 +77,9 @@ void project(Model& m, double t, int level, double tolerance, int max_iterations
     for (alula_index i = 0; i < d.n; ++i)
       if (d.kind[static_cast<std::size_t>(i)] == DofKind::Multiplier) dx[i] = 0.0;
     if (level == 0)
-      apply_static_increment(d, dx.data(), 1.0, m);
+      apply_static_increment(d, m, dx.data(), 1.0, s);
     else
-      apply_velocity_increment(d, dx.data(), m);
+      apply_velocity_increment(d, dx.data(), s);
     ++rep.iterations;
   }
   throw KernelError("initial conditions: cannot satisfy the constraints at level " +
@@ -83,17 +89,17 @@ void project(Model& m, double t, int level, double tolerance, int max_iterations
 
 }  // namespace
 
-InitialConditionReport consistent_initial_conditions(Model& m, double t0,
+InitialConditionReport consistent_initial_conditions(const Model& m, State& s,
                                                      double length_scale) {
   InitialConditionReport rep;
   bool constrained = false;
   for (const auto& inst : m.instances)
     constrained = constrained || inst->kind() == ALULA_KIND_CONSTRAINT;
-  for (auto& s : m.state)
-    for (int c = 0; c < 3; ++c) s.a[c] = s.w_dot[c] = 0.0;
+  for (auto& ns : s.nodes)
+    for (int c = 0; c < 3; ++c) ns.a[c] = ns.w_dot[c] = 0.0;
   if (constrained) {
-    project(m, t0, 0, 1e-13 * length_scale, 30, rep);
-    project(m, t0, 1, 1e-13 * length_scale, 3, rep);
+    project(m, s, 0, 1e-13 * length_scale, 30, rep);
+    project(m, s, 1, 1e-13 * length_scale, 3, rep);
   }
 
   // Accelerations and multipliers.
@@ -101,26 +107,22 @@ InitialConditionReport consistent_initial_conditions(Model& m, double t0,
   Assembler A(m, d);
   SparseLU lu(A.n(), A.col_ptr(), A.row_idx());
   Eigen::VectorXd F(A.n()), J(A.nnz()), dz(A.n());
-  for (auto& inst : m.instances) {
-    std::fill(inst->q_dot.begin(), inst->q_dot.end(), 0.0);
-    if (inst->kind() == ALULA_KIND_CONSTRAINT)
-      std::fill(inst->q.begin(), inst->q.end(), 0.0);
-  }
+  zero_multipliers(m, s, true);
   double scale = 0.0;
   for (int it = 0; it < 12; ++it) {
-    A.residual(context(t0, 2), F.data());
+    A.residual(s, context(2), F.data());
     const double r = F.lpNorm<Eigen::Infinity>();
     if (it == 0) scale = std::max(r, 1e-300);
     rep.acceleration_residual = r;
     if (r <= 1e-12 * scale || r == 0.0) break;
-    A.acceleration_jacobian(context(t0, 2), J.data());
+    A.acceleration_jacobian(s, context(2), J.data());
     if (!lu.factor(J.data()))
       throw KernelError("initial accelerations: singular at " +
                         A.describe_dof(lu.singular_column()) +
                         " (a node without inertia or support, or redundant constraints)");
     dz = -F;
     lu.solve(dz.data());
-    apply_acceleration_increment(d, dz.data(), m);
+    apply_acceleration_increment(d, m, dz.data(), s);
     ++rep.iterations;
   }
   log().debug(

@@ -24,6 +24,10 @@ AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir);
 AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir);
 // "static": Newton with load stepping (static_analysis.cpp).
 AnalysisResult run_static(BuiltModel& b, const std::filesystem::path& dir);
+// The same with the given settings, leaving the converged state in final_state (the
+// eigenanalysis about a static equilibrium).
+AnalysisResult run_static(BuiltModel& b, const StaticSettings& settings,
+                          const std::filesystem::path& dir, State& final_state);
 // "dynamic": IDA (dynamic_analysis.cpp).
 AnalysisResult run_dynamic(BuiltModel& b, const std::filesystem::path& dir);
 // "eigen": undamped modes about the reference (eigen_analysis.cpp).

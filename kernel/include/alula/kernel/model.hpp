@@ -18,6 +18,7 @@
 #include "alula/config/user_expressions.hpp"
 #include "alula/kernel/mesh.hpp"
 #include "alula/kernel/registry.hpp"
+#include "alula/kernel/state.hpp"
 
 namespace alula::kernel {
 
@@ -43,9 +44,8 @@ struct Instance {
   alula_instance_info info{};
   alula_host host{};
   Model* model = nullptr;
-  // Current internal unknowns (multipliers of a constraint) and their rates, kept up to
-  // date by the solvers like Model::state.
-  std::vector<double> q, q_dot;
+  // Where its internal unknowns (multipliers of a constraint) start in State::q.
+  std::size_t q_first = 0;
 
   int kind() const { return type->decl->kind; }
   uint32_t flags() const { return type->decl->flags | info.flags; }
@@ -77,17 +77,23 @@ class Model {
   std::vector<std::unique_ptr<Instance>> instances;
   std::unordered_map<std::string, Instance*> by_label;
 
-  // Current kinematics the host services report (the solvers keep it up to date).
-  std::vector<alula_node_state> state;
-  double time = 0.0;
-  double lambda = 0.0;
+  // Internal unknowns of all instances (the length of State::q).
+  std::size_t n_internal_total = 0;
 
-  // Node states at the reference configuration (x0, R0, v0, w0, zero accelerations).
-  void reset_state_to_reference();
+  // The reference state: t = 0, lambda = 0, nodes at (x0, R0, v0, w0) with zero
+  // accelerations, every internal unknown and rate 0.
+  State reference_state() const;
+  // The state the host services report while a hook runs (EvaluationScope), or null
+  // outside any evaluation.
+  const State* bound_state() const { return bound_; }
   Instance* find_instance(const std::string& label) const;
   // Diagonal of the bounding box of the reference node positions (1 if degenerate): the
   // length scale of position tolerances.
   double reference_size() const;
+
+ private:
+  friend class EvaluationScope;
+  mutable const State* bound_ = nullptr;
 };
 
 // Fills the host-services table of an instance (ctx = the instance).

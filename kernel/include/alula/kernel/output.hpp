@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "alula/kernel/model.hpp"
-#include "alula/kernel/sections.hpp"
+#include "alula/kernel/probes.hpp"
 
 namespace alula::kernel {
 
@@ -24,27 +24,24 @@ void prepare_output_directory(const std::filesystem::path& dir);
 // half a file.
 void write_summary(const std::filesystem::path& dir, const nlohmann::json& summary);
 
-// Column names of the probes: "<name>" for one component, "<name>_x" ... for "all".
-std::vector<std::string> probe_columns(const std::vector<Probe>& probes);
-class WorkIntegrals;
-// Current values of the probes, in column order (each times its scale). Work probes
-// read `work` (0 without it: the initial state).
-std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m,
-                                 const WorkIntegrals* work = nullptr);
-
 // probes.csv, buffered; flush() after every few rows keeps a failed run's rows.
 class ProbeWriter {
  public:
   ProbeWriter(const std::filesystem::path& file, const std::string& abscissa,
               const std::vector<Probe>& probes);
-  void row(double abscissa, const Model& m, const WorkIntegrals* work = nullptr);
+  // Writes the probes' values at state s as one row; returns them.
+  const std::vector<double>& row(double abscissa, const Model& m, const State& s,
+                                 const WorkIntegrals* work = nullptr);
   void flush() { out_.flush(); }
   std::size_t rows() const { return rows_; }
+  // The values of the last row written (empty before the first).
+  const std::vector<double>& last() const { return last_; }
 
  private:
   std::ofstream out_;
   const std::vector<Probe>* probes_;
   std::size_t rows_ = 0;
+  std::vector<double> last_;
 };
 
 // 64-bit FNV-1a of a text, as 16 hex digits (identifies the effective config).

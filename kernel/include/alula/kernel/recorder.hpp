@@ -24,14 +24,15 @@ class Recorder {
   bool due(double x) const {
     return interval_ <= 0.0 || x >= next_ - 1e-12 * (1.0 + std::abs(x));
   }
-  // Writes the model's current state as the output point x and advances next().
-  void write(double x);
+  // Writes state s as the output point x and advances next().
+  void write(const State& s, double x);
   std::size_t rows() const { return probes_.rows(); }
-  // Dynamics: the work probes start at the model's current (initial) state, and
-  // advance with every accepted step (the model holding its end state).
-  void start_time_integrals() { work_.start(*b_.model); }
-  void commit_step() { work_.commit(*b_.model); }
-  // Final probe values, by column, for summary.json.
+  // Dynamics: the work probes start at the initial state s, and advance with every
+  // accepted step (s its end state).
+  void start_time_integrals(const State& s) { work_.start(*b_.model, s); }
+  void commit_step(const State& s) { work_.commit(*b_.model, s); }
+  // The probe values of the last output point, by column, for summary.json (empty
+  // before the first).
   nlohmann::json final_values() const;
   // The progress line on stderr (simulated time or lambda, steps, rate, ETA).
   void progress(double x, long steps) { progress_.update(x, steps); }

@@ -6,6 +6,13 @@
 #include <string>
 #include <vector>
 
+#include <variant>
+
+#include "alula/kernel/analysis/check_settings.hpp"
+#include "alula/kernel/analysis/dynamic_settings.hpp"
+#include "alula/kernel/analysis/eigen_settings.hpp"
+#include "alula/kernel/analysis/static_settings.hpp"
+#include "alula/kernel/probes.hpp"
 #include "alula/params.hpp"
 
 namespace alula::kernel {
@@ -16,37 +23,27 @@ const std::vector<std::string>& instance_reserved_keys();
 const ParamSpec& node_section_spec();
 // JSON Schema of the "meshes" section, from the mesh type table (mesh.cpp).
 nlohmann::json meshes_section_schema();
-// Analysis types the kernel knows, each with its parameter declaration.
+// Analysis types the kernel knows, each with its parameter declaration (declared in
+// kernel/src/analysis/<type>_settings.cpp) and the typed settings filled once from the
+// validated values.
+struct AnalysisSettings {
+  std::string type = "check";
+  std::variant<CheckSettings, StaticSettings, EigenSettings, DynamicSettings> settings;
+  template <class T>
+  const T& get() const {
+    return std::get<T>(settings);
+  }
+};
 struct AnalysisType {
   std::string name, doc;
   ParamSpec spec;
+  // The typed settings from values validated against spec (ConfigError at
+  // file/pointer when they do not fit together).
+  AnalysisSettings (*fill)(const Params& values, const std::string& file,
+                           const std::string& pointer) = nullptr;
 };
 const std::vector<AnalysisType>& analysis_types();
 const ParamSpec& output_section_spec();
-const ParamSpec& probe_spec();
-
-struct Probe {
-  std::string name;
-  alula_index node = 0;
-  std::string quantity;   // position, displacement, rotation_vector, velocity, ...
-  std::string component;  // x, y, z, norm
-  double scale = 1.0;     // every column is multiplied by it
-  // Instances an energy, power, work or reaction probe sums over (indices into
-  // Model::instances); the builder fills the default (every instance; every
-  // contribution for a reaction).
-  std::vector<std::size_t> instances;
-  // Reaction probes: the node whose position is the moment's reference point (-1: the
-  // probed node), the node whose frame gives the components (-1: global), and the
-  // analysis the residuals are evaluated for (ALULA_ANALYSIS_*).
-  alula_index about = -1;
-  alula_index frame = -1;
-  int analysis = 0;
-};
-
-struct AnalysisSettings {
-  std::string type = "check";
-  nlohmann::json params;  // validated values, by name
-};
 
 struct OutputSettings {
   double interval = 0.0;

@@ -2,7 +2,7 @@
 // and one PVD collection per part listing them (docs/output.md).
 //
 //   VtuSeries vtu(dir, model, "t");          // once per run, after the model is built
-//   vtu.write(model, model.time);            // every output step
+//   vtu.write(model, state, state.t);        // every output step
 //
 // Layout:
 //   <dir>/vtu/<part>_<step>.vtu   step = 000000, 000001, ... (one counter for all parts)
@@ -39,10 +39,10 @@ class VtuSeries {
   VtuSeries& operator=(const VtuSeries&) = delete;
   ~VtuSeries();
 
-  // Writes every part at the model's current state (Model::state, q, time, lambda)
-  // and updates the PVDs. A hook returning non-OK, or a malformed visual mesh, throws
-  // a KernelError naming the instance; a file that cannot be written names the file.
-  void write(const Model& m, double abscissa);
+  // Writes every part at state st (nodes, internal unknowns, t, lambda) and updates
+  // the PVDs. A hook returning non-OK, or a malformed visual mesh, throws a
+  // KernelError naming the instance; a file that cannot be written names the file.
+  void write(const Model& m, const State& st, double abscissa);
 
   // Part names (file stems), structural parts first, in model order.
   std::vector<std::string> part_names() const;
@@ -52,8 +52,8 @@ class VtuSeries {
   struct Part;  // defined in vtu_series.cpp
 
  private:
-  void fill_structural(Part& p, const Model& m);
-  void fill_visual(Part& p, const Model& m);
+  void fill_structural(Part& p, const Model& m, const State& st);
+  void fill_visual(Part& p, const Model& m, const State& st);
   void write_vtu(Part& p, const std::filesystem::path& file, double abscissa);
   void write_pvd(Part& p, double abscissa, const std::string& vtu_name);
 

@@ -19,23 +19,19 @@
 #include <vector>
 
 #include "alula/kernel/model.hpp"
-#include "alula/kernel/sections.hpp"
+#include "alula/kernel/probes.hpp"
 
 namespace alula::kernel {
-
-// Power (W) of the instances a probe selects.
-double probe_power(const Probe& p, const Model& m);
 
 class WorkIntegrals {
  public:
   explicit WorkIntegrals(const std::vector<Probe>& probes) : probes_(&probes) {}
-  // Work 0 at the model's current time and state (t = 0, consistent).
-  void start(const Model& m);
-  // An accepted step ended at the model's current time and state.
-  void commit(const Model& m);
-  // Work of probe k (a "work" probe) at the model's current time, at or after the last
-  // committed step.
-  double value(std::size_t k, const Model& m) const;
+  // Work 0 at state s (t = 0, consistent).
+  void start(const Model& m, const State& s);
+  // An accepted step ended at state s.
+  void commit(const Model& m, const State& s);
+  // Work of probe k (a "work" probe) at state s, at or after the last committed step.
+  double value(std::size_t k, const Model& m, const State& s) const;
 
  private:
   struct Integral {

@@ -29,9 +29,9 @@
 
 namespace alula::kernel {
 
+// How an analysis evaluates: the state itself (t, lambda, nodes, internal unknowns)
+// comes as a State, the solver's iterate.
 struct EvalContext {
-  double t = 0.0;
-  double lambda = 1.0;
   int analysis = ALULA_ANALYSIS_STATIC;
   double cj = 1.0;             // index-3 row scale (IDA's current cj)
   const double* y = nullptr;   // dynamic: unknowns (for mu and kinematic rows)
@@ -49,7 +49,7 @@ struct AssemblyStats {
 
 class Assembler {
  public:
-  Assembler(Model& m, const DofMap& d, BlockFilter filter = BlockFilter::All);
+  Assembler(const Model& m, const DofMap& d, BlockFilter filter = BlockFilter::All);
   Assembler(const Assembler&) = delete;
   Assembler& operator=(const Assembler&) = delete;
 
@@ -59,16 +59,17 @@ class Assembler {
   const std::vector<alula_index>& row_idx() const { return row_idx_; }
   const DofMap& dofs() const { return dofs_; }
 
-  // F at the model's current state (Model::state, Instance::q/q_dot; dynamic: the
-  // kinematic rows and mu from ctx.y/yp). Throws HookError naming the instance, also
-  // for a non-finite residual.
-  void residual(const EvalContext& ctx, double* F);
-  // CSC values of alpha dF/dy + beta dF/dy' (nnz entries, overwritten).
-  void jacobian(const EvalContext& ctx, double alpha, double beta, double* values);
+  // F at state s (dynamic: the kinematic rows and mu from ctx.y/yp, of which s is the
+  // unpacked view). The host services report s while the hooks run. Throws HookError
+  // naming the instance, also for a non-finite residual.
+  void residual(const State& s, const EvalContext& ctx, double* F);
+  // CSC values of alpha dF/dy + beta dF/dy' at s (nnz entries, overwritten).
+  void jacobian(const State& s, const EvalContext& ctx, double alpha, double beta,
+                double* values);
   // Static layout, for consistent initial accelerations: the node columns are the
   // accelerations (contributions' d/da, constraints' G), internal columns the
   // multipliers, algebraic internals (d/dq) and differential internals' rates (d/dq').
-  void acceleration_jacobian(const EvalContext& ctx, double* values);
+  void acceleration_jacobian(const State& s, const EvalContext& ctx, double* values);
   // CSC slot of the diagonal entry of each unknown.
   const std::vector<alula_index>& diagonal_slots() const { return diagonal_; }
 
@@ -79,7 +80,7 @@ class Assembler {
 
  private:
   struct Block {
-    Instance* inst = nullptr;
+    const Instance* inst = nullptr;
     std::size_t index = 0;                // instance index in the model
     int level = 0;                        // 0, or 1 for the GGL mu block
     bool scale_internal_rows = false;     // index 3: constraint rows times cj
@@ -97,17 +98,18 @@ class Assembler {
   // The first exception (in block order among the parallel ones) is rethrown.
   template <class Work>
   void for_each_block(Work&& work);
-  void block_residual(Block& b, const EvalContext& ctx);
-  void block_jacobian(Block& b, const EvalContext& ctx, double alpha, double beta);
+  void block_residual(Block& b, const State& s, const EvalContext& ctx);
+  void block_jacobian(Block& b, const State& s, const EvalContext& ctx, double alpha,
+                      double beta);
   void build_pattern();
-  void load_inputs(Block& b, const EvalContext& ctx);
+  void load_inputs(Block& b, const State& s, const EvalContext& ctx);
   void chain_columns(Block& b, bool velocity_columns = false);
   void call_jacobian(Block& b, const alula_eval& ev, double alpha, double beta,
-                     const EvalContext& ctx);
+                     const State& s);
   void scatter(const Block& b, double* values) const;
   void transform_rows(Block& b, const EvalContext& ctx, bool jacobian);
 
-  Model& m_;
+  const Model& m_;
   DofMap dofs_;
   std::vector<Block> blocks_;
   std::vector<std::size_t> parallel_, serial_;  // block indices

@@ -12,8 +12,9 @@ struct InitialConditionReport {
   int iterations = 0;
 };
 
-// Updates the model's node states (x, R, v, w, a, w_dot) and each instance's q, q_dot.
-InitialConditionReport consistent_initial_conditions(Model& m, double t0,
+// Makes s consistent at its time s.t: updates its node states (x, R, v, w, a, w_dot)
+// and internal unknowns q, q_dot.
+InitialConditionReport consistent_initial_conditions(const Model& m, State& s,
                                                      double length_scale);
 
 }  // namespace alula::kernel

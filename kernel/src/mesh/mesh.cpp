@@ -9,7 +9,7 @@
 #include "alula/config/names.hpp"
 #include "alula/kernel/sections.hpp"
 #include "mesh_generators.hpp"
-#include "readers.hpp"
+#include "../model/readers.hpp"
 
 using nlohmann::json;
 

@@ -1,0 +1,41 @@
+// Settings of the "dynamic" analysis (dynamic_settings.cpp declares them; the defaults
+// below are the declared defaults). docs/solvers.md says why each default is what it
+// is (the BDF order cap of 2: orders above 2 are not A-stable).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "alula/params.hpp"
+
+namespace alula::kernel {
+
+struct DynamicSettings {
+  enum class Formulation { GGL, Index3 };
+  static constexpr const char* kFormulationNames[] = {"ggl", "index3"};
+  // Which rates IDA's error test checks besides positions and rotations (GGL).
+  enum class RatesInErrorTest { All, Velocities, None };
+  static constexpr const char* kRatesNames[] = {"all", "velocities", "none"};
+
+  double t_end = std::numeric_limits<double>::quiet_NaN();  // s, required
+  Formulation formulation = Formulation::GGL;
+  double rtol = 1e-6;
+  double atol_position = 1e-8;          // m
+  double atol_rotation = 1e-8;          // quaternion components
+  double atol_velocity = 1e-6;          // m/s
+  double atol_angular_velocity = 1e-6;  // rad/s
+  double atol_internal = 1e-8;          // times each internal unknown's scale
+  int max_order = 2;                    // BDF order cap
+  long max_steps = 10000000;
+  double initial_step = 0.0;  // s, 0: IDA chooses
+  double max_step = 0.0;      // s, 0: unlimited
+  int max_newton_iterations = 4;
+  double jacobian_cj_change = 0.25;
+  RatesInErrorTest rates_in_error_test = RatesInErrorTest::All;
+  long jacobian_max_age = 0;  // 0: IDA's rule
+
+  static void declare(ParamSpec& p);
+  static DynamicSettings from(const Params& p);
+};
+
+}  // namespace alula::kernel

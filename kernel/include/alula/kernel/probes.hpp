@@ -1,0 +1,84 @@
+// Probes: what an analysis records at its output points, one CSV column per component.
+//
+// Each probe quantity is one row of a table of traits (probes.cpp): whether it is a
+// node quantity (three components, needs "node") or a scalar, whether it sums over
+// instances ("instances"), whether it needs a dynamic analysis, which of "about" and
+// "frame" it takes, and the function that evaluates it. The config's probe section,
+// its validation messages, the schema's list of quantities and the evaluation all read
+// that table; a new quantity is one new row.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "alula/kernel/model.hpp"
+#include "alula/params.hpp"
+
+namespace alula::kernel {
+
+class WorkIntegrals;
+struct ProbeKind;
+
+struct Probe {
+  std::string name;
+  const ProbeKind* kind = nullptr;
+  alula_index node = -1;
+  std::string component;  // x, y, z, norm, all (scalars: norm)
+  double scale = 1.0;     // every column is multiplied by it
+  // Instances a summed probe adds up (indices into Model::instances); the builder
+  // fills the default (every instance; every contribution for a reaction).
+  std::vector<std::size_t> instances;
+  // Reaction probes: the node whose position is the moment's reference point (-1: the
+  // probed node), the node whose frame gives the components (-1: global), and the
+  // analysis the residuals are evaluated for (ALULA_ANALYSIS_*).
+  alula_index about = -1;
+  alula_index frame = -1;
+  int analysis = 0;
+  const std::string& quantity() const;
+};
+
+// What a probe's evaluation sees: the model, the state of the output point, the work
+// integrals (work probes; null: the initial state) and the probe's index.
+struct ProbeContext {
+  const Model& model;
+  const State& state;
+  const WorkIntegrals* work;
+  std::size_t index;
+};
+
+struct ProbeKind {
+  std::string name;
+  std::string doc;        // one clause for the declaration's doc
+  bool node = false;      // a node quantity: 3 components, needs "node"
+  bool summed = false;    // sums over instances ("instances" selects them)
+  bool dynamic_only = false;
+  bool takes_about = false;
+  bool takes_frame = false;
+  bool contributions_by_default = false;  // default selection: contributions only
+  // Node quantities: the vector (before scale and component); scalars: the value.
+  Eigen::Vector3d (*vector)(const Probe&, const ProbeContext&) = nullptr;
+  double (*scalar)(const Probe&, const ProbeContext&) = nullptr;
+};
+
+// The table, in the order the docs list it.
+const std::vector<ProbeKind>& probe_kinds();
+const ProbeKind* find_probe_kind(std::string_view name);
+
+// The declaration of one probe object (its "quantity" choices from the table).
+const ParamSpec& probe_spec();
+
+// Column names of the probes: "<name>" for one component, "<name>_x" ... for "all".
+std::vector<std::string> probe_columns(const std::vector<Probe>& probes);
+// Values of the probes at state s, in column order (each times its scale); the host
+// services report s while hooks run.
+std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m,
+                                 const State& s, const WorkIntegrals* work = nullptr);
+
+// Power (W) of the instances a probe selects, at state s.
+double probe_power(const Probe& p, const Model& m, const State& s);
+
+}  // namespace alula::kernel

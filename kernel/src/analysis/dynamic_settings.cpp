@@ -1,0 +1,77 @@
+#include "alula/kernel/analysis/dynamic_settings.hpp"
+
+namespace alula::kernel {
+
+void DynamicSettings::declare(ParamSpec& p) {
+  const DynamicSettings d;
+  p.real("t_end", "s", "final time").positive();
+  p.choice("formulation", "ggl|index3",
+           "constraints: stabilised index 2 (GGL) or direct index 3 (rows scaled "
+           "by cj)")
+      .defaults(kFormulationNames[static_cast<int>(d.formulation)]);
+  p.real("rtol", "", "relative tolerance").defaults(d.rtol).positive();
+  p.real("atol_position", "m", "absolute tolerance of positions")
+      .defaults(d.atol_position)
+      .positive();
+  p.real("atol_rotation", "", "absolute tolerance of orientations (quaternion)")
+      .defaults(d.atol_rotation)
+      .positive();
+  p.real("atol_velocity", "m/s", "absolute tolerance of velocities")
+      .defaults(d.atol_velocity)
+      .positive();
+  p.real("atol_angular_velocity", "rad/s", "absolute tolerance of angular velocities")
+      .defaults(d.atol_angular_velocity)
+      .positive();
+  p.real("atol_internal", "", "absolute tolerance of internal unknowns (times their scale)")
+      .defaults(d.atol_internal)
+      .positive();
+  p.integer("max_order", "cap on the BDF order (above 2 not A-stable)")
+      .defaults(static_cast<double>(d.max_order))
+      .range(1, 5);
+  p.integer("max_steps", "step limit")
+      .defaults(static_cast<double>(d.max_steps))
+      .range(1, 1e12);
+  p.real("initial_step", "s", "first step (0: IDA chooses)")
+      .defaults(d.initial_step)
+      .min(0.0);
+  p.real("max_step", "s", "largest step (0: unlimited)").defaults(d.max_step).min(0.0);
+  p.integer("max_newton_iterations",
+            "Newton iterations per step before IDA cuts the step (IDA's maxcor)")
+      .defaults(static_cast<double>(d.max_newton_iterations))
+      .range(1, 100);
+  p.real("jacobian_cj_change", "",
+         "relative change of IDA's cj that triggers a new Jacobian (IDA's dcj)")
+      .defaults(d.jacobian_cj_change)
+      .min(0.0);
+  p.choice("rates_in_error_test", "all|velocities|none",
+           "ggl: which rates IDA's error test checks besides positions and "
+           "rotations (all: velocities and angular velocities)")
+      .defaults(kRatesNames[static_cast<int>(d.rates_in_error_test)]);
+  p.integer("jacobian_max_age",
+            "Newton solves a Jacobian serves at most (0: IDA's rule, no bound)")
+      .defaults(static_cast<double>(d.jacobian_max_age))
+      .range(0, 1e9);
+}
+
+DynamicSettings DynamicSettings::from(const Params& p) {
+  DynamicSettings s;
+  s.t_end = p.real("t_end");
+  s.formulation = static_cast<Formulation>(p.choice_index("formulation"));
+  s.rtol = p.real("rtol");
+  s.atol_position = p.real("atol_position");
+  s.atol_rotation = p.real("atol_rotation");
+  s.atol_velocity = p.real("atol_velocity");
+  s.atol_angular_velocity = p.real("atol_angular_velocity");
+  s.atol_internal = p.real("atol_internal");
+  s.max_order = static_cast<int>(p.integer("max_order"));
+  s.max_steps = static_cast<long>(p.integer("max_steps"));
+  s.initial_step = p.real("initial_step");
+  s.max_step = p.real("max_step");
+  s.max_newton_iterations = static_cast<int>(p.integer("max_newton_iterations"));
+  s.jacobian_cj_change = p.real("jacobian_cj_change");
+  s.rates_in_error_test = static_cast<RatesInErrorTest>(p.choice_index("rates_in_error_test"));
+  s.jacobian_max_age = static_cast<long>(p.integer("jacobian_max_age"));
+  return s;
+}
+
+}  // namespace alula::kernel

@@ -1,0 +1,26 @@
+#include "alula/kernel/analysis/eigen_settings.hpp"
+
+namespace alula::kernel {
+
+void EigenSettings::declare(ParamSpec& p) {
+  const EigenSettings d;
+  p.integer("modes", "number of lowest modes reported").defaults(static_cast<double>(d.modes)).range(1, 1e6);
+  p.choice("about", "reference|static",
+           "reference: the unloaded reference; static: the equilibrium at "
+           "lambda = 1, found first by load stepping (its path is written to "
+           "<output>/static/)")
+      .defaults(kAboutNames[static_cast<int>(d.about)]);
+  p.integer("steps", "about static: load increments of the static solve")
+      .defaults(static_cast<double>(d.steps))
+      .range(1, 1e6);
+}
+
+EigenSettings EigenSettings::from(const Params& p) {
+  EigenSettings s;
+  s.modes = static_cast<int>(p.integer("modes"));
+  s.about = static_cast<About>(p.choice_index("about"));
+  s.steps = static_cast<int>(p.integer("steps"));
+  return s;
+}
+
+}  // namespace alula::kernel

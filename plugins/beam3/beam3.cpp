@@ -41,14 +41,6 @@ struct Point {
   Vec6 eps0 = Vec6::Zero();
 };
 
-// The inertia carried by one node (lumped body, or rotary inertia only).
-struct NodeBody {
-  double m = 0.0;
-  Vec3 c0 = Vec3::Zero();    // mass centre in the node frame
-  Mat3 J_cm = Mat3::Zero();  // about the mass centre, node frame
-  Mat3 J_o = Mat3::Zero();   // about the node
-};
-
 class Beam3 {
  public:
   static constexpr const char* doc =
@@ -260,7 +252,7 @@ class Beam3 {
     }
     if (!has_mass_) return en;
     for (std::size_t n = 0; n < 3; ++n) {
-      const NodeBody& b = bodies_[n];
+      const alula::NodeBody& b = bodies_[n];
       en.kinetic += alula::rigid_kinetic_energy(e.nodes[n], b.m, b.c0, b.J_cm);
     }
     if (consistent_)
@@ -274,7 +266,7 @@ class Beam3 {
   alula::MassProperties mass(const alula::Eval& e) const {
     alula::MassProperties mp;
     for (std::size_t n = 0; n < 3; ++n) {
-      const NodeBody& b = bodies_[n];
+      const alula::NodeBody& b = bodies_[n];
       const alula::Node& nd = e.nodes[n];
       const Vec3 xc = nd.x + nd.R * b.c0;
       mp.mass += b.m;
@@ -471,7 +463,7 @@ class Beam3 {
     // Rotary inertia per unit length about the mass centre, section frame.
     const Mat3 Js = rho * Vec3(sg.I22 + sg.I33, sg.I22, sg.I33).asDiagonal();
     for (std::size_t n = 0; n < 3; ++n) {
-      NodeBody& b = bodies_[n];
+      alula::NodeBody& b = bodies_[n];
       b.J_cm = w[n] * offsets_[n] * Js * offsets_[n].transpose();
       if (!consistent_) {
         b.m = rho * sg.area * w[n];
@@ -572,7 +564,7 @@ class Beam3 {
   void inertia_jacobian(const alula::Eval& e, double alpha, double beta,
                         Eigen::Matrix<double, kDirections, 36>& Jm) const {
     for (std::size_t n = 0; n < 3; ++n) {
-      const NodeBody& b = bodies_[n];
+      const alula::NodeBody& b = bodies_[n];
       const int r0 = 6 * static_cast<int>(n), c0 = 12 * static_cast<int>(n);
       Jm.block<6, 12>(r0, c0) +=
           alula::rigid_inertia_jacobian(e.nodes[n], b.m, b.c0, b.J_o, alpha, beta);
@@ -587,7 +579,7 @@ class Beam3 {
   template <class S>
   void inertia_forces(std::span<const alula::NodeT<S>> nodes, S* f) const {
     for (std::size_t n = 0; n < 3; ++n) {
-      const NodeBody& b = bodies_[n];
+      const alula::NodeBody& b = bodies_[n];
       alula::add_rigid_inertia(nodes[n], b.m, b.c0, b.J_o, f + 6 * n);
     }
     if (consistent_)
@@ -606,7 +598,7 @@ class Beam3 {
   bool has_mass_ = false;
   bool consistent_ = true;
   Mat3 M_ = Mat3::Zero();
-  std::array<NodeBody, 3> bodies_{};
+  std::array<alula::NodeBody, 3> bodies_{};  // lumped bodies, or rotary inertia only
 };
 
 }  // namespace

@@ -209,7 +209,7 @@ class Shell4 {
       en.potential += 0.5 * geo_.gauss[q].det_J * eg[q].dot(D_ * eg[q]);
     if (!has_mass_) return en;
     for (std::size_t n = 0; n < 4; ++n) {
-      const NodeBody& b = inertia_.bodies[n];
+      const alula::NodeBody& b = inertia_.bodies[n];
       en.kinetic += alula::rigid_kinetic_energy(e.nodes[n], b.m, b.c0, b.J_cm);
     }
     if (!inertia_.lumped)
@@ -224,7 +224,7 @@ class Shell4 {
   alula::MassProperties mass(const alula::Eval& e) const {
     alula::MassProperties mp;
     for (std::size_t n = 0; n < 4; ++n) {
-      const NodeBody& b = inertia_.bodies[n];
+      const alula::NodeBody& b = inertia_.bodies[n];
       const alula::Node& nd = e.nodes[n];
       const Vec3 xc = nd.x + nd.R * b.c0;
       mp.mass += b.m;
@@ -418,7 +418,7 @@ class Shell4 {
   template <class S>
   void inertia_forces(std::span<const alula::NodeT<S>> nodes, S* f) const {
     for (std::size_t n = 0; n < 4; ++n) {
-      const NodeBody& b = inertia_.bodies[n];
+      const alula::NodeBody& b = inertia_.bodies[n];
       alula::add_rigid_inertia(nodes[n], b.m, b.c0, b.J_o, f + 6 * n);
     }
     if (!inertia_.lumped)
@@ -434,7 +434,7 @@ class Shell4 {
   void inertia_jacobian(const alula::Eval& e, double alpha, double beta,
                         const alula::JacobianWriter& jw) const {
     for (std::size_t n = 0; n < 4; ++n) {
-      const NodeBody& b = inertia_.bodies[n];
+      const alula::NodeBody& b = inertia_.bodies[n];
       const auto ni = static_cast<alula_index>(n);
       jw.add_block(
           alula::row_of(ni, 0), alula::col_of(ni, 0),

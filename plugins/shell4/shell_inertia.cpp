@@ -50,7 +50,7 @@ ShellInertia make_inertia(const ElementGeometry& g, const std::array<Mat3, 4>& R
   for (int n = 0; n < 4; ++n) {
     const auto un = static_cast<std::size_t>(n);
     const Quadrant q = quadrant(g, n);
-    NodeBody& b = in.bodies[un];
+    alula::NodeBody& b = in.bodies[un];
     const Mat3& R = R0[un];
     if (lumped) {
       b.m = rho_h * q.area;

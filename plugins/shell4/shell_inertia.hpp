@@ -13,22 +13,16 @@
 //   about the normal: a drilling regularisation so that no rotation is massless.
 #pragma once
 
+#include <alula/rigid_inertia.hpp>
 #include <array>
 
 #include "shell_geometry.hpp"
 
 namespace shell4 {
 
-struct NodeBody {
-  double m = 0.0;
-  Vec3 c0 = Vec3::Zero();    // centre of mass from the node, node frame
-  Mat3 J_cm = Mat3::Zero();  // about the centre of mass, node frame
-  Mat3 J_o = Mat3::Zero();   // about the node point, node frame
-};
-
 struct ShellInertia {
   bool lumped = true;
-  std::array<NodeBody, 4> bodies{};             // lumped bodies, or the rotary part
+  std::array<alula::NodeBody, 4> bodies{};      // lumped bodies, or the rotary part
   Eigen::Matrix4d M = Eigen::Matrix4d::Zero();  // consistent translational mass
   double total_mass = 0.0;
 };

@@ -1,5 +1,6 @@
 // Inertia forces of a rigid body carried by a node: the rigid_body plugin's physics, for
-// any element that lumps its mass into bodies at its nodes (shell4's lumped inertia).
+// any element that lumps its mass or its rotary inertia into bodies at its nodes
+// (shell4, beam3: NodeBody below).
 //
 // The node is a reference point O of the body, not necessarily its centre of mass C.
 // In the node frame the centre sits at c0 and the inertia about O is J_o (both
@@ -22,6 +23,21 @@ namespace alula {
 inline Mat3 inertia_about_node(double m, const Vec3& c0, const Mat3& J_cm) {
   return J_cm + m * (c0.squaredNorm() * Mat3::Identity() - c0 * c0.transpose());
 }
+
+// The rigid body one node of an element carries, in the node frame: its mass m, its
+// centre of mass c0 (from the node), its inertia J_cm about that centre and J_o about
+// the node (J_o = inertia_about_node(m, c0, J_cm), kept so that the forces need no
+// parallel-axes step per evaluation). An element that lumps its mass into nodal bodies
+// (shell4 and beam3 with mass "lumped") fills all four; one that lumps only its rotary
+// inertia (beam3 "consistent", shell4 "consistent") has m = 0 and c0 = 0, so
+// J_o = J_cm. Pass the fields to add_rigid_inertia (m, c0, J_o),
+// rigid_inertia_jacobian (m, c0, J_o) and rigid_kinetic_energy (m, c0, J_cm).
+struct NodeBody {
+  double m = 0.0;
+  Vec3 c0 = Vec3::Zero();    // centre of mass from the node, node frame
+  Mat3 J_cm = Mat3::Zero();  // about the centre of mass, node frame
+  Mat3 J_o = Mat3::Zero();   // about the node point, node frame
+};
 
 // ADDS the inertia force F (3) and moment M (3) of the body into f[0..5].
 template <class S>

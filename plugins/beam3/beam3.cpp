@@ -1,6 +1,7 @@
 // beam3: the geometrically exact (Simo-Reissner) three-node beam, with the objective
 // interpolation of rotations of Crisfield & Jelenic (1999). README.md derives what is
-// not textbook; beam3_kinematics.hpp holds the strains, beam3_section.hpp the section.
+// not textbook; beam3_kinematics.hpp holds the strains, beam3_section.hpp the section
+// law (LinearSection: sigma = C eps, called at every site below).
 //
 // Residual. The internal forces are the gradient of the strain energy
 //   W = sum_gp w_gp J_gp 1/2 eps^T C eps            (2-point Gauss, reduced)
@@ -138,10 +139,12 @@ class Beam3 {
     if (ids[0] == ids[1] || ids[1] == ids[2] || ids[0] == ids[2])
       throw alula::Error("the three nodes must be distinct");
     make_geometry(X, R0, p.vec3("orientation"));
-    const SectionGeometry sg = make_section(p);
+    Mat6 C = Mat6::Zero();
+    const SectionGeometry sg = make_section(p, C);
     const auto off = p.reals("offset");
-    C_ = offset_transform(C_, off[0], off[1]);
-    Cd_ = p.real("damping_time") * C_;
+    section_ = LinearSection(offset_transform(C, off[0], off[1]));
+    // Kelvin-Voigt: the damping scales the section's stiffness at the reference.
+    Cd_ = p.real("damping_time") * section_.tangent(Vec6::Zero());
     if (p.given("damping"))
       Cd_ += offset_transform(symmetric_psd_matrix(p.reals("damping"), "damping"), off[0],
                               off[1]);
@@ -180,7 +183,6 @@ class Beam3 {
     std::array<Mat3T<T>, 3> Rd;
     seed(x, R, xd, Rd);
     const Triads<T> tr = relative_rotations(Rd, offsets_);
-    const Mat6T<S> C = C_.template cast<S>();
     const Mat6T<S> Cd = Cd_.template cast<S>();
     for (const Point& g : gauss_) {
       const Vec6T<T> eps = strain(tr, xd, g.s, g.J, g.eps0);
@@ -190,7 +192,7 @@ class Beam3 {
         ev[i] = eps[i].val;
         B.row(i) = eps[i].grad.transpose();
       }
-      Vec6T<S> sigma = C * ev;
+      Vec6T<S> sigma = section_.resultants(ev);
       if (damped_) sigma += Cd * (B * rate);
       const Eigen::Matrix<S, kDirections, 1> r = B.transpose() * sigma;
       for (int c = 0; c < kDirections; ++c) f[c] += g.wJ * r[c];
@@ -235,7 +237,7 @@ class Beam3 {
       ev[i] = eps[i].val;
       B.row(i) = eps[i].grad.transpose();
     }
-    const Vec6 sigma = C_ * ev + Cd_ * (B * rate);
+    const Vec6 sigma = section_.resultants(ev) + Cd_ * (B * rate);
     for (int i = 0; i < 6; ++i) {
       out[static_cast<std::size_t>(i)] = sigma[i];
       out[static_cast<std::size_t>(6 + i)] = ev[i];
@@ -248,7 +250,7 @@ class Beam3 {
     const Triads<double> tr = relative_rotations(R, offsets_);
     for (const Point& g : gauss_) {
       const Vec6 ev = strain(tr, x, g.s, g.J, g.eps0);
-      en.potential += 0.5 * g.wJ * ev.dot(C_ * ev);
+      en.potential += g.wJ * section_.energy_density(ev);
     }
     if (!has_mass_) return en;
     for (std::size_t n = 0; n < 3; ++n) {
@@ -373,7 +375,8 @@ class Beam3 {
     mid_ = make_point(0.0, 0.0);
   }
 
-  SectionGeometry make_section(const alula::Params& p) {
+  // The section's stiffness C about the elastic centre, into C.
+  SectionGeometry make_section(const alula::Params& p, Mat6& C) {
     const int type = p.choice_index("section");
     const char* names[3] = {"circle", "rectangle", "matrix"};
     auto need = [&](const char* name) {
@@ -400,7 +403,7 @@ class Beam3 {
         refuse("thickness");
         const double kappa = p.given("shear_factor") ? p.real("shear_factor") : 6.0 / 7.0;
         const double d = p.real("diameter");
-        C_ = circle_stiffness(d, E, G, kappa);
+        C = circle_stiffness(d, E, G, kappa);
         return circle_geometry(d);
       }
       need("width");
@@ -408,14 +411,14 @@ class Beam3 {
       refuse("diameter");
       const double kappa = p.given("shear_factor") ? p.real("shear_factor") : 5.0 / 6.0;
       const double b = p.real("width"), h = p.real("thickness");
-      C_ = rectangle_stiffness(b, h, E, G, kappa);
+      C = rectangle_stiffness(b, h, E, G, kappa);
       return rectangle_geometry(b, h);
     }
     need("stiffness");
     for (const char* n : {"diameter", "width", "thickness", "young_modulus",
                           "shear_modulus", "shear_factor"})
       refuse(n);
-    C_ = symmetric_psd_matrix(p.reals("stiffness"), "stiffness");
+    C = symmetric_psd_matrix(p.reals("stiffness"), "stiffness");
     SectionGeometry g;
     if (p.given("area")) g.area = p.real("area");
     if (p.given("inertia")) {
@@ -500,8 +503,9 @@ class Beam3 {
           ev[i] = eps[i].val;
           B[g].row(i) = eps[i].grad.transpose();
         }
-        sigma[g] = C_ * ev;
-        K.noalias() += q.wJ * (B[g].transpose() * (C_ * B[g]));
+        sigma[g] = section_.resultants(ev);
+        const Mat6& Ct = section_.tangent(ev);
+        K.noalias() += q.wJ * (B[g].transpose() * (Ct * B[g]));
         if (damped_) {
           sigma[g] += Cd_ * (B[g] * rate);
           Kv.noalias() += q.wJ * (B[g].transpose() * (Cd_ * B[g]));
@@ -593,7 +597,8 @@ class Beam3 {
   std::array<Mat3, 3> offsets_{};  // T_n = R_n0^T E_n: section triad in the node frame
   std::array<Point, 2> gauss_{};
   Point mid_;
-  Mat6 C_ = Mat6::Zero(), Cd_ = Mat6::Zero();
+  LinearSection section_;   // about the node line (offset applied)
+  Mat6 Cd_ = Mat6::Zero();  // viscous: sigma_v = Cd eps_dot
   bool damped_ = false;
   bool has_mass_ = false;
   bool consistent_ = true;

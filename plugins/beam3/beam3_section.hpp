@@ -1,7 +1,8 @@
-// beam3 section properties: the 6x6 stiffness C of (N, Q2, Q3, T, M2, M3) =
-// C (Gamma_1, Gamma_2, Gamma_3, K_1, K_2, K_3) in the section frame (e1 along the
-// beam, e2, e3 across), the mass properties per unit length, and the transform of C
-// to a reference line offset from the elastic centre (README.md).
+// beam3 section properties: the section law (N, Q2, Q3, T, M2, M3) = sigma(Gamma_1,
+// Gamma_2, Gamma_3, K_1, K_2, K_3) in the section frame (e1 along the beam, e2, e3
+// across), with the linear one's 6x6 stiffness C for the circle, the rectangle or a
+// given matrix, the mass properties per unit length, and the transform of C to a
+// reference line offset from the elastic centre (README.md).
 #pragma once
 
 #include <Eigen/Eigenvalues>
@@ -14,6 +15,34 @@
 #include "beam3_kinematics.hpp"
 
 namespace beam3 {
+
+// The elastic section law, behind which beam3 calls it at every site (residual, Jacobian,
+// energy, output: beam3.cpp). A law is a class with
+//   template <class S> Vec6T<S> resultants(const Vec6T<S>& eps) const;  // dW/deps
+//   Mat6 tangent(const Vec6& eps) const;         // d resultants / d eps, symmetric
+//   double energy_density(const Vec6& eps) const;  // W per unit reference length
+// about the node line (strains eps of the node line; an offset elastic centre is the
+// law's business: eps_c = T eps, sigma = T^T sigma_c(T eps), offset_transform below
+// for the linear one). resultants is templated on the scalar because the SDK also runs
+// residual_t in dual numbers (the tests' Jacobian check); the Jacobian itself takes
+// tangent in double. A new law (a nonlinear or a composite section) is such a class,
+// and Beam3's `section_` member becomes that type (or a std::variant of the laws).
+// Kelvin-Voigt damping is not part of the law: beam3 adds Cd eps_dot, with
+// Cd = damping_time tangent(0) plus the optional `damping` matrix.
+class LinearSection {
+ public:
+  LinearSection() = default;
+  explicit LinearSection(const Mat6& C) : C_(C) {}
+  template <class S>
+  Vec6T<S> resultants(const Vec6T<S>& eps) const {
+    return C_.template cast<S>() * eps;
+  }
+  const Mat6& tangent(const Vec6& /*eps*/) const { return C_; }
+  double energy_density(const Vec6& eps) const { return 0.5 * eps.dot(C_ * eps); }
+
+ private:
+  Mat6 C_ = Mat6::Zero();
+};
 
 // Geometric properties of a section: area and second moments of area
 // I22 = int x3^2 dA (bending about e2), I33 = int x2^2 dA (about e3).

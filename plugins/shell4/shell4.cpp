@@ -4,11 +4,12 @@
 //   shell_geometry   reference geometry, shape functions, element frame
 //   orientation_field  nodal triads, their polar mean, relative rotation vectors
 //   shell_strain     Biot-like strains, ANS transverse shear, EAS modes
-//   shell_material   constitutive laws (seed eq. 16, general 12x12)
+//   shell_material   constitutive law interface (ShellLaw) and the linear laws
+//                    (seed eq. 16, general 12x12)
 //   shell_inertia    lumped (the seed's scheme) or consistent inertia
 //
 // Residual. The internal forces are the gradient of the strain energy
-//   W = sum_gp det J_gp 1/2 e_gp^T D e_gp
+//   W = sum_gp det J_gp W_law(e_gp)        (1/2 e^T D e for the linear laws)
 // with respect to the nodal positions, the spatial virtual rotations of the nodes and
 // the EAS parameters, computed exactly by forward-mode AD: the strains are a Dual<K>
 // over the 24 + 8 virtual directions, but most of the work is in quantities of the
@@ -20,6 +21,7 @@
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -133,15 +135,15 @@ class Shell4 {
           throw std::invalid_argument(
               "give either 'stiffness' (general law) or 'young_modulus' and "
               "'poisson_ratio' (isotropic law), not both");
-        D_ = general_law(p.reals("stiffness"));
+        law_ = std::make_shared<const LinearShellLaw>(general_law(p.reals("stiffness")));
       } else {
         if (!p.given("young_modulus") || !p.given("poisson_ratio"))
           throw std::invalid_argument(
               "the material needs 'young_modulus' and 'poisson_ratio' (isotropic law) "
               "or 'stiffness' (general 12x12 law)");
-        D_ = isotropic_plate(p.real("young_modulus"), p.real("poisson_ratio"), h_,
-                             p.real("shear_factor"), p.real("drilling_factor"),
-                             p.real("drilling_penalty"));
+        law_ = std::make_shared<const LinearShellLaw>(isotropic_plate(
+            p.real("young_modulus"), p.real("poisson_ratio"), h_, p.real("shear_factor"),
+            p.real("drilling_factor"), p.real("drilling_penalty")));
       }
       const double rho = p.real("density");
       has_mass_ = rho > 0.0;
@@ -206,7 +208,7 @@ class Shell4 {
     alula::Energy en;
     const auto eg = evaluate_strains(e);
     for (std::size_t q = 0; q < 4; ++q)
-      en.potential += 0.5 * geo_.gauss[q].det_J * eg[q].dot(D_ * eg[q]);
+      en.potential += geo_.gauss[q].det_J * law_->energy_density(eg[q]);
     if (!has_mass_) return en;
     for (std::size_t n = 0; n < 4; ++n) {
       const alula::NodeBody& b = inertia_.bodies[n];
@@ -253,7 +255,7 @@ class Shell4 {
   void output(const alula::Eval& e, std::span<double> out) const {
     const auto eg = evaluate_strains(e);
     Strain<double> s = Strain<double>::Zero();
-    for (std::size_t q = 0; q < 4; ++q) s += 0.25 * (D_ * eg[q]);
+    for (std::size_t q = 0; q < 4; ++q) s += 0.25 * law_->resultants(eg[q]);
     out[0] = s[0];
     out[1] = s[4];
     out[2] = 0.5 * (s[1] + s[3]);
@@ -328,7 +330,7 @@ class Shell4 {
     for (std::size_t q = 0; q < 4; ++q) {
       Strain<double> ev;
       for (int i = 0; i < 12; ++i) ev[i] = e[q][i].val;
-      const Strain<double> sigma = D_ * ev;
+      const Strain<double> sigma = law_->resultants(ev);
       const double w = geo_.gauss[q].det_J;
       for (int c = 0; c < K; ++c) {
         double acc = 0.0;
@@ -364,8 +366,9 @@ class Shell4 {
           ev[i] = eg[q][i].val;
           B.row(i) = eg[q][i].grad.transpose();
         }
-        sigma[q] = D_ * ev;
-        Kt.noalias() += geo_.gauss[q].det_J * (B.transpose() * (D_ * B));
+        sigma[q] = law_->resultants(ev);
+        const Mat12 D = law_->tangent(ev);
+        Kt.noalias() += geo_.gauss[q].det_J * (B.transpose() * (D * B));
       }
     }
     using S = Dual<kChunk>;
@@ -457,7 +460,7 @@ class Shell4 {
   std::array<Mat3, 4> A_{};  // R_0n^T t
   ElementGeometry geo_;
   Formulation form_;
-  Mat12 D_ = Mat12::Zero();
+  std::shared_ptr<const ShellLaw> law_;  // shell_material.hpp
   double h_ = 0.0;
   bool has_mass_ = false;
   ShellInertia inertia_;

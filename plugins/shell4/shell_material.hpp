@@ -1,5 +1,9 @@
-// Constitutive laws of the shell: sigma = D e, with e = (eps_1, eps_2, kappa_1,
-// kappa_2) and sigma = (n_1, n_2, m_1, m_2) in the element frame (seed eqs. 15-16).
+// Constitutive laws of the shell: the stress resultants sigma = (n_1, n_2, m_1, m_2) of
+// the strains e = (eps_1, eps_2, kappa_1, kappa_2) in the element frame (seed eqs.
+// 15-16), behind one interface, ShellLaw, that the element calls wherever it needs the
+// law: residual, Jacobian, energy and outputs (shell4.cpp). A new law (a nonlinear or
+// a laminated film) is one new class derived from ShellLaw, chosen in Shell4's
+// constructor (README.md, "Constitutive law").
 #pragma once
 
 #include <Eigen/Core>
@@ -8,6 +12,35 @@
 namespace shell4 {
 
 using Mat12 = Eigen::Matrix<double, 12, 12>;
+using Vec12 = Eigen::Matrix<double, 12, 1>;  // the type of Strain<double>
+
+// The law is evaluated on the values of the strains only: the element differentiates
+// the strains (B = de/dq, and dB/dq for the geometric stiffness) with dual numbers and
+// combines them with sigma and the tangent in double, so the interface needs no AD
+// scalar and can be virtual. The contract of a (hyperelastic) law:
+//   resultants(e) = dW/de,  tangent(e) = d resultants / de (symmetric),
+//   energy_density(e) = W(e), the strain energy per unit reference area, W(0) = 0.
+class ShellLaw {
+ public:
+  virtual ~ShellLaw() = default;
+  virtual Vec12 resultants(const Vec12& e) const = 0;
+  virtual Mat12 tangent(const Vec12& e) const = 0;
+  virtual double energy_density(const Vec12& e) const = 0;
+};
+
+// sigma = D e with a constant symmetric positive semi-definite D: the isotropic plate
+// and the general 12x12 law below. The arithmetic is that of the element before the
+// interface existed (D e, 1/2 e^T D e), so results are unchanged to the bit.
+class LinearShellLaw final : public ShellLaw {
+ public:
+  explicit LinearShellLaw(const Mat12& D) : D_(D) {}
+  Vec12 resultants(const Vec12& e) const override { return D_ * e; }
+  Mat12 tangent(const Vec12& /*e*/) const override { return D_; }
+  double energy_density(const Vec12& e) const override { return 0.5 * e.dot(D_ * e); }
+
+ private:
+  Mat12 D_;
+};
 
 // Seed eq. (16): isotropic plate of thickness h. alpha: transverse shear factor (5/6
 // for a homogeneous section); beta: factor of the drilling-curvature stiffness

@@ -1,7 +1,8 @@
 // beam3: unstressed references (straight, curved), exact strain states (stretch,
 // twist, bending) against the section law, rigid-body modes, rigid motions and
 // objectivity, work conjugacy (also at zero relative rotation), the curvature formula,
-// inertia, damping rates, section properties and parameter refusals.
+// inertia, damping rates, section properties, the section-law contract and parameter
+// refusals.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -11,6 +12,7 @@
 
 #include "../beam3_kinematics.hpp"
 #include "../beam3_section.hpp"
+#include "alula/autodiff.hpp"
 #include "alula/rotation.hpp"
 #include "model_fixture.hpp"
 #include "plugin_checks.hpp"
@@ -578,4 +580,51 @@ TEST(Beam3, RefusesBadParameters) {
           "'damping' is not positive semi-definite");
   refused(mat, "distinct", R"(["a", "b", "a"])");
   refused(mat, "folds back", R"(["a", "d", "c"])");
+}
+
+// The section-law contract (beam3_section.hpp) that any section law must meet, on the
+// linear law with the test's diagonal section: resultants = dW/deps and tangent =
+// d resultants/deps by central differences, the dual-number resultants (residual_t's
+// path) equal to the double ones, and the analytic values sigma_i = C_ii eps_i,
+// W = sum C_ii eps_i^2 / 2. W is quadratic, so central differences have no truncation
+// error: rounding only, eps |W| / step ~ 1e-12 of the largest resultant; 1e-8 leaves
+// margin.
+TEST(Beam3, LinearSectionMeetsTheLawContract) {
+  const double c[6] = {100, 50, 40, 3, 2, 5};
+  const beam3::LinearSection law(
+      beam3::diagonal_stiffness(c[0], c[1], c[2], c[3], c[4], c[5]));
+  beam3::Vec6 eps;
+  eps << 0.02, -0.01, 0.005, 0.3, -0.2, 0.1;
+  const beam3::Vec6 s = law.resultants(eps);
+  const beam3::Mat6 C = law.tangent(eps);
+  double W = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(s[i], c[i] * eps[i], 1e-14 * c[i]) << "resultant " << i;
+    W += 0.5 * c[i] * eps[i] * eps[i];
+  }
+  EXPECT_NEAR(law.energy_density(eps), W, 1e-14 * W);
+  EXPECT_EQ(law.energy_density(beam3::Vec6::Zero()), 0.0);
+  const double scale = s.cwiseAbs().maxCoeff(), step = 1e-4;
+  for (int i = 0; i < 6; ++i) {
+    beam3::Vec6 ep = eps, em = eps;
+    ep[i] += step;
+    em[i] -= step;
+    const double dW = (law.energy_density(ep) - law.energy_density(em)) / (2 * step);
+    EXPECT_NEAR(s[i], dW, 1e-8 * scale) << "resultant " << i;
+    const beam3::Vec6 ds = (law.resultants(ep) - law.resultants(em)) / (2 * step);
+    EXPECT_LE((C.col(i) - ds).cwiseAbs().maxCoeff(), 1e-8 * C.cwiseAbs().maxCoeff())
+        << "tangent column " << i;
+  }
+  // The same law in dual numbers: values equal, gradient = tangent times the seed.
+  using D = alula::ad::Dual<1>;
+  beam3::Vec6T<D> ed;
+  for (int i = 0; i < 6; ++i) {
+    ed[i] = D(eps[i]);
+    ed[i].grad[0] = i == 3 ? 1.0 : 0.0;
+  }
+  const beam3::Vec6T<D> sd = law.resultants(ed);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(sd[i].val, s[i]) << "dual resultant " << i;
+    EXPECT_EQ(sd[i].grad[0], C(i, 3)) << "dual tangent " << i;
+  }
 }

@@ -1,7 +1,8 @@
 // shell4: exact Jacobians against central differences, rigid invariance under finite
 // rotations, objectivity, the patch tests on a distorted 2x2 mesh (linearised about the
 // reference), the seed's lumped inertia scheme, parameter validation, and the first and
-// second derivatives of the polar factor (the element's average triad).
+// second derivatives of the polar factor (the element's average triad), and the
+// constitutive-law contract of ShellLaw.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "../orientation_field.hpp"
+#include "../shell_material.hpp"
 #include "alula/errors.hpp"
 #include "alula/rotation.hpp"
 #include "model_fixture.hpp"
@@ -489,6 +491,40 @@ TEST(Shell4Inertia, LumpedMassIsTheSeedScheme) {
           << M[{i, j}] << "\nvs\n"
           << expected;
     }
+}
+
+// The constitutive-law contract (shell_material.hpp) that any ShellLaw must meet, on the
+// isotropic plate of seed eq. 16: resultants = dW/de and tangent = d resultants/de by
+// central differences, and the analytic membrane values. W is quadratic, so central
+// differences have no truncation error: what is left is rounding, eps |W| / step ~ 1e-12
+// of the largest resultant here; 1e-8 leaves margin.
+TEST(Shell4Law, LinearLawMeetsTheLawContract) {
+  const double E = 2.0e5, nu = 0.3, h = 0.05;
+  const shell4::LinearShellLaw law(shell4::isotropic_plate(E, nu, h, 5.0 / 6.0, 1.0));
+  shell4::Vec12 e;
+  e << 0.011, -0.004, 0.002, 0.003, -0.007, 0.001, 0.05, -0.02, 0.01, 0.03, 0.04, -0.06;
+  const shell4::Vec12 s = law.resultants(e);
+  const shell4::Mat12 D = law.tangent(e);
+  const double scale = s.cwiseAbs().maxCoeff(), step = 1e-4;
+  EXPECT_EQ(law.energy_density(shell4::Vec12::Zero()), 0.0);
+  for (int i = 0; i < 12; ++i) {
+    shell4::Vec12 ep = e, em = e;
+    ep[i] += step;
+    em[i] -= step;
+    const double dW = (law.energy_density(ep) - law.energy_density(em)) / (2 * step);
+    EXPECT_NEAR(s[i], dW, 1e-8 * scale) << "resultant " << i;
+    const shell4::Vec12 ds = (law.resultants(ep) - law.resultants(em)) / (2 * step);
+    EXPECT_LE((D.col(i) - ds).cwiseAbs().maxCoeff(), 1e-8 * D.cwiseAbs().maxCoeff())
+        << "tangent column " << i;
+  }
+  // Uniaxial membrane strain eps_11 = a: n_11 = C a, n_22 = nu C a, W = C a^2 / 2 with
+  // C = E h / (1 - nu^2) (seed eq. 16).
+  const double C = E * h / (1 - nu * nu), a = 0.01;
+  shell4::Vec12 u = shell4::Vec12::Zero();
+  u[0] = a;
+  EXPECT_NEAR(law.resultants(u)[0], C * a, 1e-12 * C * a);
+  EXPECT_NEAR(law.resultants(u)[4], nu * C * a, 1e-12 * C * a);
+  EXPECT_NEAR(law.energy_density(u), 0.5 * C * a * a, 1e-12 * C * a * a);
 }
 
 }  // namespace

@@ -58,6 +58,61 @@ TEST(PathFollowing, ArcLengthGoesThroughTheSnapToLambdaOne) {
   RecordProperty("steps", std::to_string(L.size() - 1));
 }
 
+// The predictor's sign rule: each step goes on along the previous one (the path is
+// followed forward through the limit point, never turned back on). Followed forward, the
+// apex only ever goes down: apex_z strictly decreases from h to the inverted branch. A
+// wrong sign zig-zags (lambda 0, .023, -.015, .040, ...) and may still end at lambda = 1
+// on the path, so the previous test alone does not see it.
+TEST(PathFollowing, ArcLengthGoesForwardAlongThePath) {
+  const auto p = run_truss("arc_forward", "--set /analysis/steps=40");
+  const auto& Z = p.at("apex_z");
+  ASSERT_GE(Z.size(), 2u);
+  for (std::size_t i = 1; i < Z.size(); ++i)
+    EXPECT_LT(Z[i], Z[i - 1]) << "row " << i << ": the apex went back up";
+}
+
+// With max_increment 1 the arc length never grows beyond the first one, ds0, so the
+// step count is fixed by geometry. Only the apex z moves (the guide holds x, y and the
+// rotations, the supports are clamped), so in the solver's weighted norm (positions / L)
+// each step's length is |dz| / L and the whole path from z = h to z_end (lambda(z_end) =
+// 1 on the inverted branch, z_end = -0.39306) has length (h - z_end) / L. The first
+// increment is the tangent of a load step 1/steps: ds0 = |dz/dlambda|(h) / (L steps),
+// with dlambda/dz(h) = -(2 k / P_ref) h^2 / l0^2 = -1.9231 (l = l0 there). Hence
+//   expected = steps (h - z_end) |dlambda/dz|(h) = 40 * 0.59306 * 1.9231 = 45.6,
+// L cancelling; the last step is redone to exactly lambda = 1. Newton efforts above
+// target_iterations shrink ds and add steps, hence the band 0.8 to 1.25. A predictor
+// that turns back walks the branch to and fro and takes a different count.
+TEST(PathFollowing, ArcLengthStepCountIsThePathLengthOverTheIncrement) {
+  const fs::path out = scratch_dir("path") / "arc_sampled";
+  const RunResult r = run_alula(
+      "run " + config_path("mechanisms/snap_through_truss.json") + " -o " + out.string() +
+      " --set /analysis/steps=40 --set /analysis/max_increment=1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = read_summary(out);
+  ASSERT_EQ(summary["status"], "ok");
+  const auto p = read_probes(out);
+  expect_on_path(p);
+  const double l0 = std::hypot(kA, kH);
+  double lo = -0.5, hi = -kH;  // lambda_of rises through 1 on [-0.5, -h]: bisect
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (lambda_of(mid) > 1.0)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  const double z_end = 0.5 * (lo + hi);
+  const double slope = 2.0 * kK / kPref * kH * kH / (l0 * l0);
+  const double expected = 40.0 * (kH - z_end) * slope;
+  const double steps = summary["statistics"]["load_steps"].get<double>();
+  EXPECT_NEAR(z_end, -0.39306, 1e-5);
+  EXPECT_GE(steps, 0.8 * expected) << "expected about " << expected << " steps";
+  EXPECT_LE(steps, 1.25 * expected) << "expected about " << expected << " steps";
+  EXPECT_EQ(p.at("lambda").size(), static_cast<std::size_t>(steps) + 1);  // + lambda = 0
+  EXPECT_NEAR(p.at("apex_z").back(), z_end, 1e-8);
+  RecordProperty("steps", std::to_string(steps));
+}
+
 TEST(PathFollowing, DisplacementControlGivesTheSamePath) {
   const auto p =
       run_truss("displacement",

@@ -16,3 +16,6 @@ alula_add_plugin(test_wrong_jacobian SOURCES wrong_jacobian.cpp OUTPUT_DIR ${TES
 alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# A spring whose Jacobian is deliberately scaled (declared approximate): Newton converges
+# linearly, so the static residual tolerance, not the increment test, ends it.
+alula_add_plugin(test_scaled_jacobian SOURCES scaled_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

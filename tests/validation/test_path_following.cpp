@@ -84,12 +84,15 @@ TEST(PathFollowing, ArcLengthGoesForwardAlongThePath) {
 // that turns back walks the branch to and fro and takes a different count.
 TEST(PathFollowing, ArcLengthStepCountIsThePathLengthOverTheIncrement) {
   const fs::path out = scratch_dir("path") / "arc_sampled";
+  // max_steps 100 (over twice the expected count): a path walked to and fro stops there
+  // instead of at the default 10000, and its count fails the band below.
   const RunResult r = run_alula(
       "run " + config_path("mechanisms/snap_through_truss.json") + " -o " + out.string() +
-      " --set /analysis/steps=40 --set /analysis/max_increment=1");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+      " --set /analysis/steps=40 --set /analysis/max_increment=1 "
+      "--set /analysis/max_steps=100");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   const auto summary = read_summary(out);
-  ASSERT_EQ(summary["status"], "ok");
+  EXPECT_EQ(summary["status"], "ok") << summary.value("reason", "");
   const auto p = read_probes(out);
   expect_on_path(p);
   const double l0 = std::hypot(kA, kH);

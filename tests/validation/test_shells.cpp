@@ -2,7 +2,7 @@
 // ../shared/reference/sze2004 (copied to tests/data/sze2004), on the 16x1 and 8x1
 // meshes, Newton's quadratic convergence shown from the iteration log; the 3.1 strip
 // imported from Gmsh against the structured mesh; shear locking of a thin strip; the
-// linear obstacle course.
+// transverse shear of a thick one; the linear obstacle course.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -232,6 +232,31 @@ TEST(ShellLocking, ThinCantileverMatchesBeamTheory) {
   std::cout << "  displacement (no ANS): w / w_beam = " << wl / w_beam << "\n";
   RecordProperty("locked_w_over_beam", std::to_string(wl / w_beam));
   EXPECT_LT(wl / w_beam, 0.5);
+}
+
+// Transverse shear: a short strip (L/h = 2) under an end shear force, linear, against
+// Timoshenko, w = P L^3 / (3 E I) + P L / (alpha G b h) with shell4's alpha = 5/6. With
+// nu = 0 the Reissner-Mindlin strip is that beam exactly (no anticlastic bending, so E I
+// = E b h^3 / 12 and G = E / 2); the shear part is 13% of w, so alpha = 1 would lower w
+// by 2.2% and 2/3 raise it by 3.3%. Mesh error (measured on nx x 1: -1.36% at 4, -0.34%
+// at 8, -0.085% at 16, -0.021% at 32; it is -1/(4 nx^2) of the bending part, the
+// bilinear element's constant curvature under a linear moment, the shear part exact):
+// 0.5% on 16x1 is six times the mesh error and a quarter of what a wrong factor moves.
+TEST(ShellShear, ThickCantileverMatchesTimoshenko) {
+  const double L = 1, b = 0.5, h = 0.5, E = 1.2e6, P = 1, alpha = 5.0 / 6.0;
+  const double G = E / 2, I = b * h * h * h / 12;
+  const double bending = P * L * L * L / (3 * E * I), shear = P * L / (alpha * G * b * h);
+  RunOutput r = run(config_path("shells/thick_cantilever_16x1.json"), "thick");
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  ASSERT_EQ(r.summary["status"], "ok");
+  const double w = r.probes.at("tip_w").back();
+  std::cout << "  tip deflection " << w << ", Timoshenko " << bending + shear
+            << " (shear part " << 100 * shear / (bending + shear)
+            << " %): " << 100 * (w / (bending + shear) - 1) << " %\n";
+  RecordProperty("w_over_timoshenko", std::to_string(w / (bending + shear)));
+  EXPECT_NEAR(w / (bending + shear), 1.0, 0.005)
+      << "against Timoshenko with alpha = 5/6; Euler-Bernoulli alone would be "
+      << bending / (bending + shear);
 }
 
 // The linear obstacle course (MacNeal & Harder 1985, classic converged values), linear

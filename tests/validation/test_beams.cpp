@@ -1,7 +1,8 @@
 // The beam3 element through `alula run` against beam theory: a linear cantilever
 // (Timoshenko tip deflection and rotation, and the root reactions from the element
-// forces), the first three bending frequencies of a cantilever (Euler-Bernoulli), and a
-// free rod spinning about its axis (a rigid motion: unstrained). The Sze 3.1 and 3.2
+// forces), the first three bending frequencies of a cantilever (Euler-Bernoulli), the
+// twist of a circle and a rectangle under an end torque (Saint-Venant), and a free rod
+// spinning about its axis (a rigid motion: unstrained). The Sze 3.1 and 3.2
 // strips with beams run in test_shells.cpp beside their shell versions.
 #include <gtest/gtest.h>
 
@@ -102,4 +103,32 @@ TEST(Beams, RodSpinningAboutItsAxisStaysUnstrained) {
     for (const char* c : {"tip_x", "tip_y", "tip_z"})
       EXPECT_NEAR(p.at(c)[i], 0.0, 1e-10) << c << " at t = " << p.at("t")[i];
   }
+}
+
+// configs/beams/cantilever_torsion.json: two cantilevers L = 1 m twisted by an end torque
+// T = 1000 N m about their axis, linear. Saint-Venant: phi = T x / (G J), with
+// J = pi d^4 / 32 for the solid circle (d = 0.05 m) and, for the 2:1 rectangle
+// (0.05 x 0.025 m), Roark's J = a c^3 (1/3 - 0.21 (c/a)(1 - c^4 / (12 a^4))), the value
+// beam3 uses (within 0.5% of the series solution, 0.229 a c^3 at a/c = 2: checked
+// below). The twist is linear in x, which the three-node element represents exactly, so
+// only round-off and the solver tolerance remain: 1e-6 relative (a 10% error in G J
+// moves it by 9%). The root reaction is the torque.
+TEST(Beams, CantileverTwistMatchesSaintVenant) {
+  const BeamRun r = run_beam("beams/cantilever_torsion.json", "cantilever_torsion");
+  const double L = 1.0, d = 0.05, a = 0.05, c = 0.025, G = 8.0e10, T = 1000.0;
+  const double J_circle = kPi * std::pow(d, 4) / 32;
+  const double J_rect =
+      a * c * c * c * (1.0 / 3 - 0.21 * (c / a) * (1 - std::pow(c / a, 4) / 12));
+  EXPECT_NEAR(J_rect / (0.229 * a * c * c * c), 1.0, 0.005) << "Roark against the series";
+  const auto& p = r.probes;
+  const double phi_rod = T * L / (G * J_circle), phi_bar = T * L / (G * J_rect);
+  std::cout << "  circle: tip twist " << p.at("rod_tip_x").back() << " rad, theory "
+            << phi_rod << "; rectangle: " << p.at("bar_tip_x").back() << ", theory "
+            << phi_bar << "\n";
+  EXPECT_NEAR(p.at("rod_tip_x").back(), phi_rod, 1e-6 * phi_rod) << "circle, G J";
+  EXPECT_NEAR(p.at("rod_mid_x").back(), phi_rod / 2, 1e-6 * phi_rod) << "circle, midspan";
+  EXPECT_NEAR(p.at("bar_tip_x").back(), phi_bar, 1e-6 * phi_bar) << "rectangle, G J";
+  for (const char* q : {"rod_tip_y", "rod_tip_z", "bar_tip_y", "bar_tip_z"})
+    EXPECT_NEAR(p.at(q).back(), 0.0, 1e-9 * phi_bar) << q << ": pure twist";
+  EXPECT_NEAR(p.at("rod_root_x").back(), -T, 1e-6 * T) << "root torque";
 }

@@ -74,15 +74,35 @@ foreach(_p ${_all_plugins})
 endforeach()
 
 # Every config under configs/ runs through `alula run`, except those a validation test
-# already runs (the long Sze 2004 paths and flapping plates: running them twice would
-# double the cost).
+# already runs as they are (with no --set, or only --set to their own values) and
+# compares with a published or analytic value: running them twice would double the
+# cost, and the exit code alone shows nothing the comparison does not.
 # The fine meshes among them are checked by test_*_full.cpp (label "full"): CI runs the
 # coarse variants, `ctest -L full` the rest.
 set(ALULA_CONFIGS_RUN_BY_TESTS
-  sze2004.sze33_6x30 sze2004.sze33_10x80 sze2004.sze35_16x24 sze2004.sze35_24x36
-  sze2004.sze36_40x40 sze2004.sze36_48x48 sze2004.sze36_40x40_displacement
+  # test_beams.cpp
+  beams.cantilever_eigen beams.cantilever_linear beams.cantilever_torsion beams.rigid_spin
+  # test_eigen.cpp
+  eigen.beck_column_32x1 eigen.cantilever_8x1 eigen.cantilever_8x1_free_vibration
+  eigen.prestressed_strip_32x1
+  # test_flap_plate.cpp, test_flap_plate_full.cpp
   flap_plate.case4_5hz flap_plate.case4_30hz flap_plate.case4_5hz_16x6
-  flap_plate.case4_30hz_16x6 mav_wing.structure_drag mav_wing.structure_eigen)
+  flap_plate.case4_30hz_16x6
+  # test_mav_wing.cpp
+  mav_wing.structure_drag mav_wing.structure_eigen
+  # test_mechanisms.cpp, test_mechanisms_spatial.cpp, test_energy_probes.cpp,
+  # test_path_following.cpp
+  mechanisms.double_pendulum mechanisms.driven_spin_up mechanisms.flipping_body
+  mechanisms.four_bar mechanisms.pendulum mechanisms.snap_through_truss
+  mechanisms.spring_chain_static mechanisms.spring_mass_damper
+  # test_shells.cpp
+  shells.pinched_cylinder shells.pinched_hemisphere shells.scordelis_lo_roof
+  shells.thick_cantilever_16x1 shells.thin_cantilever_8x1
+  sze2004.sze31_16x1 sze2004.sze31_8x1 sze2004.sze31_beam8 sze2004.sze31_16x1_gmsh
+  sze2004.sze32_16x1 sze2004.sze32_8x1 sze2004.sze32_beam8
+  # test_sze2004_paths.cpp, test_sze2004_meshes_full.cpp
+  sze2004.sze33_6x30 sze2004.sze33_10x80 sze2004.sze35_16x24 sze2004.sze35_24x36
+  sze2004.sze36_40x40 sze2004.sze36_48x48 sze2004.sze36_40x40_displacement)
 file(GLOB_RECURSE _configs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/*.json)
 foreach(_cfg ${_configs})
   file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR}/configs ${_cfg})

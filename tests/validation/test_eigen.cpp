@@ -155,3 +155,73 @@ TEST(Eigen, BecksColumnFluttersAtTheClassicalLoad) {
   std::cout << "  Beck's column: " << b1 << ", " << b2 << " Hz at 0.95 P_f; pair at "
             << a1 << " Hz at 1.05 P_f\n";
 }
+
+namespace {
+
+// Beck's column below flutter: EI w'''' + P w'' + m w_tt = 0, clamped at x = 0, and at
+// the free end w'' = 0 and w''' = 0 (the follower force stays tangent, so it has no
+// transverse component). With L = 1, p = P L^2 / EI and W^2 = m omega^2 L^4 / EI, a mode
+// is w = A cosh a x + B sinh a x + C cos b x + D sin b x, a^2 = (-p + s) / 2,
+// b^2 = (p + s) / 2, s = sqrt(p^2 + 4 W^2). The clamp gives A = -C and B = -(b / a) D;
+// the frequencies are the zeros of the determinant of the free end's two conditions.
+double beck_determinant(double p, double W) {
+  const double s = std::sqrt(p * p + 4 * W * W), a = std::sqrt((-p + s) / 2),
+               b = std::sqrt((p + s) / 2);
+  const double ch = std::cosh(a), sh = std::sinh(a), c = std::cos(b), sn = std::sin(b);
+  // Rows w''(1), w'''(1); columns C, D.
+  const double m00 = -a * a * ch - b * b * c, m01 = -b * a * sh - b * b * sn;
+  const double m10 = -a * a * a * sh + b * b * b * sn,
+               m11 = -b * a * a * ch - b * b * b * c;
+  return m00 * m11 - m01 * m10;
+}
+
+// The lowest `count` roots W, by a scan in steps of 0.01 and bisection to round-off.
+std::vector<double> beck_roots(double p, std::size_t count) {
+  std::vector<double> roots;
+  for (double lo = 0.5; roots.size() < count && lo < 100; lo += 0.01) {
+    double a = lo, b = lo + 0.01;
+    if ((beck_determinant(p, a) < 0) == (beck_determinant(p, b) < 0)) continue;
+    for (int i = 0; i < 100; ++i) {
+      const double m = 0.5 * (a + b);
+      ((beck_determinant(p, a) < 0) == (beck_determinant(p, m) < 0) ? a : b) = m;
+    }
+    roots.push_back(0.5 * (a + b));
+  }
+  return roots;
+}
+
+}  // namespace
+
+// configs/eigen/beck_column_32x1.json as it is (P = 0.5 P_f): the two lowest bending
+// frequencies against the roots of Beck's frequency equation (above; at p = 0 they are
+// 1.8751^2 and 4.6941^2, and they merge at p = 20.05). The strip: L = 10, b = 1,
+// h = 0.1, E = 1.2e6, nu = 0, rho = 3.13142e-4 (10 Hz unloaded). Tolerance 0.5%: the
+// mesh error, measured against the equation, is +0.026% / +0.95% (f1 / f2) on 16x1,
+// +0.006% / +0.19% on 32x1 and +0.002% / -0.001% on 64x1; the follower load moves f1 by
+// +47% (from 10 Hz) and f2 by -16% (from 62.7 Hz).
+TEST(Eigen, BecksColumnBelowFlutterMatchesTheFrequencyEquation) {
+  const auto e = eigen_of("beck_column_32x1.json", "beck_half", "");
+  const double L = 10, b = 1, h = 0.1, E = 1.2e6, rho = 3.13142e-4;
+  const double EI = E * b * h * h * h / 12, m = rho * b * h;
+  const double p = 0.5 * 20.05;
+  const auto W = beck_roots(p, 2);
+  ASSERT_EQ(W.size(), 2u);
+  const double scale = std::sqrt(EI / (m * std::pow(L, 4))) / (2 * std::numbers::pi);
+  const auto& f = e["frequencies_hz"];
+  ASSERT_GE(f.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double expected = W[k] * scale, fk = f[k].get<double>();
+    std::cout << "  Beck's column at P_f / 2: mode " << k + 1 << " " << fk
+              << " Hz, frequency equation " << expected << " ("
+              << 100 * (fk / expected - 1) << " %)\n";
+    EXPECT_NEAR(fk / expected, 1.0, 0.005) << "bending mode " << k + 1;
+  }
+  // The follower load's stiffness is non-symmetric; below flutter the modes are real.
+  EXPECT_EQ(e["solver"], "general");
+  EXPECT_LT(e.value("largest_imaginary_part", 1.0), 1e-8);
+  // The unloaded roots, as a check of the equation itself: Euler-Bernoulli.
+  const auto W0 = beck_roots(0.0, 2);
+  ASSERT_EQ(W0.size(), 2u);
+  EXPECT_NEAR(W0[0], 1.875104068711961 * 1.875104068711961, 1e-9);
+  EXPECT_NEAR(W0[1], 4.694091132974175 * 4.694091132974175, 1e-9);
+}

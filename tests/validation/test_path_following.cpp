@@ -58,6 +58,15 @@ TEST(PathFollowing, ArcLengthGoesThroughTheSnapToLambdaOne) {
   RecordProperty("steps", std::to_string(L.size() - 1));
 }
 
+// The config as it is (10 arc-length steps, what config.* used to run for its exit
+// code only): on the same analytic path, through the snap to lambda = 1.
+TEST(PathFollowing, ArcLengthAsConfiguredEndsBeyondTheSnap) {
+  const auto p = run_truss("arc_config", "");
+  expect_on_path(p);
+  EXPECT_DOUBLE_EQ(p.at("lambda").back(), 1.0);
+  EXPECT_LT(p.at("apex_z").back(), -kH);
+}
+
 TEST(PathFollowing, DisplacementControlGivesTheSamePath) {
   const auto p =
       run_truss("displacement",

@@ -19,3 +19,5 @@ alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PL
 # A spring whose Jacobian is deliberately scaled (declared approximate): Newton converges
 # linearly, so the static residual tolerance, not the increment test, ends it.
 alula_add_plugin(test_scaled_jacobian SOURCES scaled_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Host services report the evaluation's own state at every hook (test_host_iterate).
+alula_add_plugin(test_host_iterate SOURCES host_iterate.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

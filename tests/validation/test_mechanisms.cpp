@@ -167,6 +167,25 @@ TEST(FailurePaths, NanResidualStopsTheRunNamingTheContribution) {
   EXPECT_LT(r.probes["t"].back(), 0.5);
 }
 
+// summary.json's "where" comes from the hook error's fields, not from its message: a
+// label with quotes, an apostrophe and a colon is reported intact, with the hook and
+// the instance's config pointer.
+TEST(FailurePaths, WhereNamesTheInstanceWhateverItsLabel) {
+  std::string text = kFailing;
+  const std::string label = R"("label": "bad_element")";
+  const std::string odd = R"(it's: a \"bad\" element)";
+  text.replace(text.find(label), label.size(), "\"label\": \"" + odd + "\"");
+  const fs::path cfg = write_config("odd_label.json", text);
+  const std::string env = std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR;
+  RunOutput r = run(cfg.string(), "odd_label", "", env);
+  EXPECT_EQ(r.summary["status"], "failed");
+  const auto& where = r.summary["where"];
+  EXPECT_EQ(where.value("instance", ""), "it's: a \"bad\" element") << where.dump();
+  EXPECT_EQ(where.value("hook", ""), "residual") << where.dump();
+  EXPECT_EQ(where.value("pointer", ""), "/contributions/2") << where.dump();
+  EXPECT_NEAR(where["time"].get<double>(), 0.5, 0.05) << where.dump();
+}
+
 TEST(FailurePaths, SolverThatGivesUpReportsWhenAndWhere) {
   std::string text = kFailing;
   const std::string nan = R"(,

@@ -5,7 +5,9 @@ namespace alula::kernel {
 void CheckSettings::declare(ParamSpec& p) {
   const CheckSettings d;
   p.real("time", "s", "time of the evaluation").defaults(d.time);
-  p.real("lambda", "", "load parameter of the evaluation").defaults(d.lambda).range(0.0, 1.0);
+  p.real("lambda", "", "load parameter of the evaluation")
+      .defaults(d.lambda)
+      .range(0.0, 1.0);
 }
 
 CheckSettings CheckSettings::from(const Params& p) {

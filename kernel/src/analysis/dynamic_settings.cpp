@@ -22,7 +22,8 @@ void DynamicSettings::declare(ParamSpec& p) {
   p.real("atol_angular_velocity", "rad/s", "absolute tolerance of angular velocities")
       .defaults(d.atol_angular_velocity)
       .positive();
-  p.real("atol_internal", "", "absolute tolerance of internal unknowns (times their scale)")
+  p.real("atol_internal", "",
+         "absolute tolerance of internal unknowns (times their scale)")
       .defaults(d.atol_internal)
       .positive();
   p.integer("max_order", "cap on the BDF order (above 2 not A-stable)")
@@ -69,7 +70,8 @@ DynamicSettings DynamicSettings::from(const Params& p) {
   s.max_step = p.real("max_step");
   s.max_newton_iterations = static_cast<int>(p.integer("max_newton_iterations"));
   s.jacobian_cj_change = p.real("jacobian_cj_change");
-  s.rates_in_error_test = static_cast<RatesInErrorTest>(p.choice_index("rates_in_error_test"));
+  s.rates_in_error_test =
+      static_cast<RatesInErrorTest>(p.choice_index("rates_in_error_test"));
   s.jacobian_max_age = static_cast<long>(p.integer("jacobian_max_age"));
   return s;
 }

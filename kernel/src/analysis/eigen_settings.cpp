@@ -4,7 +4,9 @@ namespace alula::kernel {
 
 void EigenSettings::declare(ParamSpec& p) {
   const EigenSettings d;
-  p.integer("modes", "number of lowest modes reported").defaults(static_cast<double>(d.modes)).range(1, 1e6);
+  p.integer("modes", "number of lowest modes reported")
+      .defaults(static_cast<double>(d.modes))
+      .range(1, 1e6);
   p.choice("about", "reference|static",
            "reference: the unloaded reference; static: the equilibrium at "
            "lambda = 1, found first by load stepping (its path is written to "

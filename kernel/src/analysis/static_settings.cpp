@@ -46,7 +46,9 @@ void StaticSettings::declare(ParamSpec& p) {
       .range(1, 1e9);
   p.node("control_node", "displacement control: the controlled node").optional();
   p.choice("control_component", "x|y|z", "displacement control: global component")
-      .defaults(d.control_component == 0 ? "x" : d.control_component == 1 ? "y" : "z");
+      .defaults(d.control_component == 0   ? "x"
+                : d.control_component == 1 ? "y"
+                                           : "z");
   p.real("control_value", "m", "displacement control: final displacement")
       .defaults(d.control_value);
   p.boolean("linear",

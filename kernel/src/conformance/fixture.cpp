@@ -161,8 +161,8 @@ std::vector<std::byte> save(Instance& inst) {
   alula_index n = 0;
   check_status(inst, inst.vt().state_size(inst.self, &n, &msg), msg, "state_size");
   if (n < 0)
-    throw HookError(ALULA_FATAL, inst, "state_size", "state_size returned " +
-                                     std::to_string(n) + " bytes");
+    throw HookError(ALULA_FATAL, inst, "state_size",
+                    "state_size returned " + std::to_string(n) + " bytes");
   std::vector<std::byte> b(static_cast<std::size_t>(n));
   check_status(inst, inst.vt().save_state(inst.self, b.data(), n, &msg), msg,
                "save_state");

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "../model/readers.hpp"
 #include "alula/config/format.hpp"
 #include "alula/config/names.hpp"
 #include "alula/kernel/sections.hpp"
 #include "mesh_generators.hpp"
-#include "../model/readers.hpp"
 
 using nlohmann::json;
 

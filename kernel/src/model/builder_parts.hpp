@@ -23,7 +23,6 @@ namespace alula::kernel::detail {
   throw config::ConfigError(file, ptr, m);
 }
 
-
 // Node labels, node sets and drives as the parameter validator sees them.
 class ModelResolver : public config::Resolver {
  public:

@@ -102,8 +102,6 @@ void create_over_elements(Model& m, const TypeEntry& entry, const json& obj,
   }
 }
 
-
-
 // The node set a generating key ("for_each_node", "along") names, with its name, or an
 // error at <ptr>/<key>: not a string; a mesh or a node named instead of a set (saying
 // what to give: if_node for a node); an unknown name (with a suggestion).
@@ -271,6 +269,5 @@ std::string for_each_node_parameter(const alula_type_decl& d) {
   }
   return required == 1 ? key : std::string();
 }
-
 
 }  // namespace alula::kernel

@@ -57,7 +57,6 @@ void create_instance(Model& m, const Registry& registry, const json& obj,
   add_instance(m, *entry, obj, ptr, sec.name, label);
 }
 
-
 }  // namespace
 
 // Creates an instance from validated values (pointers valid during the call) and adds
@@ -91,7 +90,8 @@ Instance& create_validated(Model& m, const TypeEntry& entry,
   inst->self = self;
   inst->info = info;
   inst->q_first = m.n_internal_total;
-  m.n_internal_total += static_cast<std::size_t>(std::max<alula_index>(info.n_internal, 0));
+  m.n_internal_total +=
+      static_cast<std::size_t>(std::max<alula_index>(info.n_internal, 0));
   Instance* raw = inst.get();
   m.by_label[raw->label] = raw;
   m.instances.push_back(std::move(inst));
@@ -115,7 +115,6 @@ Instance& create_validated(Model& m, const TypeEntry& entry,
     bad("a malformed sparsity pattern");
   return *raw;
 }
-
 
 void read_instances(const json& root, Model& m, const Registry& registry) {
   for (const auto& sec : kInstanceSections) {

@@ -40,8 +40,8 @@ Eigen::Matrix3d read_orientation(const json& j, const std::string& file,
   }
   if (keys == std::set<std::string>{"x", "y"}) {
     return frame_from_x_y(read_vec3(j["x"], file, ptr + "/x", c),
-                                  read_vec3(j["y"], file, ptr + "/y", c),
-                                  config::Where{file, ptr});
+                          read_vec3(j["y"], file, ptr + "/y", c),
+                          config::Where{file, ptr});
   }
   fail(file, ptr, expected);
 }
@@ -76,6 +76,5 @@ void read_nodes(const json& root, Model& m, ModelResolver& resolver) {
     m.nodes.push_back(std::move(n));
   }
 }
-
 
 }  // namespace alula::kernel::detail

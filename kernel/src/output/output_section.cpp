@@ -2,11 +2,11 @@
 // its quantity's traits (probes.cpp).
 #include <set>
 
+#include "../model/builder_parts.hpp"
 #include "alula/config/format.hpp"
 #include "alula/config/names.hpp"
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/error.hpp"
-#include "../model/builder_parts.hpp"
 
 using nlohmann::json;
 

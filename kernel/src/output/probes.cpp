@@ -23,8 +23,8 @@ Eigen::Vector3d displacement(const Probe& p, const ProbeContext& c) {
 }
 Eigen::Vector3d rotation_vector(const Probe& p, const ProbeContext& c) {
   const Eigen::Map<const Eigen::Matrix3d> R(node_of(c, p.node).R);
-  return so3::log(
-      Eigen::Matrix3d(R * c.model.nodes[static_cast<std::size_t>(p.node)].R0.transpose()));
+  return so3::log(Eigen::Matrix3d(
+      R * c.model.nodes[static_cast<std::size_t>(p.node)].R0.transpose()));
 }
 Eigen::Vector3d velocity(const Probe& p, const ProbeContext& c) {
   return Eigen::Map<const Eigen::Vector3d>(node_of(c, p.node).v);
@@ -57,7 +57,8 @@ void reaction(const Probe& p, const ProbeContext& c, Eigen::Vector3d& F,
     }
   }
 }
-Eigen::Vector3d in_frame(const Probe& p, const ProbeContext& c, const Eigen::Vector3d& v) {
+Eigen::Vector3d in_frame(const Probe& p, const ProbeContext& c,
+                         const Eigen::Vector3d& v) {
   if (p.frame < 0) return v;
   const Eigen::Map<const Eigen::Matrix3d> R(node_of(c, p.frame).R);
   return R.transpose() * v;
@@ -169,10 +170,12 @@ const std::vector<ProbeKind>& probe_kinds() {
   static const std::vector<ProbeKind> table = [] {
     std::vector<ProbeKind> t;
     t.push_back(node_kind("position", "node position", &position));
-    t.push_back(node_kind("displacement", "node position minus reference", &displacement));
+    t.push_back(
+        node_kind("displacement", "node position minus reference", &displacement));
     t.push_back(node_kind("rotation_vector", "log(R R0^T), global", &rotation_vector));
     t.push_back(node_kind("velocity", "node velocity", &velocity));
-    t.push_back(node_kind("angular_velocity", "node angular velocity", &angular_velocity));
+    t.push_back(
+        node_kind("angular_velocity", "node angular velocity", &angular_velocity));
     for (auto [name, fn] : {std::pair{"kinetic_energy", &kinetic_energy},
                             std::pair{"potential_energy", &potential_energy},
                             std::pair{"total_energy", &total_energy}}) {
@@ -180,7 +183,8 @@ const std::vector<ProbeKind>& probe_kinds() {
       k.summed = true;
       t.push_back(std::move(k));
     }
-    t.push_back(scalar_kind("constraint_violation", "the largest |g| over all constraints",
+    t.push_back(scalar_kind("constraint_violation",
+                            "the largest |g| over all constraints",
                             &constraint_violation));
     {
       ProbeKind k = scalar_kind("time", "the time t", &time);
@@ -221,7 +225,8 @@ const ProbeKind* find_probe_kind(std::string_view name) {
 const ParamSpec& probe_spec() {
   static const ParamSpec spec = [] {
     std::string choices;
-    for (const ProbeKind& k : probe_kinds()) choices += (choices.empty() ? "" : "|") + k.name;
+    for (const ProbeKind& k : probe_kinds())
+      choices += (choices.empty() ? "" : "|") + k.name;
     ParamSpec p;
     p.string("name", "column name in the probe CSV");
     p.node("node", "node to probe (node quantities)").optional();

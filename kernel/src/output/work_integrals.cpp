@@ -12,7 +12,8 @@ void WorkIntegrals::start(const Model& m, const State& s) {
   const EvaluationScope scope(m, s);
   integrals_.assign(probes_->size(), Integral{});
   for (std::size_t k = 0; k < probes_->size(); ++k)
-    if (is_work((*probes_)[k])) integrals_[k] = {0.0, probe_power((*probes_)[k], m, s), s.t};
+    if (is_work((*probes_)[k]))
+      integrals_[k] = {0.0, probe_power((*probes_)[k], m, s), s.t};
 }
 
 void WorkIntegrals::commit(const Model& m, const State& s) {

@@ -40,7 +40,8 @@ struct LocalWriter {
 
 }  // namespace
 
-Assembler::Assembler(const Model& m, const DofMap& d, BlockFilter filter) : m_(m), dofs_(d) {
+Assembler::Assembler(const Model& m, const DofMap& d, BlockFilter filter)
+    : m_(m), dofs_(d) {
   build_blocks(filter);
   build_pattern();
   // Level-0 blocks of concurrent types may be evaluated in parallel: each has its own

@@ -1,5 +1,6 @@
-// Calling one instance's hooks through the C boundary with the model's current state,
-// turning a non-OK status into an error that names the instance.
+// Calling one instance's hooks through the C boundary at a given state (the caller binds
+// it with an EvaluationScope for the host services), turning a non-OK status into an
+// error that names the instance.
 #pragma once
 
 #include <Eigen/Core>

@@ -52,9 +52,9 @@ struct ProbeContext {
 
 struct ProbeKind {
   std::string name;
-  std::string doc;        // one clause for the declaration's doc
-  bool node = false;      // a node quantity: 3 components, needs "node"
-  bool summed = false;    // sums over instances ("instances" selects them)
+  std::string doc;      // one clause for the declaration's doc
+  bool node = false;    // a node quantity: 3 components, needs "node"
+  bool summed = false;  // sums over instances ("instances" selects them)
   bool dynamic_only = false;
   bool takes_about = false;
   bool takes_frame = false;

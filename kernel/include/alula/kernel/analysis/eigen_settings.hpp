@@ -9,9 +9,9 @@ struct EigenSettings {
   enum class About { Reference, Static };
   static constexpr const char* kAboutNames[] = {"reference", "static"};
 
-  int modes = 10;                 // number of lowest modes reported
+  int modes = 10;  // number of lowest modes reported
   About about = About::Reference;
-  int steps = 10;                 // about static: load increments of the static solve
+  int steps = 10;  // about static: load increments of the static solve
 
   static void declare(ParamSpec& p);
   static EigenSettings from(const Params& p);

@@ -12,12 +12,12 @@ struct StaticSettings {
   enum class Path { Load, ArcLength, Displacement };
   static constexpr const char* kPathNames[] = {"load", "arc_length", "displacement"};
 
-  int steps = 10;            // initial number of equal load increments
-  int max_iterations = 25;   // Newton iterations per load step
-  int max_cutbacks = 10;     // halvings of a failed increment before giving up
+  int steps = 10;           // initial number of equal load increments
+  int max_iterations = 25;  // Newton iterations per load step
+  int max_cutbacks = 10;    // halvings of a failed increment before giving up
   double residual_tolerance = 1e-9;
   double increment_tolerance = 1e-9;
-  bool predictor = true;     // tangent (Euler) predictor at each new load increment
+  bool predictor = true;  // tangent (Euler) predictor at each new load increment
   Path path = Path::Load;
   int target_iterations = 5;      // arc length: Newton iterations a step aims at
   double max_increment = 1000.0;  // arc length: largest increment / the first

@@ -7,13 +7,15 @@
 // instances, and the type is serial (concurrent = false), so within one pass of the
 // assembler, the commit loop or the output the owner (declared first in the config)
 // has published before the observer reads. A mismatch is a fatal error naming the hook.
-// On destruction each instance writes how many checks passed per hook to "report".
+// On destruction each instance writes to "report" how many checks passed per hook and
+// the load parameters its residual was evaluated at.
 #include <alula/sdk.hpp>
 
 #include <bit>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 
 namespace {
@@ -66,6 +68,8 @@ class HostIterate {
     if (report_.empty()) return;
     std::ofstream o(report_);
     for (const auto& [hook, n] : counts_) o << hook << " " << n << "\n";
+    o.precision(17);
+    for (double l : residual_lambdas_) o << "residual_lambda " << l << "\n";
   }
 
   alula::InstanceInfo info() const {
@@ -76,7 +80,10 @@ class HostIterate {
     return i;
   }
 
-  void residual(const alula::Eval& e, std::span<double>) const { check(e, "residual"); }
+  void residual(const alula::Eval& e, std::span<double>) const {
+    check(e, "residual");
+    residual_lambdas_.insert(e.lambda);
+  }
   void jacobian(const alula::Eval& e, double, double,
                 const alula::JacobianWriter&) const {
     check(e, "jacobian");
@@ -120,6 +127,7 @@ class HostIterate {
   alula_index node_, observe_;
   std::string report_;
   mutable std::map<std::string, long> counts_;
+  mutable std::set<double> residual_lambdas_;  // the lambdas residuals were asked at
 };
 
 }  // namespace

@@ -7,7 +7,7 @@
 // static residual-tolerance test (tests/validation/test_static_convergence.cpp) needs
 // exactly that. Declared ALULA_FLAG_APPROXIMATE_JACOBIAN: the conformance harness skips
 // its exactness checks and keeps the others.
-#include <alula/sdk.hpp>
+#include "axial_spring.hpp"
 
 namespace {
 
@@ -49,25 +49,14 @@ class ScaledJacobianSpring {
     return i;
   }
   void residual(const alula::Eval& e, std::span<double> f) const {
-    const alula::Vec3 d = e.nodes[1].x - e.nodes[0].x;
-    const double l = d.norm();
-    if (!(l > 0.0)) throw alula::Recoverable("spring collapsed to zero length");
-    const alula::Vec3 F = k_ * (l - L0_) * d / l;
-    alula::map3(f, alula::row_of(0, 0)) -= F;
-    alula::map3(f, alula::row_of(1, 0)) += F;
+    if (!((e.nodes[1].x - e.nodes[0].x).norm() > 0.0))
+      throw alula::Recoverable("spring collapsed to zero length");
+    alula_test::add_spring_rows(f, alula_test::axial_spring(e, k_, L0_).F);
   }
   // The example spring's exact position block K (damping zero), times s.
   void jacobian(const alula::Eval& e, double alpha, double,
                 const alula::JacobianWriter& jw) const {
-    const alula::Vec3 d = e.nodes[1].x - e.nodes[0].x;
-    const double l = d.norm();
-    const alula::Vec3 u = d / l;
-    const alula::Mat3 P = (alula::Mat3::Identity() - u * u.transpose()) / l;
-    const alula::Mat3 K = s_ * (k_ * u * u.transpose() + k_ * (l - L0_) * P);
-    for (int r = 0; r < 2; ++r)
-      for (int c = 0; c < 2; ++c)
-        jw.add_block(alula::row_of(r, 0), alula::col_of(c, alula::kColX),
-                     ((r == c) ? alpha : -alpha) * K);
+    alula_test::add_spring_block(jw, alpha, s_ * alula_test::axial_spring(e, k_, L0_).K);
   }
   alula::Energy energy(const alula::Eval& e) const {
     const double stretch = (e.nodes[1].x - e.nodes[0].x).norm() - L0_;

@@ -1,7 +1,7 @@
 // Test plugin: the example spring with one deliberately wrong Jacobian entry (rows of
 // node 1's force y, column of node 0's position x: 5 % of the stiffness too much). The
 // conformance harness must name that block and DOF; everything else is right.
-#include <alula/sdk.hpp>
+#include "axial_spring.hpp"
 
 namespace {
 
@@ -32,23 +32,11 @@ class WrongJacobianSpring {
     return i;
   }
   void residual(const alula::Eval& e, std::span<double> f) const {
-    const alula::Vec3 d = e.nodes[1].x - e.nodes[0].x;
-    const double l = d.norm();
-    const alula::Vec3 F = k_ * (l - L0_) * d / l;
-    alula::map3(f, alula::row_of(0, 0)) -= F;
-    alula::map3(f, alula::row_of(1, 0)) += F;
+    alula_test::add_spring_rows(f, alula_test::axial_spring(e, k_, L0_).F);
   }
   void jacobian(const alula::Eval& e, double alpha, double,
                 const alula::JacobianWriter& jw) const {
-    const alula::Vec3 d = e.nodes[1].x - e.nodes[0].x;
-    const double l = d.norm();
-    const alula::Vec3 u = d / l;
-    const alula::Mat3 P = (alula::Mat3::Identity() - u * u.transpose()) / l;
-    const alula::Mat3 K = k_ * u * u.transpose() + k_ * (l - L0_) * P;
-    for (int r = 0; r < 2; ++r)
-      for (int c = 0; c < 2; ++c)
-        jw.add_block(alula::row_of(r, 0), alula::col_of(c, alula::kColX),
-                     ((r == c) ? alpha : -alpha) * K);
+    alula_test::add_spring_block(jw, alpha, alula_test::axial_spring(e, k_, L0_).K);
     jw.add(alula::row_of(1, 1), alula::col_of(0, alula::kColX), alpha * 0.05 * k_);
   }
 

@@ -17,7 +17,7 @@ AnalysisResult run_analysis(BuiltModel& b, const std::filesystem::path& dir) {
 }
 
 AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
-  Model& m = *b.model;
+  const Model& m = *b.model;
   AnalysisResult r;
   const CheckSettings& settings = b.analysis.get<CheckSettings>();
   State st = m.reference_state();

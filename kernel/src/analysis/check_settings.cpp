@@ -10,7 +10,8 @@ void CheckSettings::declare(ParamSpec& p) {
       .range(0.0, 1.0);
 }
 
-CheckSettings CheckSettings::from(const Params& p) {
+CheckSettings CheckSettings::from(const Params& p, const std::string&,
+                                  const std::string&) {
   CheckSettings s;
   s.time = p.real("time");
   s.lambda = p.real("lambda");

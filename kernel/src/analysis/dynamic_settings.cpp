@@ -54,7 +54,8 @@ void DynamicSettings::declare(ParamSpec& p) {
       .range(0, 1e9);
 }
 
-DynamicSettings DynamicSettings::from(const Params& p) {
+DynamicSettings DynamicSettings::from(const Params& p, const std::string&,
+                                      const std::string&) {
   DynamicSettings s;
   s.t_end = p.real("t_end");
   s.formulation = static_cast<Formulation>(p.choice_index("formulation"));

@@ -65,7 +65,7 @@ Eigen::MatrixXd condense(const Eigen::MatrixXd& K, const std::vector<int>& keep,
 AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   AnalysisResult r;
   const auto t0 = std::chrono::steady_clock::now();
-  Model& m = *b.model;
+  const Model& m = *b.model;
   const EigenSettings& settings = b.analysis.get<EigenSettings>();
   const int modes = settings.modes;
   const bool prestressed = settings.about == EigenSettings::About::Static;

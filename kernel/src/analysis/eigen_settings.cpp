@@ -17,7 +17,8 @@ void EigenSettings::declare(ParamSpec& p) {
       .range(1, 1e6);
 }
 
-EigenSettings EigenSettings::from(const Params& p) {
+EigenSettings EigenSettings::from(const Params& p, const std::string&,
+                                  const std::string&) {
   EigenSettings s;
   s.modes = static_cast<int>(p.integer("modes"));
   s.about = static_cast<About>(p.choice_index("about"));

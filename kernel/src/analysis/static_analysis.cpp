@@ -40,17 +40,10 @@ class StaticSolver {
         J_(A_.nnz()),
         dF_(A_.n()),
         rec_(dir, b, "lambda", 0.0, 1.0),
-        s_(settings),
-        steps_(settings.steps),
-        max_it_(settings.max_iterations),
-        max_cut_(settings.max_cutbacks),
-        tol_r_(settings.residual_tolerance),
-        tol_i_(settings.increment_tolerance),
-        path_(settings.path_name()) {
+        s_(settings) {
     if (s_.path == StaticSettings::Path::Displacement) {
       const auto id = static_cast<std::size_t>(s_.control_node);
       control_dof_ = dofs_.nodes[id].x + s_.control_component;
-      control_value_ = s_.control_value;
     }
     L_ = m_.reference_size();
   }
@@ -67,8 +60,8 @@ class StaticSolver {
       load_scale(0.0);
       if (!newton(0.0)) return fail(r, "no equilibrium at lambda = 0", 0.0);
       accept(0.0);
-      if (path_ != "load") return follow_path(r, t0);
-      double lambda = 0.0, dl = 1.0 / steps_, dl_max = dl;
+      if (s_.path != StaticSettings::Path::Load) return follow_path(r, t0);
+      double lambda = 0.0, dl = 1.0 / s_.steps, dl_max = dl;
       int cutbacks = 0;
       while (lambda < 1.0) {
         const double target = (lambda + dl >= 1.0 - 1e-12) ? 1.0 : lambda + dl;
@@ -97,9 +90,10 @@ class StaticSolver {
           dl *= 0.5;
           log().debug("static: no convergence from lambda {} to {}; cut back to {}",
                       lambda, target, dl);
-          if (cutbacks_in_row_ > max_cut_)
+          if (cutbacks_in_row_ > s_.max_cutbacks)
             return fail(r,
-                        "Newton failed to converge after " + std::to_string(max_cut_) +
+                        "Newton failed to converge after " +
+                            std::to_string(s_.max_cutbacks) +
                             " cut-backs: " + last_failure_,
                         lambda);
         }
@@ -228,7 +222,7 @@ class StaticSolver {
     dl_total = dl;
     apply_static_increment(dofs_, m_, Dy.data(), 1.0, y_);
     lambda += dl;
-    for (int it = 1; it <= max_it_; ++it) {
+    for (int it = 1; it <= s_.max_iterations; ++it) {
       y_.lambda = lambda;
       A_.residual(y_, ctx(), F_.data());
       const double rn = F_.lpNorm<Eigen::Infinity>();
@@ -265,8 +259,9 @@ class StaticSolver {
         log().info(
             "static {} lambda = {:.6g} iteration {}: |F|_inf = {:.3e} (scale {:.3e}), "
             "|dy|_inf = {:.3e}, dlambda = {:.3e}",
-            path_, lambda, it, rn, F_scale_, d.lpNorm<Eigen::Infinity>(), ddl);
-      if (converged(rn, d) && std::abs(ddl) <= tol_i_ * (1.0 + std::abs(lambda))) {
+            s_.path_name(), lambda, it, rn, F_scale_, d.lpNorm<Eigen::Infinity>(), ddl);
+      if (converged(rn, d) &&
+          std::abs(ddl) <= s_.increment_tolerance * (1.0 + std::abs(lambda))) {
         last_iterations_ = it;
         accepted_residual_ = rn;
         return true;
@@ -276,7 +271,8 @@ class StaticSolver {
         return false;
       }
     }
-    last_failure_ = "no convergence in " + std::to_string(max_it_) + " iterations";
+    last_failure_ =
+        "no convergence in " + std::to_string(s_.max_iterations) + " iterations";
     return false;
   }
 
@@ -291,9 +287,9 @@ class StaticSolver {
     if (arc) {
       Eigen::VectorXd b(A_.n());
       if (!tangent(0.0, b)) return fail(r, "singular tangent at lambda = 0", 0.0);
-      ds = std::sqrt(wnorm2(b)) / steps_;
+      ds = std::sqrt(wnorm2(b)) / s_.steps;
     } else {
-      ds = control_value_ / steps_;
+      ds = s_.control_value / s_.steps;
     }
     // Arc length: a bound against runaway growth (default), or a sampling density.
     const double ds_max = (arc ? s_.max_increment : 1000.0) * std::abs(ds);
@@ -330,10 +326,11 @@ class StaticSolver {
         ++cutbacks_in_row_;
         ds *= 0.5;
         log().debug("static {}: step from lambda {} failed ({}); increment halved to {}",
-                    path_, lambda0, last_failure_, ds);
-        if (cutbacks_in_row_ > max_cut_)
+                    s_.path_name(), lambda0, last_failure_, ds);
+        if (cutbacks_in_row_ > s_.max_cutbacks)
           return fail(r,
-                      path_ + " step failed after " + std::to_string(max_cut_) +
+                      std::string(s_.path_name()) + " step failed after " +
+                          std::to_string(s_.max_cutbacks) +
                           " cut-backs: " + last_failure_,
                       lambda);
         continue;
@@ -346,10 +343,10 @@ class StaticSolver {
       if (arc && lambda >= 1.0) break;
       if (!arc) {
         control_done += ds;
-        if (std::abs(control_done) >= std::abs(control_value_) * (1.0 - 1e-12)) break;
+        if (std::abs(control_done) >= std::abs(s_.control_value) * (1.0 - 1e-12)) break;
         // Last increment lands exactly on control_value.
         ds = std::copysign(
-            std::min(std::abs(ds), std::abs(control_value_ - control_done)), ds);
+            std::min(std::abs(ds), std::abs(s_.control_value - control_done)), ds);
         continue;
       }
       // Adapt the arc length to the Newton effort of this step.
@@ -360,7 +357,7 @@ class StaticSolver {
     if (steps_done_ >= s_.max_steps && lambda < 1.0 && arc)
       return fail(r, "max_steps reached before lambda = 1", lambda);
     r.statistics = statistics(cutbacks, t0);
-    r.statistics["path"] = path_;
+    r.statistics["path"] = s_.path_name();
     rec_.done();
     r.final_probes = rec_.final_values();
     return r;
@@ -439,18 +436,19 @@ class StaticSolver {
       const double di = std::abs(d[i]);
       switch (dofs_.kind[static_cast<std::size_t>(i)]) {
         case DofKind::Position:
-          if (di > tol_i_ * L_) return false;
+          if (di > s_.increment_tolerance * L_) return false;
           break;
         case DofKind::Rotation:
-          if (di > tol_i_) return false;
+          if (di > s_.increment_tolerance) return false;
           break;
         case DofKind::Multiplier:  // a force: relative to itself and the load scale
-          if (di > tol_i_ * (std::abs(internal_value(i)) + F_scale_) + roundoff_floor_)
+          if (di > s_.increment_tolerance * (std::abs(internal_value(i)) + F_scale_) +
+                       roundoff_floor_)
             return false;
           break;
         default:  // internal unknowns: relative to themselves and their declared scale
-          if (di > tol_i_ * (std::abs(internal_value(i)) +
-                             dofs_.scale[static_cast<std::size_t>(i)]))
+          if (di > s_.increment_tolerance * (std::abs(internal_value(i)) +
+                                             dofs_.scale[static_cast<std::size_t>(i)]))
             return false;
       }
     }
@@ -459,7 +457,8 @@ class StaticSolver {
 
   // The convergence test of one Newton iteration (residual norm rn, increment d).
   bool converged(double rn, const Eigen::VectorXd& d) const {
-    return rn <= std::max(tol_r_ * F_scale_, roundoff_floor_) && converged_increment(d);
+    return rn <= std::max(s_.residual_tolerance * F_scale_, roundoff_floor_) &&
+           converged_increment(d);
   }
 
   double internal_value(alula_index g) const {
@@ -487,7 +486,7 @@ class StaticSolver {
   bool newton_iterations(double lambda) {
     y_.lambda = lambda;
     Eigen::VectorXd d(A_.n());
-    for (int it = 1; it <= max_it_; ++it) {
+    for (int it = 1; it <= s_.max_iterations; ++it) {
       A_.residual(y_, ctx(), F_.data());
       const double rn = F_.lpNorm<Eigen::Infinity>();
       if (!factor()) return false;
@@ -515,7 +514,8 @@ class StaticSolver {
         return false;
       }
     }
-    last_failure_ = "no convergence in " + std::to_string(max_it_) + " iterations";
+    last_failure_ =
+        "no convergence in " + std::to_string(s_.max_iterations) + " iterations";
     return false;
   }
 
@@ -534,15 +534,10 @@ class StaticSolver {
   Recorder rec_;
   const StaticSettings s_;
   State y_;  // the iterate: the point being converged, or the last accepted one
-  // Copies of the settings the iterations read most.
-  const int steps_, max_it_, max_cut_;
-  const double tol_r_, tol_i_;
-  const std::string path_;
   double L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
   double accepted_residual_ = 0.0;  // |F|_inf at the last convergence
   bool have_factor_ = false;
   alula_index control_dof_ = -1;
-  double control_value_ = 0.0;
   long iterations_ = 0, steps_done_ = 0;
   int last_iterations_ = 0, cutbacks_in_row_ = 0;
   std::string last_failure_;

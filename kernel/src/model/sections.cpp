@@ -1,7 +1,5 @@
 #include "alula/kernel/sections.hpp"
 
-#include <type_traits>
-
 namespace alula::kernel {
 
 const std::vector<std::string>& instance_reserved_keys() {
@@ -42,10 +40,7 @@ AnalysisType analysis_type(const char* name, const char* doc) {
   a.fill = [](const Params& v, const std::string& file,
               const std::string& pointer) -> AnalysisSettings {
     AnalysisSettings s;
-    if constexpr (std::is_same_v<Settings, StaticSettings>)
-      s.settings = Settings::from(v, file, pointer);
-    else
-      s.settings = Settings::from(v);
+    s.settings = Settings::from(v, file, pointer);
     return s;
   };
   return a;

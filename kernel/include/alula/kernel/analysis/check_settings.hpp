@@ -1,6 +1,8 @@
 // Settings of the "check" analysis (check_settings.cpp declares them).
 #pragma once
 
+#include <string>
+
 #include "alula/params.hpp"
 
 namespace alula::kernel {
@@ -10,7 +12,10 @@ struct CheckSettings {
   double lambda = 1.0;  // load parameter of the evaluation
 
   static void declare(ParamSpec& p);
-  static CheckSettings from(const Params& p);
+  // The same signature as every analysis' settings (the location is for errors of
+  // values that do not fit together; these have none).
+  static CheckSettings from(const Params& p, const std::string& file,
+                            const std::string& pointer);
 };
 
 }  // namespace alula::kernel

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include <string>
+
 #include "alula/params.hpp"
 
 namespace alula::kernel {
@@ -35,7 +37,10 @@ struct DynamicSettings {
   long jacobian_max_age = 0;  // 0: IDA's rule
 
   static void declare(ParamSpec& p);
-  static DynamicSettings from(const Params& p);
+  // The same signature as every analysis' settings (the location is for errors of
+  // values that do not fit together; these have none).
+  static DynamicSettings from(const Params& p, const std::string& file,
+                              const std::string& pointer);
 };
 
 }  // namespace alula::kernel

@@ -1,6 +1,8 @@
 // Settings of the "eigen" analysis (eigen_settings.cpp declares them).
 #pragma once
 
+#include <string>
+
 #include "alula/params.hpp"
 
 namespace alula::kernel {
@@ -14,7 +16,10 @@ struct EigenSettings {
   int steps = 10;  // about static: load increments of the static solve
 
   static void declare(ParamSpec& p);
-  static EigenSettings from(const Params& p);
+  // The same signature as every analysis' settings (the location is for errors of
+  // values that do not fit together; these have none).
+  static EigenSettings from(const Params& p, const std::string& file,
+                            const std::string& pointer);
 };
 
 }  // namespace alula::kernel

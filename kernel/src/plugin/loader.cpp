@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstddef>
 #include <cstring>
 #include <sstream>
 
@@ -17,8 +18,16 @@ namespace fs = std::filesystem;
 namespace alula::kernel {
 namespace {
 
-// Struct sizes of every ABI minor this kernel supports (index = minor).
-const alula_struct_sizes kSizesByMinor[] = {ALULA_STRUCT_SIZES_INIT};
+// Struct sizes of every ABI minor this kernel supports (index = minor). Minor 1
+// appended four hooks to the function table and changed nothing else.
+constexpr alula_struct_sizes sizes_of_minor_0() {
+  alula_struct_sizes s = ALULA_STRUCT_SIZES_INIT;
+  s.vtable = static_cast<uint32_t>(offsetof(alula_type_vtable, aero_loads_rates));
+  return s;
+}
+const alula_struct_sizes kSizesByMinor[] = {sizes_of_minor_0(), ALULA_STRUCT_SIZES_INIT};
+static_assert(sizeof(kSizesByMinor) / sizeof(kSizesByMinor[0]) == ALULA_ABI_MINOR + 1,
+              "one size table per supported minor");
 
 std::string sizes_text(const alula_struct_sizes& s) {
   std::ostringstream o;
@@ -51,6 +60,12 @@ fs::path exe_dir() {
 }
 
 }  // namespace
+
+alula_type_vtable widened_vtable(const alula_type_vtable& v, uint32_t minor) {
+  alula_type_vtable out{};
+  std::memcpy(&out, &v, kSizesByMinor[minor].vtable);
+  return out;
+}
 
 void check_manifest(const alula_manifest& m, const std::string& path) {
   const std::string who = "plugin " + path;
@@ -88,7 +103,7 @@ void check_manifest(const alula_manifest& m, const std::string& path) {
     const std::string tn = std::string(who) + ", type '" + t.name + "'";
     if (t.kind < ALULA_KIND_CONTRIBUTION || t.kind > ALULA_KIND_MAPPER)
       throw PluginError(tn + ": unknown kind " + std::to_string(t.kind));
-    const alula_type_vtable& v = *t.vtable;
+    const alula_type_vtable v = widened_vtable(*t.vtable, m.abi_minor);
     auto need = [&](const void* fn, const char* hook) {
       if (fn == nullptr)
         throw PluginError(tn + ": required hook '" + hook + "' is missing");
@@ -177,6 +192,13 @@ const LoadedPlugin& Loader::load(const fs::path& file) {
   lp->path = path;
   lp->handle = h;
   lp->manifest = m;
+  // The kernel calls every hook through its own copy of each function table, as large
+  // as this kernel's minor: the hooks a plugin of an older minor lacks read as NULL.
+  lp->types.assign(m->types, m->types + m->n_types);
+  for (auto& t : lp->types) {
+    lp->vtables.push_back(widened_vtable(*t.vtable, m->abi_minor));
+    t.vtable = &lp->vtables.back();
+  }
   const auto mine = split_tags(ALULA_TOOLCHAIN_TAGS);
   for (const auto& [k, v] : split_tags(m->toolchain)) {
     for (const auto& [k2, v2] : mine) {

@@ -20,9 +20,7 @@ const char* kind_name(int kind) {
 }
 
 void Registry::add(const LoadedPlugin& plugin) {
-  const alula_manifest& m = *plugin.manifest;
-  for (alula_index i = 0; i < m.n_types; ++i) {
-    const alula_type_decl& d = m.types[i];
+  for (const alula_type_decl& d : plugin.types) {
     auto it = types_.find(d.name);
     if (it != types_.end()) {
       if (it->second.plugin == &plugin) continue;

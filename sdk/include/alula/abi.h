@@ -1,5 +1,6 @@
 /*
- * Alula plugin boundary, ABI version 1.
+ * Alula plugin boundary, ABI version 1.1 (1.0 plus the hooks appended at the end of the
+ * function table; see "ABI 1.1" there).
  *
  * This is the only thing the kernel and a plugin share at run time. It is plain C:
  * raw arrays, opaque handles, function pointers and status codes. Nothing of std::,
@@ -58,7 +59,7 @@ extern "C" {
 #endif
 
 #define ALULA_ABI_MAJOR 1
-#define ALULA_ABI_MINOR 0
+#define ALULA_ABI_MINOR 1
 
 /* The name of the one symbol every plugin exports. */
 #define ALULA_ENTRY_POINT_NAME "alula_plugin_manifest"
@@ -316,9 +317,10 @@ typedef struct alula_host {
  *   aero model    create, destroy, aero_n_points, aero_reference_points, aero_loads
  *   mapper        create, destroy, mapper_build, mapper_apply, mapper_apply_transpose
  *
- * Side effects: residual, jacobian, output, energy, mass, aero_loads and the mapper
- * applications must not change the instance; commit, aero_advance, load_state and
- * mapper_build are the only hooks that may. */
+ * Side effects: residual, jacobian, output, energy, mass, aero_loads, aero_loads_rates,
+ * aero_jacobian, next_event and the mapper applications must not change the instance;
+ * commit, event, aero_advance, load_state and mapper_build are the only hooks that
+ * may. */
 typedef struct alula_type_vtable {
   /* lifecycle */
   alula_status (*create)(const alula_host* host, const alula_param_value* params,
@@ -391,6 +393,39 @@ typedef struct alula_type_vtable {
                               alula_index* offsets, alula_index* connectivity,
                               int32_t* cell_types, alula_real* cell_values,
                               alula_message* msg);
+
+  /* ---------------------------------------------------------------- ABI 1.1
+   * Appended; a plugin of minor 0 has none of them (the kernel reads them as NULL). */
+
+  /* aerodynamic model: loads f (3 per point, global) for point positions x, velocities
+   * v and accelerations a (3 per point each), which the unsteady (added-mass) term
+   * rho A n dGamma/dt needs. aero_loads is the same evaluation with a = 0. Must not
+   * change what any later evaluation returns (an output-only record of the last
+   * evaluation is allowed, see aero model outputs in docs/abi.md). */
+  alula_status (*aero_loads_rates)(void* self, alula_real t, const alula_real* x,
+                                   const alula_real* v, const alula_real* a,
+                                   alula_real* f, alula_message* msg);
+  /* Jacobian of those loads with the wake frozen (as between two events), added
+   * through jw in point numbering: row 3 p + c is component c of the load on point p;
+   * column 3 q + c' holds alpha dF/dx_q,c' and column 3 n + 3 q + c' holds
+   * alpha dF/dv_q,c' + beta dF/da_q,c' (n points). The instance's
+   * ALULA_FLAG_APPROXIMATE_JACOBIAN covers this hook too. */
+  alula_status (*aero_jacobian)(void* self, alula_real t, const alula_real* x,
+                                const alula_real* v, const alula_real* a,
+                                alula_real alpha, alula_real beta,
+                                const alula_jacobian_writer* jw, alula_message* msg);
+
+  /* events (any kind): the first time strictly after t at which the instance needs an
+   * accepted step to end (its own time grid, e.g. n dt from an integer n, never an
+   * accumulated sum), or HUGE_VAL for none. Dynamic analyses only. The kernel merges
+   * these with its output times (times closer than 1e-9 of the run's length are one)
+   * and ends IDA steps on them. */
+  alula_status (*next_event)(void* self, alula_real t, alula_real* t_event,
+                             alula_message* msg);
+  /* the accepted step just reached a time this instance named by next_event (called
+   * after the output rows of that time and after commit), and once at the start of the
+   * run with the consistent initial state; may change the instance, like commit. */
+  alula_status (*event)(void* self, const alula_eval* ev, alula_message* msg);
 } alula_type_vtable;
 
 /* ------------------------------------------------------------------- manifest */

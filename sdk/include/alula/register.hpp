@@ -31,8 +31,17 @@
 // exact Jacobian (alula/ad_jacobian.hpp).
 // Aerodynamic models implement
 //   std::size_t n_points() const; void reference_points(std::span<double>) const;
+//   and one of
 //   void loads(double t, std::span<const double> x, std::span<const double> v,
-//              std::span<double> f) const;  and optionally  void advance(t, x, v);
+//              std::span<double> f) const;                       (ABI 1.0: aero_loads)
+//   void loads(double t, std::span<const double> x, std::span<const double> v,
+//              std::span<const double> a, std::span<double> f) const;
+//                                   (ABI 1.1: aero_loads_rates, and aero_loads with a = 0)
+//   and optionally  void advance(t, x, v);  and (ABI 1.1)
+//   void jacobian(double t, x, v, a, double alpha, double beta,
+//                 const JacobianWriter&) const;                  (aero_jacobian)
+// Any kind may name event times (ABI 1.1):
+//   double next_event(double t) const;  void event(const Eval&);
 // mappers implement
 //   void build(std::span<const double> x_s, std::span<const double> x_a);
 //   std::size_t n_support() const; std::size_t n_target() const;
@@ -131,6 +140,28 @@ concept HasInfo = requires(const T& t) {
 template <class T>
 concept HasAdvance = requires(T& t, std::span<const double> x) {
   t.advance(0.0, x, x);
+};
+template <class T>
+concept HasLoads = requires(const T& t, std::span<const double> x, std::span<double> f) {
+  t.loads(0.0, x, x, f);
+};
+template <class T>
+concept HasLoadsRates =
+    requires(const T& t, std::span<const double> x, std::span<double> f) {
+  t.loads(0.0, x, x, x, f);
+};
+template <class T>
+concept HasAeroJacobian =
+    requires(const T& t, std::span<const double> x, const JacobianWriter& jw) {
+  t.jacobian(0.0, x, x, x, 1.0, 0.0, jw);
+};
+template <class T>
+concept HasNextEvent = requires(const T& t) {
+  { t.next_event(0.0) } -> std::convertible_to<double>;
+};
+template <class T>
+concept HasEvent = requires(T& t, const Eval& e) {
+  t.event(e);
 };
 template <class T>
 concept HasWeights = requires(const T& t, const JacobianWriter& jw) {
@@ -356,8 +387,38 @@ struct Adapter {
                                  const alula_real* v, alula_real* f, alula_message* msg) {
     return guard(msg, [&] {
       const std::size_t n = 3 * points(self);
+      if constexpr (HasLoads<T>) {
+        holder<T>(self)->obj->loads(t, std::span<const double>(x, n),
+                                    std::span<const double>(v, n),
+                                    std::span<double>(f, n));
+      } else {
+        const std::vector<double> zero(n, 0.0);
+        holder<T>(self)->obj->loads(t, std::span<const double>(x, n),
+                                    std::span<const double>(v, n),
+                                    std::span<const double>(zero), std::span<double>(f, n));
+      }
+    });
+  }
+  static alula_status aero_loads_rates(void* self, alula_real t, const alula_real* x,
+                                       const alula_real* v, const alula_real* a,
+                                       alula_real* f, alula_message* msg) {
+    return guard(msg, [&] {
+      const std::size_t n = 3 * points(self);
       holder<T>(self)->obj->loads(t, std::span<const double>(x, n),
-                                  std::span<const double>(v, n), std::span<double>(f, n));
+                                  std::span<const double>(v, n),
+                                  std::span<const double>(a, n), std::span<double>(f, n));
+    });
+  }
+  static alula_status aero_jacobian(void* self, alula_real t, const alula_real* x,
+                                    const alula_real* v, const alula_real* a,
+                                    alula_real alpha, alula_real beta,
+                                    const alula_jacobian_writer* jw, alula_message* msg) {
+    return guard(msg, [&] {
+      const std::size_t n = 3 * points(self);
+      holder<T>(self)->obj->jacobian(t, std::span<const double>(x, n),
+                                     std::span<const double>(v, n),
+                                     std::span<const double>(a, n), alpha, beta,
+                                     JacobianWriter(jw));
     });
   }
   static alula_status aero_advance(void* self, alula_real t, const alula_real* x,
@@ -398,6 +459,18 @@ struct Adapter {
   static alula_status mapper_weights(void* self, const alula_jacobian_writer* jw,
                                      alula_message* msg) {
     return guard(msg, [&] { holder<T>(self)->obj->weights(JacobianWriter(jw)); });
+  }
+
+  // events
+  static alula_status next_event(void* self, alula_real t, alula_real* t_event,
+                                 alula_message* msg) {
+    return guard(msg, [&] { *t_event = holder<T>(self)->obj->next_event(t); });
+  }
+  static alula_status event(void* self, const alula_eval* ev, alula_message* msg) {
+    return guard(msg, [&] {
+      auto* h = holder<T>(self);
+      h->obj->event(h->view(ev));
+    });
   }
 
   static alula_status visual_size(void* self, const alula_eval*, alula_index* np,
@@ -447,6 +520,8 @@ struct Adapter {
     if constexpr (HasOutput<T>) v.output = &output;
     if constexpr (HasEnergy<T>) v.energy = &energy;
     if constexpr (HasMass<T>) v.mass = &mass;
+    if constexpr (HasNextEvent<T>) v.next_event = &next_event;
+    if constexpr (HasEvent<T>) v.event = &event;
     if constexpr (HasVisual<T>) {
       v.visual_size = &visual_size;
       v.visual_mesh = &visual_mesh;
@@ -456,6 +531,8 @@ struct Adapter {
         v.aero_n_points = &aero_n_points;
         v.aero_reference_points = &aero_reference_points;
         v.aero_loads = &aero_loads;
+        if constexpr (HasLoadsRates<T>) v.aero_loads_rates = &aero_loads_rates;
+        if constexpr (HasAeroJacobian<T>) v.aero_jacobian = &aero_jacobian;
         if constexpr (HasAdvance<T>) v.aero_advance = &aero_advance;
       }
     }

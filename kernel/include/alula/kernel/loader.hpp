@@ -5,6 +5,7 @@
 // function pointer or static of it can dangle while anything of it lives.
 #pragma once
 
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -18,8 +19,16 @@ struct LoadedPlugin {
   std::string path;  // canonical file that was loaded
   void* handle = nullptr;
   const alula_manifest* manifest = nullptr;
+  // The manifest's type declarations, each pointing at its function table widened to
+  // this kernel's minor (vtables). The kernel uses these, never manifest->types.
+  std::vector<alula_type_decl> types;
+  std::deque<alula_type_vtable> vtables;
   std::vector<std::string> warnings;  // toolchain differences (reported, not refused)
 };
+
+// A plugin's function table read as this kernel's: the first sizes[minor].vtable bytes
+// copied, the hooks appended by later minors NULL.
+alula_type_vtable widened_vtable(const alula_type_vtable& v, uint32_t minor);
 
 // Checks a manifest against this kernel; throws PluginError naming both sides.
 void check_manifest(const alula_manifest& m, const std::string& path);

@@ -21,3 +21,7 @@ alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PL
 alula_add_plugin(test_scaled_jacobian SOURCES scaled_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Host services report the evaluation's own state at every hook (test_host_iterate).
 alula_add_plugin(test_host_iterate SOURCES host_iterate.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# ABI 1.1 events: names event times and counts the calls (test_events.cpp).
+alula_add_plugin(test_event_counter SOURCES event_counter.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# A plugin of ABI 1.0 (minor 0) with poison after its function table (test_abi_minors.cpp).
+alula_add_plugin(test_abi_minor0 SOURCES abi_minor0.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

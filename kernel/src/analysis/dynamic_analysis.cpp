@@ -8,6 +8,12 @@
 //   index3  rows g = 0 scaled by cj; velocities and multipliers excluded from the error
 //           test.
 // Absolute tolerances per kind of unknown; the BDF order capped (max_order).
+//
+// Events (ABI 1.1 next_event, an aerodynamic model's time step): when an instance names
+// event times, every IDA step ends on the merged event and output times (IDA's stop
+// time, re-armed after each stop), output rows are exact states instead of
+// interpolations, and at each stop the order is: output rows, commit, event hooks.
+// Without events IDA steps freely to t_end and rows are interpolated, as before.
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -19,9 +25,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/analysis/error_test.hpp"
+#include "alula/kernel/analysis/event_schedule.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/aged_newton.hpp"
@@ -44,7 +53,11 @@ class DynamicSolver {
                     : Layout::DynamicGGL),
         dofs_(DofMap::build(m_, layout_)),
         A_(m_, dofs_),
-        rec_(dir, b, "t", 0.0, s_.t_end) {}
+        rec_(dir, b, "t", 0.0, s_.t_end),
+        events_(m_, s_.t_end),
+        refresh_outputs_(std::any_of(
+            m_.instances.begin(), m_.instances.end(),
+            [](const auto& i) { return i->kind() == ALULA_KIND_AERO_MODEL; })) {}
 
   ~DynamicSolver() {
     if (ida_ != nullptr) IDAFree(&ida_);
@@ -73,7 +86,9 @@ class DynamicSolver {
              {"acceleration_residual", ic.acceleration_residual},
              {"iterations", ic.iterations}};
       setup(t_end);
+      events_.start(m_, state_);
       rec_.start_time_integrals(state_);
+      refresh(state_, NV_DATA_S(y_), NV_DATA_S(yp_));
       rec_.write(state_, 0.0);
       double t = 0.0;
       const long max_steps = s_.max_steps;
@@ -82,6 +97,7 @@ class DynamicSolver {
         if (steps >= max_steps)
           return fail(
               r, "reached max_steps (" + std::to_string(max_steps) + ") before t_end", t);
+        arm_stop_time();
         const int flag = IDASolve(ida_, t_end, &t, y_, yp_, IDA_ONE_STEP);
         ++steps;
         if (flag < 0) {
@@ -89,17 +105,22 @@ class DynamicSolver {
           return fail(r, std::string("IDA ") + IDAGetReturnFlagName(flag) + ": " + why,
                       t);
         }
+        note_error_test_failures_after_event();
         output_until(t);
         note_largest_local_error();
         note_newton_matrix_condition();
         load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), state_);
         commit_instances(m_, state_, ALULA_ANALYSIS_DYNAMIC);
         rec_.commit_step(state_);
+        if (!events_.empty() && flag == IDA_TSTOP_RETURN &&
+            events_.reached(m_, state_) > 0)
+          IDAGetNumErrTestFails(ida_, &netf_at_event_);
         rec_.progress(t, steps);
       }
       rec_.done();
       if (rec_.rows() == 0 || last_output_ < t_end - 1e-12 * (1.0 + t_end)) {
         state_.t = t_end;
+        refresh(state_, NV_DATA_S(y_), NV_DATA_S(yp_));
         rec_.write(state_, t_end);
       }
     } catch (const HookError& e) {
@@ -148,6 +169,8 @@ class DynamicSolver {
             {"linear_solver_setups", nsetups},
             {"recoverable_failures", recoverable_failures_},
             {"step_size_set_by", step_size_set_by()},
+            {"events", events_.events_reached()},
+            {"error_test_failures_after_events", netf_after_events_},
             {"newton_matrix_rcond", newton_matrix_rcond()},
             {"last_order", order},
             {"last_step", h},
@@ -209,6 +232,37 @@ class DynamicSolver {
     for (std::size_t k = 0; k < largest_error_kind_.size(); ++k)
       if (largest_error_kind_[k] > 0) j[names[k]] = largest_error_kind_[k];
     return j;
+  }
+
+  // With events, IDA's stop time is the next merged event or output time, re-armed
+  // before every step (IDA clears it once reached).
+  void arm_stop_time() {
+    if (events_.empty()) return;
+    const double next_output =
+        b_.output.interval > 0.0 ? rec_.next() : std::numeric_limits<double>::infinity();
+    const double stop = events_.next_stop(next_output);
+    if (stop != armed_stop_) {
+      check(IDASetStopTime(ida_, stop), "IDASetStopTime");
+      armed_stop_ = stop;
+    }
+  }
+
+  // Error-test failures of the first step after an event (the aerodynamic state changes
+  // its rate there): summary.json statistics.error_test_failures_after_events.
+  void note_error_test_failures_after_event() {
+    if (netf_at_event_ < 0) return;
+    long netf = 0;
+    IDAGetNumErrTestFails(ida_, &netf);
+    netf_after_events_ += netf - netf_at_event_;
+    netf_at_event_ = -1;
+  }
+
+  // An aerodynamic model reports its most recent loads evaluation in its output fields,
+  // so before a row is written the residual is evaluated at the row's state.
+  void refresh(const State& s, const double* y, const double* yp) {
+    if (!refresh_outputs_) return;
+    scratch_.resize(static_cast<std::size_t>(A_.n()));
+    A_.residual(s, context(y, yp), scratch_.data());
   }
 
   void check(int flag, const char* what) {
@@ -281,17 +335,25 @@ class DynamicSolver {
     return c;
   }
 
+  // Rows due up to t: interpolated by IDA's polynomial, except with events, where
+  // every row time is a stop and the row is the step's end state (a time within the
+  // events' merge tolerance of t is written at t).
   void output_until(double t) {
-    while (rec_.next() <= t + 1e-12 * (1.0 + std::abs(t)) && b_.output.interval > 0.0) {
-      const double to = rec_.next();
+    const double tol =
+        events_.empty() ? 1e-12 * (1.0 + std::abs(t)) : events_.tolerance();
+    while (rec_.next() <= t + tol && b_.output.interval > 0.0) {
+      double to = rec_.next();
+      if (!events_.empty() && to >= t - tol) to = t;
       IDAGetDky(ida_, to, 0, ytmp_);
       IDAGetDky(ida_, to, 1, yptmp_);
       load_dynamic(dofs_, m_, to, NV_DATA_S(ytmp_), NV_DATA_S(yptmp_), out_);
+      refresh(out_, NV_DATA_S(ytmp_), NV_DATA_S(yptmp_));
       rec_.write(out_, to);
       last_output_ = to;
     }
     if (b_.output.interval <= 0.0) {
       load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), out_);
+      refresh(out_, NV_DATA_S(y_), NV_DATA_S(yp_));
       rec_.write(out_, t);
       last_output_ = t;
     }
@@ -359,6 +421,11 @@ class DynamicSolver {
   DofMap dofs_;
   Assembler A_;
   Recorder rec_;
+  EventSchedule events_;
+  const bool refresh_outputs_;  // an aerodynamic model is present
+  std::vector<double> scratch_;
+  double armed_stop_ = std::numeric_limits<double>::quiet_NaN();
+  long netf_at_event_ = -1, netf_after_events_ = 0;
   SUNContext sun_ = nullptr;
   N_Vector y_ = nullptr, yp_ = nullptr, id_ = nullptr, atol_ = nullptr, ytmp_ = nullptr,
            yptmp_ = nullptr;

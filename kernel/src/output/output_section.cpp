@@ -12,6 +12,81 @@ using nlohmann::json;
 
 namespace alula::kernel::detail {
 
+namespace {
+
+// A probe of quantity "output": the instance by label, one of its declared fields by
+// name, the node for a node field, and the component.
+void read_output_field(const Model& m, const std::string& ptr,
+                       const config::ResolvedParams& q, Probe& pr) {
+  const alula_param_value& label = value_named(q, "instance");
+  const alula_param_value& field = value_named(q, "field");
+  if (label.given == 0)
+    fail(m.file, ptr, "a probe of an output field needs \"instance\"");
+  if (field.given == 0) fail(m.file, ptr, "a probe of an output field needs \"field\"");
+  const Instance* inst = m.find_instance(label.text);
+  if (inst == nullptr)
+    fail(m.file, ptr + "/instance",
+         "no instance is labelled '" + std::string(label.text) + "'");
+  for (std::size_t k = 0; k < m.instances.size(); ++k)
+    if (m.instances[k].get() == inst) pr.instance = k;
+  std::string names;
+  std::size_t offset = 0;
+  const alula_output_decl* found = nullptr;
+  for (alula_index k = 0; k < inst->info.n_outputs; ++k) {
+    const alula_output_decl& o = inst->info.outputs[k];
+    names += (names.empty() ? "" : ", ") + std::string(o.name);
+    if (found == nullptr && std::string(o.name) == field.text) {
+      found = &o;
+      pr.field_offset = offset;
+    }
+    offset +=
+        static_cast<std::size_t>(o.n_components) *
+        (o.location == ALULA_OUTPUT_NODE ? static_cast<std::size_t>(inst->info.n_nodes)
+                                         : 1u);
+  }
+  if (found == nullptr)
+    fail(m.file, ptr + "/field",
+         inst->describe() + " declares no output field '" + field.text + "'" +
+             (names.empty() ? std::string(" (it declares none)")
+                            : "; it declares: " + names));
+  if (inst->vt().output == nullptr)
+    fail(m.file, ptr + "/instance",
+         inst->describe() + " declares output fields but has no output hook");
+  pr.field_components = found->n_components;
+  if (found->location == ALULA_OUTPUT_NODE) {
+    bool mine = false;
+    for (alula_index n = 0; n < inst->info.n_nodes; ++n)
+      mine |= inst->info.nodes[n] == pr.node;
+    if (pr.node < 0 || !mine)
+      fail(m.file, ptr + "/node",
+           "field '" + std::string(field.text) + "' of " + inst->describe() +
+               " is per node: \"node\" must name one of the instance's nodes");
+  } else if (pr.node >= 0) {
+    fail(m.file, ptr + "/node",
+         "field '" + std::string(field.text) +
+             "' is one value set per instance; give no \"node\"");
+  }
+  const alula_param_value& index = value_named(q, "index");
+  const int n = pr.field_components;
+  if (index.given != 0) {
+    if (index.integer < 0 || index.integer >= n)
+      fail(m.file, ptr + "/index",
+           "field '" + std::string(field.text) + "' has " + std::to_string(n) +
+               " components: index must be 0.." + std::to_string(n - 1));
+    pr.field_index = static_cast<int>(index.integer);
+    pr.component = "index";
+  } else if (pr.component == "x" || pr.component == "y" || pr.component == "z") {
+    const int c = pr.component[0] - 'x';
+    if (c >= n)
+      fail(m.file, ptr + "/component",
+           "field '" + std::string(field.text) + "' has " + std::to_string(n) +
+               " component(s): \"" + pr.component + "\" is not one of them");
+    pr.field_index = c;
+  }
+}
+
+}  // namespace
+
 OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
                            const std::string& analysis_type) {
   OutputSettings o;
@@ -42,10 +117,12 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
     if (pr.kind == nullptr) throw KernelError("internal: probe quantity without traits");
     const ProbeKind& kind = *pr.kind;
     const std::string& quantity = kind.name;
+    if (pr.node >= 0 && !kind.node && !kind.output_field)
+      fail(m.file, ptr + "/node", "a probe of " + quantity + " takes no \"node\"");
     if (kind.node && pr.node < 0)
       fail(m.file, ptr, "probe of " + quantity + " needs a \"node\"");
     pr.component = value_named(q, "component").text;
-    if (!kind.node) pr.component = "norm";  // a scalar: one column
+    if (!kind.node && !kind.output_field) pr.component = "norm";  // a scalar: one column
     pr.scale = value_named(q, "scale").real;
     pr.analysis =
         analysis_type == "dynamic" ? ALULA_ANALYSIS_DYNAMIC : ALULA_ANALYSIS_STATIC;
@@ -91,6 +168,16 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
             m.instances[k]->kind() == ALULA_KIND_CONTRIBUTION)
           pr.instances.push_back(k);
     }
+    if (kind.output_field)
+      read_output_field(m, ptr, q, pr);
+    else
+      for (const char* name : {"instance", "field", "index"})
+        if (value_named(q, name).given != 0)
+          fail(m.file, ptr + "/" + name,
+               "\"" + std::string(name) +
+                   "\" belongs to a probe of an output field; a "
+                   "probe of " +
+                   quantity + " takes none");
     if (!seen.insert(pr.name).second)
       fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");
     o.probes.push_back(std::move(pr));

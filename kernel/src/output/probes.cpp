@@ -1,6 +1,7 @@
 #include "alula/kernel/probes.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/evaluate.hpp"
@@ -129,6 +130,35 @@ double work(const Probe&, const ProbeContext& c) {
   return c.work != nullptr ? c.work->value(c.index, c.model, c.state) : 0.0;
 }
 
+// An instance's declared output field at the state (quantity "output"): the instance's
+// output hook, then the field's components (of the probed node for a node field).
+std::vector<double> output_field(const Probe& p, const ProbeContext& c) {
+  const Instance& inst = *c.model.instances[p.instance];
+  std::size_t total = 0;
+  for (alula_index k = 0; k < inst.info.n_outputs; ++k) {
+    const alula_output_decl& o = inst.info.outputs[k];
+    total +=
+        static_cast<std::size_t>(o.n_components) *
+        (o.location == ALULA_OUTPUT_NODE ? static_cast<std::size_t>(inst.info.n_nodes)
+                                         : 1u);
+  }
+  std::vector<double> all(total, 0.0);
+  const InstanceEvalInput in = gather(inst, c.state);
+  const alula_eval ev = in.eval(c.state.t, c.state.lambda, p.analysis, 0);
+  alula_message msg{};
+  check_hook(inst, inst.vt().output(inst.self, &ev, all.data(), &msg), msg, "output",
+             &c.state);
+  std::size_t first = p.field_offset;
+  if (p.node >= 0) {  // a node field: the probed node's slot
+    for (alula_index n = 0; n < inst.info.n_nodes; ++n)
+      if (inst.info.nodes[n] == p.node)
+        first +=
+            static_cast<std::size_t>(n) * static_cast<std::size_t>(p.field_components);
+  }
+  const auto begin = all.begin() + static_cast<std::ptrdiff_t>(first);
+  return std::vector<double>(begin, begin + p.field_components);
+}
+
 double instance_power(const Instance& inst, const State& s) {
   const InstanceEvalInput in = gather(inst, s);
   Eigen::VectorXd f;
@@ -211,9 +241,23 @@ const std::vector<ProbeKind>& probe_kinds() {
       k.contributions_by_default = true;
       t.push_back(std::move(k));
     }
+    {
+      ProbeKind k;
+      k.name = "output";
+      k.doc = "a declared output field of one instance";
+      k.output_field = true;
+      k.values = &output_field;
+      t.push_back(std::move(k));
+    }
     return t;
   }();
   return table;
+}
+
+std::size_t Probe::width() const {
+  if (component != "all") return 1;
+  if (kind->output_field) return static_cast<std::size_t>(field_components);
+  return kind->node ? 3 : 1;
 }
 
 const ProbeKind* find_probe_kind(std::string_view name) {
@@ -251,6 +295,14 @@ const ParamSpec& probe_spec() {
            "reaction_force and reaction_moment: the node whose frame gives the "
            "components; default global axes")
         .optional();
+    p.string("instance", "output: the label of the instance whose field is recorded")
+        .optional();
+    p.string("field", "output: the name of one of the instance's declared output fields")
+        .optional();
+    p.integer("index",
+              "output: the component of the field (0-based), instead of \"component\" "
+              "(x, y, z are 0, 1, 2; all: every component; norm: their norm)")
+        .optional();
     p.real("scale", "", "factor applied to every column (e.g. 1/L, or f for t*f)")
         .defaults(1.0);
     return p;
@@ -261,10 +313,13 @@ const ParamSpec& probe_spec() {
 std::vector<std::string> probe_columns(const std::vector<Probe>& probes) {
   std::vector<std::string> c;
   for (const auto& p : probes) {
-    if (p.component == "all") {
+    const std::size_t w = p.width();
+    if (w == 1) {
+      c.push_back(p.name);
+    } else if (w == 3) {
       for (const char* s : {"_x", "_y", "_z"}) c.push_back(p.name + s);
     } else {
-      c.push_back(p.name);
+      for (std::size_t k = 0; k < w; ++k) c.push_back(p.name + "_" + std::to_string(k));
     }
   }
   return c;
@@ -283,6 +338,19 @@ std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& 
   for (std::size_t k = 0; k < probes.size(); ++k) {
     const Probe& p = probes[k];
     const ProbeContext c{m, s, work, k};
+    if (p.kind->output_field) {
+      const std::vector<double> v = p.kind->values(p, c);
+      if (p.field_index >= 0) {
+        out.push_back(p.scale * v[static_cast<std::size_t>(p.field_index)]);
+      } else if (p.component == "all") {
+        for (double x : v) out.push_back(p.scale * x);
+      } else {
+        double n2 = 0.0;
+        for (double x : v) n2 += x * x;
+        out.push_back(p.scale * std::sqrt(n2));
+      }
+      continue;
+    }
     if (!p.kind->node) {
       out.push_back(p.scale * p.kind->scalar(p, c));
       continue;

@@ -36,7 +36,8 @@
 //              std::span<double> f) const;                       (ABI 1.0: aero_loads)
 //   void loads(double t, std::span<const double> x, std::span<const double> v,
 //              std::span<const double> a, std::span<double> f) const;
-//                                   (ABI 1.1: aero_loads_rates, and aero_loads with a = 0)
+//                                   (ABI 1.1: aero_loads_rates, and aero_loads with a =
+//                                   0)
 //   and optionally  void advance(t, x, v);  and (ABI 1.1)
 //   void jacobian(double t, x, v, a, double alpha, double beta,
 //                 const JacobianWriter&) const;                  (aero_jacobian)
@@ -146,13 +147,13 @@ concept HasLoads = requires(const T& t, std::span<const double> x, std::span<dou
   t.loads(0.0, x, x, f);
 };
 template <class T>
-concept HasLoadsRates =
-    requires(const T& t, std::span<const double> x, std::span<double> f) {
+concept HasLoadsRates = requires(const T& t, std::span<const double> x,
+                                 std::span<double> f) {
   t.loads(0.0, x, x, x, f);
 };
 template <class T>
-concept HasAeroJacobian =
-    requires(const T& t, std::span<const double> x, const JacobianWriter& jw) {
+concept HasAeroJacobian = requires(const T& t, std::span<const double> x,
+                                   const JacobianWriter& jw) {
   t.jacobian(0.0, x, x, x, 1.0, 0.0, jw);
 };
 template <class T>
@@ -393,9 +394,9 @@ struct Adapter {
                                     std::span<double>(f, n));
       } else {
         const std::vector<double> zero(n, 0.0);
-        holder<T>(self)->obj->loads(t, std::span<const double>(x, n),
-                                    std::span<const double>(v, n),
-                                    std::span<const double>(zero), std::span<double>(f, n));
+        holder<T>(self)->obj->loads(
+            t, std::span<const double>(x, n), std::span<const double>(v, n),
+            std::span<const double>(zero), std::span<double>(f, n));
       }
     });
   }
@@ -415,10 +416,9 @@ struct Adapter {
                                     const alula_jacobian_writer* jw, alula_message* msg) {
     return guard(msg, [&] {
       const std::size_t n = 3 * points(self);
-      holder<T>(self)->obj->jacobian(t, std::span<const double>(x, n),
-                                     std::span<const double>(v, n),
-                                     std::span<const double>(a, n), alpha, beta,
-                                     JacobianWriter(jw));
+      holder<T>(self)->obj->jacobian(
+          t, std::span<const double>(x, n), std::span<const double>(v, n),
+          std::span<const double>(a, n), alpha, beta, JacobianWriter(jw));
     });
   }
   static alula_status aero_advance(void* self, alula_real t, const alula_real* x,

@@ -38,6 +38,15 @@ struct Probe {
   alula_index about = -1;
   alula_index frame = -1;
   int analysis = 0;
+  // Output-field probes: the instance (index into Model::instances), where the field
+  // starts in the instance's output values, its components, and the one selected by
+  // "index" (-1: by "component").
+  std::size_t instance = 0;
+  std::size_t field_offset = 0;
+  int field_components = 0;
+  int field_index = -1;
+  // Columns this probe writes (1, 3 or field_components).
+  std::size_t width() const;
   const std::string& quantity() const;
 };
 
@@ -59,9 +68,12 @@ struct ProbeKind {
   bool takes_about = false;
   bool takes_frame = false;
   bool contributions_by_default = false;  // default selection: contributions only
+  bool output_field = false;  // an instance's declared output field (values below)
   // Node quantities: the vector (before scale and component); scalars: the value.
   Eigen::Vector3d (*vector)(const Probe&, const ProbeContext&) = nullptr;
   double (*scalar)(const Probe&, const ProbeContext&) = nullptr;
+  // Output fields: every component of the field.
+  std::vector<double> (*values)(const Probe&, const ProbeContext&) = nullptr;
 };
 
 // The table, in the order the docs list it.

@@ -21,3 +21,6 @@ alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PL
 alula_add_plugin(test_scaled_jacobian SOURCES scaled_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Host services report the evaluation's own state at every hook (test_host_iterate).
 alula_add_plugin(test_host_iterate SOURCES host_iterate.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# An analytic aerodynamic model (aero_coupling tests, aero-model conformance checks) and
+# its deliberately broken variants (one type each in the same plugin).
+alula_add_plugin(test_linear_aero SOURCES linear_aero.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

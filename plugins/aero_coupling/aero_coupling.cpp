@@ -1,0 +1,361 @@
+// aero_coupling: joins an aerodynamic model, a mapper and structural nodes (README.md has
+// the derivation). The model's points are carried by support points (each node and its
+// offsets, support_points.hpp) through the mapper, x_a = H s, built once on the
+// reference; the model's loads come back as f_s = H^T f_a and enter the node rows as
+// applied loads (minus signs, alula/abi.h):
+//     r_F,n = -sum_{k in n} f_s,k,     r_M,n = -sum_{k in n} d_k x f_s,k.
+// The wake advances only in `event` (at the model's event times, after commit, and
+// once at t0), never in the residual.
+//
+// Lazy state: find_instance is not valid inside create, so the peers are found, the
+// mapper built and every buffer sized at the first hook call after create (`ensure`,
+// mutable members). After that no hook allocates.
+#include <alula/sdk.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "peers.hpp"
+#include "support_points.hpp"
+
+namespace {
+
+using aero_coupling::AeroModelPeer;
+using aero_coupling::DenseSink;
+using aero_coupling::MapperPeer;
+using aero_coupling::skew;
+using aero_coupling::support_kinematics;
+using aero_coupling::support_variation;
+using alula::Mat3;
+using alula::Vec3;
+using Eigen::MatrixXd;
+
+class AeroCoupling {
+ public:
+  static constexpr const char* doc =
+      "Carries an aerodynamic model's points on structural nodes through a mapper "
+      "(support points: each node and its offsets moving with its rotation) and returns "
+      "its loads as node forces and moments by H^T (equal virtual work); advances the "
+      "model's wake at its event times.";
+  // Approximate: the model's aero_jacobian holds the wake frozen and may itself be
+  // approximate or absent (README.md, "Jacobian").
+  static constexpr uint32_t flags = ALULA_FLAG_APPROXIMATE_JACOBIAN;
+  // The model's own OpenMP region must not nest in the assembly's parallel loop.
+  static constexpr bool concurrent = false;
+  static constexpr const char* example =
+      R"({"model": "aero", "mapper": "map", "nodes": ["n0", "n1"], "offsets": "triad",
+          "offset_length": 0.1})";
+
+  static void declare(alula::ParamSpec& p) {
+    p.instance("model", "label of the aerodynamic model whose points are carried");
+    p.instance("mapper", "label of the mapper (built once on the reference)");
+    p.nodes("nodes", "structural nodes carrying the lattice (labels or a node set)");
+    p.choice("offsets", "triad|normal",
+             "offset points per node: triad x + R (l e_i), i = 1..3; normal x +- R (l "
+             "e_3) (shells, meshless mappers)")
+        .defaults("triad");
+    p.real("offset_length", "m",
+           "l; 0: a tenth of the diagonal of the nodes' reference bounding box (1 cm if "
+           "that is zero)")
+        .defaults(0.0)
+        .min(0.0);
+    p.drive("load_scale", "factor on the aerodynamic loads (ramps them in)")
+        .defaults("1");
+  }
+
+  AeroCoupling(const alula::Params& p, const alula::Host& host)
+      : host_(host),
+        model_label_(p.instance("model")),
+        mapper_label_(p.instance("mapper")),
+        scale_(p.drive("load_scale")) {
+    for (alula_index n : p.nodes("nodes")) nodes_.push_back(n);
+    if (nodes_.empty()) throw alula::Error("'nodes' must list at least one node");
+    for (std::size_t a = 0; a < nodes_.size(); ++a)
+      for (std::size_t b = a + 1; b < nodes_.size(); ++b)
+        if (nodes_[a] == nodes_[b])
+          throw alula::Error("node " + std::to_string(a) + " and node " +
+                             std::to_string(b) + " of 'nodes' are the same node");
+    Vec3 lo = Vec3::Constant(HUGE_VAL), hi = Vec3::Constant(-HUGE_VAL);
+    for (alula_index n : nodes_) {
+      Vec3 x0;
+      Mat3 R0;
+      host.reference(n, x0, R0);
+      x0_.push_back(x0);
+      R0_.push_back(R0);
+      lo = lo.cwiseMin(x0);
+      hi = hi.cwiseMax(x0);
+    }
+    double l = p.real("offset_length");
+    if (l == 0.0) {
+      const double diag = (hi - lo).norm();
+      l = diag > 0.0 ? 0.1 * diag : 0.01;
+    }
+    length_ = l;
+    offsets_ = aero_coupling::body_offsets(p.choice("offsets") == "triad", l);
+  }
+
+  alula::InstanceInfo info() const {
+    alula::InstanceInfo i;
+    i.nodes = nodes_;
+    i.cell_type = nodes_.size() == 1 ? ALULA_CELL_VERTEX : ALULA_CELL_NONE;
+    i.outputs = {{"force", "N", ALULA_OUTPUT_INSTANCE, 3},
+                 {"moment", "N m", ALULA_OUTPUT_INSTANCE, 3},
+                 {"power", "W", ALULA_OUTPUT_INSTANCE, 1}};
+    i.dense = true;  // every node couples with every other through the model
+    return i;
+  }
+
+  void residual(const alula::Eval& e, std::span<double> f) const {
+    loads_at(e);
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      const auto [F, M] = node_load(n);
+      for (int c = 0; c < 3; ++c) {
+        f[6 * n + static_cast<std::size_t>(c)] -= F[c];
+        f[6 * n + 3 + static_cast<std::size_t>(c)] -= M[c];
+      }
+    }
+  }
+
+  void jacobian(const alula::Eval& e, double alpha, double beta,
+                const alula::JacobianWriter& jw) const {
+    loads_at(e);  // f_s for the moment term, s and its rates for the model's Jacobian
+    if (!model_.has_jacobian()) {
+      // Only the dependence of the moment arms on the rotations remains.
+      Jn_.setZero();
+      moment_arm_terms(alpha);
+      write(jw);
+      return;
+    }
+    const std::size_t na = n_a_, ns = n_s_, N = nodes_.size(), m = offsets_.size();
+    const auto ena = static_cast<Eigen::Index>(3 * na);
+    const auto ens = static_cast<Eigen::Index>(3 * ns);
+    // [A_x | A_v | A_a] of the model at (x_a, v_a, a_a): one call with (1, 0) for the
+    // first two, one with (0, 1) shifted by 3 n_a columns for the third (its zero
+    // position entries land on A_v and add nothing).
+    M_.setZero();
+    DenseSink sink{M_.data(), ena, 2 * ena, 0, false};
+    model_.jacobian(e.t, xa_.data(), va_.data(), aa_.data(), 1.0, 0.0, sink);
+    sink.col0 = ena;
+    model_.jacobian(e.t, xa_.data(), va_.data(), aa_.data(), 0.0, 1.0, sink);
+    M_ *= lambda_;
+    // Onto the support points: T = M (H x I3), G = (H x I3)^T T, for each part.
+    T_.setZero();
+    for (const auto& h : H_nz_)
+      for (Eigen::Index part = 0; part < 3; ++part)
+        for (Eigen::Index c = 0; c < 3; ++c)
+          T_.col(part * ens + 3 * h.s + c) += h.w * M_.col(part * ena + 3 * h.a + c);
+    G_.setZero();
+    for (const auto& h : H_nz_)
+      for (Eigen::Index c = 0; c < 3; ++c)
+        G_.row(3 * h.s + c) += h.w * T_.row(3 * h.a + c);
+    // Through the offset kinematics: C(k, node q) per column kind (x, theta, v, w).
+    Jn_.setZero();
+    for (std::size_t k = 0; k < ns; ++k) {
+      const std::size_t rn = k / m;
+      const Mat3 Dk = skew(d_[k]);
+      for (std::size_t q = 0; q < N; ++q) {
+        Mat3 Cx = Mat3::Zero(), Ct = Mat3::Zero(), Cv = Mat3::Zero(), Cw = Mat3::Zero();
+        for (std::size_t j = q * m; j < (q + 1) * m; ++j) {
+          const auto bk = static_cast<Eigen::Index>(3 * k);
+          const auto bj = static_cast<Eigen::Index>(3 * j);
+          const Mat3 Gx = G_.block<3, 3>(bk, bj);
+          const Mat3 Gv = G_.block<3, 3>(bk, ens + bj);
+          const Mat3 Ga = G_.block<3, 3>(bk, 2 * ens + bj);
+          const auto sv = support_variation(node_[q], d_[j]);
+          Cx += alpha * Gx;
+          Ct += alpha * (Gx * sv.s_theta + Gv * sv.sdot_theta + Ga * sv.sddot_theta);
+          Cv += alpha * Gv + beta * Ga;
+          Cw += alpha * (Gv * sv.sdot_w + Ga * sv.sddot_w) + beta * Ga * sv.sddot_wdot;
+        }
+        const auto r = static_cast<Eigen::Index>(6 * rn);
+        const auto col = static_cast<Eigen::Index>(12 * q);
+        const Mat3* C[4] = {&Cx, &Ct, &Cv, &Cw};
+        for (Eigen::Index kind = 0; kind < 4; ++kind) {
+          Jn_.block<3, 3>(r, col + 3 * kind) -= *C[kind];
+          Jn_.block<3, 3>(r + 3, col + 3 * kind) -= Dk * *C[kind];
+        }
+      }
+    }
+    moment_arm_terms(alpha);
+    write(jw);
+  }
+
+  void output(const alula::Eval& e, std::span<double> out) const {
+    loads_at(e);
+    Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+    double P = 0.0;
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      const auto [Fn, Mn] = node_load(n);
+      F += Fn;
+      M += Mn + node_[n].x.cross(Fn);
+      P += Fn.dot(node_[n].v) + Mn.dot(node_[n].w);
+    }
+    for (int c = 0; c < 3; ++c) {
+      out[static_cast<std::size_t>(c)] = F[c];
+      out[3 + static_cast<std::size_t>(c)] = M[c];
+    }
+    out[6] = P;
+  }
+
+  double next_event(double t) const {
+    ensure();
+    return model_.next_event(t);
+  }
+
+  void event(const alula::Eval& e) {
+    kinematics_at(e);
+    model_.advance(e.t, xa_.data(), va_.data());
+  }
+
+ private:
+  struct Weight {
+    Eigen::Index a, s;  // aero point, support point
+    double w;
+  };
+
+  // Finds the peers, builds the mapper on the reference, sizes every buffer.
+  void ensure() const {
+    if (ready_) return;
+    model_ = AeroModelPeer(host_.find(model_label_, ALULA_KIND_AERO_MODEL), model_label_);
+    mapper_ = MapperPeer(host_.find(mapper_label_, ALULA_KIND_MAPPER), mapper_label_);
+    const std::size_t N = nodes_.size(), m = offsets_.size();
+    n_a_ = model_.n_points();
+    n_s_ = N * m;
+    std::vector<double> xs0(3 * n_s_), xa0(3 * n_a_);
+    for (std::size_t n = 0; n < N; ++n)
+      for (std::size_t k = 0; k < m; ++k) {
+        const Vec3 s = x0_[n] + R0_[n] * offsets_[k];
+        for (int c = 0; c < 3; ++c)
+          xs0[3 * (n * m + k) + static_cast<std::size_t>(c)] = s[c];
+      }
+    model_.reference_points(xa0.data());
+    mapper_.build(n_s_, xs0.data(), n_a_, xa0.data());
+    // H's non-zeros, from the mapper's weights or, without that hook, from applying it
+    // to each support point in turn (scalar weights: the x coordinates suffice).
+    const auto na = static_cast<Eigen::Index>(n_a_), ns = static_cast<Eigen::Index>(n_s_);
+    MatrixXd H = MatrixXd::Zero(na, ns);
+    if (mapper_.has_weights()) {
+      DenseSink sink{H.data(), na, ns, 0, false};
+      mapper_.weights(sink);
+    } else {
+      std::vector<double> unit(3 * n_s_, 0.0), col(3 * n_a_);
+      for (Eigen::Index j = 0; j < ns; ++j) {
+        unit[static_cast<std::size_t>(3 * j)] = 1.0;
+        mapper_.apply(unit.data(), col.data());
+        unit[static_cast<std::size_t>(3 * j)] = 0.0;
+        for (Eigen::Index p = 0; p < na; ++p)
+          H(p, j) = col[static_cast<std::size_t>(3 * p)];
+      }
+    }
+    H_nz_.clear();
+    for (Eigen::Index j = 0; j < ns; ++j)
+      for (Eigen::Index p = 0; p < na; ++p)
+        if (H(p, j) != 0.0) H_nz_.push_back({p, j, H(p, j)});
+    s_.assign(3 * n_s_, 0.0);
+    sdot_.assign(3 * n_s_, 0.0);
+    sddot_.assign(3 * n_s_, 0.0);
+    fs_.assign(3 * n_s_, 0.0);
+    d_.assign(n_s_, Vec3::Zero());
+    xa_.assign(3 * n_a_, 0.0);
+    va_.assign(3 * n_a_, 0.0);
+    aa_.assign(3 * n_a_, 0.0);
+    fa_.assign(3 * n_a_, 0.0);
+    node_.assign(N, alula::Node{});
+    const auto ena = 3 * na, ens = 3 * ns;
+    if (model_.has_jacobian()) {
+      M_.resize(ena, 3 * ena);
+      T_.resize(ena, 3 * ens);
+      G_.resize(ens, 3 * ens);
+    }
+    Jn_.resize(static_cast<Eigen::Index>(6 * N), static_cast<Eigen::Index>(12 * N));
+    ready_ = true;
+  }
+
+  // Support kinematics at e (s, s_dot, s_ddot, d), then x_a, v_a, a_a = H (.).
+  void kinematics_at(const alula::Eval& e) const {
+    ensure();
+    const std::size_t m = offsets_.size();
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      node_[n] = e.nodes[n];
+      for (std::size_t k = 0; k < m; ++k) {
+        const auto sk = support_kinematics(node_[n], offsets_[k]);
+        const std::size_t i = n * m + k;
+        d_[i] = sk.d;
+        for (int c = 0; c < 3; ++c) {
+          const std::size_t ic = 3 * i + static_cast<std::size_t>(c);
+          s_[ic] = sk.s[c];
+          sdot_[ic] = sk.s_dot[c];
+          sddot_[ic] = sk.s_ddot[c];
+        }
+      }
+    }
+    mapper_.apply(s_.data(), xa_.data());
+    mapper_.apply(sdot_.data(), va_.data());
+    mapper_.apply(sddot_.data(), aa_.data());
+  }
+
+  // f_a = load_scale(t) times the model's loads at the carried points; f_s = H^T f_a.
+  void loads_at(const alula::Eval& e) const {
+    kinematics_at(e);
+    lambda_ = host_.drive(scale_, e.t, e.lambda).value;
+    model_.loads(e.t, xa_.data(), va_.data(), aa_.data(), fa_.data());
+    for (double& v : fa_) v *= lambda_;
+    mapper_.apply_transpose(fa_.data(), fs_.data());
+  }
+
+  // The applied force and moment (about the node) node n receives from f_s.
+  std::pair<Vec3, Vec3> node_load(std::size_t n) const {
+    const std::size_t m = offsets_.size();
+    Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+    for (std::size_t k = n * m; k < (n + 1) * m; ++k) {
+      const Vec3 fk(fs_[3 * k], fs_[3 * k + 1], fs_[3 * k + 2]);
+      F += fk;
+      M += d_[k].cross(fk);
+    }
+    return {F, M};
+  }
+
+  // The moment rows' dependence on their own arms: delta(-d x f) = -[f][d] theta.
+  void moment_arm_terms(double alpha) const {
+    const std::size_t m = offsets_.size();
+    for (std::size_t k = 0; k < n_s_; ++k) {
+      const std::size_t n = k / m;
+      const Vec3 fk(fs_[3 * k], fs_[3 * k + 1], fs_[3 * k + 2]);
+      Jn_.block<3, 3>(static_cast<Eigen::Index>(6 * n + 3),
+                      static_cast<Eigen::Index>(12 * n + 3)) -=
+          alpha * skew(fk) * skew(d_[k]);
+    }
+  }
+
+  // The node block in one call (the raw writer: no copy of the dynamic matrix).
+  void write(const alula::JacobianWriter& jw) const {
+    const alula_jacobian_writer* w = jw.raw();
+    w->add_block(w->ctx, 0, 0, Jn_.rows(), Jn_.cols(), Jn_.data(), Jn_.rows());
+  }
+
+  alula::Host host_;
+  std::string model_label_, mapper_label_;
+  alula_index scale_;
+  std::vector<alula_index> nodes_;
+  std::vector<Vec3> x0_;
+  std::vector<Mat3> R0_;
+  double length_ = 0.0;
+  std::vector<Vec3> offsets_;  // per node: 0 (the node), then the body offsets
+
+  // Lazily initialised (ensure) and per-evaluation scratch, sized once.
+  mutable bool ready_ = false;
+  mutable AeroModelPeer model_;
+  mutable MapperPeer mapper_;
+  mutable std::size_t n_a_ = 0, n_s_ = 0;
+  mutable std::vector<Weight> H_nz_;
+  mutable std::vector<double> s_, sdot_, sddot_, fs_, xa_, va_, aa_, fa_;
+  mutable std::vector<Vec3> d_;
+  mutable std::vector<alula::Node> node_;
+  mutable double lambda_ = 1.0;
+  mutable MatrixXd M_, T_, G_, Jn_;
+};
+
+}  // namespace
+
+ALULA_REGISTER_CONTRIBUTION(AeroCoupling, "aero_coupling")
+ALULA_PLUGIN("aero_coupling", "1.0.0")

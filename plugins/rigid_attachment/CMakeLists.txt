@@ -1,0 +1,1 @@
+alula_add_plugin(rigid_attachment SOURCES rigid_attachment.cpp)

@@ -23,10 +23,11 @@
 
 namespace {
 
-const char* kPlugins[] = {"aero_coupling", "rigid_attachment", "test_linear_aero"};
+const char* kPlugins[] = {"aero_coupling", "rigid_attachment", "test_linear_aero",
+                          "rigid_body"};
 
 ModelFixture make(const std::string& config) {
-  return ModelFixture({kPlugins[0], kPlugins[1], kPlugins[2]}, config);
+  return ModelFixture({kPlugins[0], kPlugins[1], kPlugins[2], kPlugins[3]}, config);
 }
 
 std::string replace_once(std::string s, const std::string& from, const std::string& to) {
@@ -311,9 +312,9 @@ TEST(AeroCoupling, FreeBodyDeceleratesUnderLinearDrag) {
   const Vector3d v = std::exp(-6.0 * c * t / m) * v0;
   const Vector3d w = std::exp(-4.0 * c * rr * rr * t / J) * w0;
   const auto& p = r.final_probes;
-  // IDA at rtol 1e-9: the global error of the exponentials stays below 1e-7 relative
-  // (drag_load's run at rtol 1e-8 measured 2e-6); 1e-6 of the initial value still
-  // catches a wrong coefficient, arm or sign (O(1) changes of the decay rate).
+  // IDA at rtol 1e-9 (output every 0.05 s): measured 1.9e-7 m/s on v (1.4e-7 of |v0|)
+  // and 6e-9 rad/s on w at t = 1.5 s; 1e-6 of the initial value leaves a margin of 7
+  // and still catches a wrong coefficient, arm or sign (O(1) changes of the decay).
   for (int k = 0; k < 3; ++k) {
     const char* xyz[] = {"x", "y", "z"};
     EXPECT_NEAR(p.at(std::string("v_") + xyz[k]).get<double>(), v[k], 1e-6 * v0.norm())

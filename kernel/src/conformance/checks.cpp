@@ -6,17 +6,27 @@ namespace alula::kernel::conformance {
 
 const std::vector<CheckInfo>& all_checks() {
   static const std::vector<CheckInfo> list = {
-      {"declarations", false, &check_declarations},
-      {"create", false, &check_create},
-      {"invalid_parameters", false, &check_invalid_parameters},
-      {"jacobian", true, &check_jacobian},
-      {"taylor", true, &check_taylor},
-      {"linearity", true, &check_linearity},
-      {"rigid_invariance", true, &check_rigid_invariance},
-      {"objectivity", true, &check_objectivity},
-      {"balance", true, &check_balance},
-      {"side_effects", true, &check_side_effects},
-      {"save_load", true, &check_save_load},
+      {"declarations", kEveryKind, &check_declarations},
+      {"create", kEveryKind, &check_create},
+      {"invalid_parameters", kEveryKind, &check_invalid_parameters},
+      {"jacobian", kEquationKinds, &check_jacobian},
+      {"taylor", kEquationKinds, &check_taylor},
+      {"linearity", kEquationKinds, &check_linearity},
+      {"rigid_invariance", kEquationKinds, &check_rigid_invariance},
+      {"objectivity", kEquationKinds, &check_objectivity},
+      {"balance", kEquationKinds, &check_balance},
+      {"side_effects", kEquationKinds, &check_side_effects},
+      {"save_load", kEquationKinds, &check_save_load},
+      {"aero_side_effects", kAeroKind, &check_aero_side_effects},
+      {"aero_save_load", kAeroKind, &check_aero_save_load},
+      {"aero_translation", kAeroKind, &check_aero_translation},
+      {"aero_rotation", kAeroKind, &check_aero_rotation},
+      {"aero_jacobian", kAeroKind, &check_aero_jacobian},
+      {"next_event", kAeroKind, &check_next_event},
+      {"aero_coupling", kAeroKind, &check_aero_coupling},
+      {"mapper_transpose", kMapperKind, &check_mapper_transpose},
+      {"mapper_weights", kMapperKind, &check_mapper_weights},
+      {"mapper_constants", kMapperKind, &check_mapper_constants},
   };
   return list;
 }

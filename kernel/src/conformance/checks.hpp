@@ -16,9 +16,19 @@ namespace alula::kernel::conformance {
 
 using CheckFn = Outcome (*)(const TypeEntry& e, std::uint64_t seed);
 
+// The kinds a check applies to, as a mask of kind_bit(kind).
+inline constexpr unsigned kind_bit(int kind) {
+  return 1u << static_cast<unsigned>(kind);
+}
+inline constexpr unsigned kEveryKind = ~0u;
+inline constexpr unsigned kEquationKinds =
+    kind_bit(ALULA_KIND_CONTRIBUTION) | kind_bit(ALULA_KIND_CONSTRAINT);
+inline constexpr unsigned kAeroKind = kind_bit(ALULA_KIND_AERO_MODEL);
+inline constexpr unsigned kMapperKind = kind_bit(ALULA_KIND_MAPPER);
+
 struct CheckInfo {
   const char* name;
-  bool equations_only;  // contributions and constraints only
+  unsigned kinds;  // kind_bit mask of the kinds it runs on
   CheckFn fn;
 };
 
@@ -55,5 +65,21 @@ Outcome check_objectivity(const TypeEntry& e, std::uint64_t seed);
 Outcome check_balance(const TypeEntry& e, std::uint64_t seed);
 Outcome check_side_effects(const TypeEntry& e, std::uint64_t seed);
 Outcome check_save_load(const TypeEntry& e, std::uint64_t seed);
+
+// Aerodynamic models (checks_aero.cpp).
+inline constexpr double kAeroInvarianceLimit = 1e-10;  // relative, translation, rotation
+Outcome check_aero_side_effects(const TypeEntry& e, std::uint64_t seed);
+Outcome check_aero_save_load(const TypeEntry& e, std::uint64_t seed);
+Outcome check_aero_translation(const TypeEntry& e, std::uint64_t seed);
+Outcome check_aero_rotation(const TypeEntry& e, std::uint64_t seed);
+Outcome check_aero_jacobian(const TypeEntry& e, std::uint64_t seed);
+Outcome check_next_event(const TypeEntry& e, std::uint64_t seed);
+Outcome check_aero_coupling(const TypeEntry& e, std::uint64_t seed);
+
+// Mappers (checks_mapper.cpp).
+inline constexpr double kMapperLimit = 1e-12;  // relative
+Outcome check_mapper_transpose(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_weights(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_constants(const TypeEntry& e, std::uint64_t seed);
 
 }  // namespace alula::kernel::conformance

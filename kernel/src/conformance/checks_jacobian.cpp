@@ -27,7 +27,28 @@ std::string levels_text(const Instance& inst) {
 Outcome check_jacobian(const TypeEntry& e, std::uint64_t seed) {
   Fixture f = make_fixture(e);
   Instance& inst = *f.inst;
-  if (approximate(inst)) return Outcome::skip("declares APPROXIMATE_JACOBIAN");
+  if (approximate(inst)) {
+    // Not judged for exactness, but every entry must be finite; the measure is
+    // reported so a reader sees how approximate it is.
+    double measured = 0.0;
+    for (int s = 0; s < kRandomStates; ++s) {
+      const Probe p = random_probe(inst, seed, s);
+      for (bool rate : {false, true}) {
+        const Eigen::MatrixXd J = jacobian(inst, p, rate ? 0.0 : 1.0, rate ? 1.0 : 0.0);
+        if (!J.allFinite())
+          return Outcome::fail(
+              "declares APPROXIMATE_JACOBIAN, but the Jacobian has a "
+              "non-finite entry" +
+              where_text(inst, s, 0) + ", " + part(rate));
+        measured = std::max(
+            measured,
+            compare(inst, J, central_differences(inst, p, rate), kJacobianLimit).measure);
+      }
+    }
+    return Outcome::skip(
+        "declares APPROXIMATE_JACOBIAN; entries finite, max rel. error " + sci(measured) +
+        " against central differences (not judged)");
+  }
   Comparison worst;
   bool worst_rate = false;
   std::string worst_where;

@@ -10,6 +10,7 @@
 #include "alula/kernel/conformance.hpp"
 #include "alula/kernel/loader.hpp"
 #include "checks.hpp"
+#include "fixture.hpp"
 #include "report.hpp"
 
 namespace alula::kernel {
@@ -76,6 +77,9 @@ conformance::CheckResult one_check(const ConformanceChildArgs& a) {
     const Outcome o = c->fn(*e, a.seed);
     r.status = o.status;
     r.detail = o.detail;
+  } catch (const CompanionUnavailable& ex) {
+    r.status = Status::Skip;
+    r.detail = ex.what();
   } catch (const std::exception& ex) {
     r.status = Status::Fail;
     r.detail = ex.what();

@@ -1,9 +1,13 @@
 #include "fixture.hpp"
 
+#include <filesystem>
+
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/conformance.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/evaluate.hpp"
+#include "alula/kernel/loader.hpp"
+#include "alula/kernel/registry.hpp"
 
 namespace alula::kernel::conformance {
 
@@ -23,10 +27,102 @@ nlohmann::json example_params(const TypeEntry& e) {
   return j;
 }
 
+struct Companions {
+  Loader loader;
+  Registry registry;
+};
+
+namespace {
+
+// A companion type from a plugin file on the search path (libalula_<plugin>.so).
+const TypeEntry* companion_type(Companions& c, const std::string& plugin,
+                                const std::string& type) {
+  try {
+    c.registry.add(
+        c.loader.load(resolve_plugin(plugin, std::filesystem::current_path())));
+  } catch (const KernelError&) {
+    return nullptr;
+  }
+  return c.registry.find(type);
+}
+
+const TypeEntry& required_companion(Companions& c, const std::string& plugin,
+                                    const std::string& type, const std::string& why) {
+  const TypeEntry* t = companion_type(c, plugin, type);
+  if (t == nullptr)
+    throw CompanionUnavailable("companion type '" + type + "' (libalula_" + plugin +
+                               ".so) not on the plugin search path; " + why);
+  return *t;
+}
+
+std::string label_param(const nlohmann::json& params, const char* name) {
+  const auto it = params.find(name);
+  if (it == params.end() || !it->is_string())
+    throw KernelError(std::string("the example gives no instance label '") + name + "'");
+  return it->get<std::string>();
+}
+
+Instance& add_companion(Fixture& f, const TypeEntry& t, const std::string& label,
+                        const char* section) {
+  return add_instance(*f.model, t, example_params(t), "/companions/" + label, section,
+                      label);
+}
+
+}  // namespace
+
+bool needs_coupling_companions(const TypeEntry& e) {
+  const alula_type_decl& d = *e.decl;
+  if (d.kind != ALULA_KIND_CONTRIBUTION) return false;
+  bool model = false, mapper = false;
+  for (alula_index i = 0; i < d.n_params; ++i) {
+    if (d.params[i].type != ALULA_PARAM_INSTANCE) continue;
+    model = model || std::string(d.params[i].name) == "model";
+    mapper = mapper || std::string(d.params[i].name) == "mapper";
+  }
+  return model && mapper;
+}
+
 Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params) {
   Fixture f;
   f.model = conformance_model();
+  if (needs_coupling_companions(e)) {
+    f.companions = std::make_shared<Companions>();
+    const TypeEntry* aero =
+        companion_type(*f.companions, "test_linear_aero", "linear_aero");
+    if (aero == nullptr) aero = companion_type(*f.companions, "uvlm", "uvlm");
+    if (aero == nullptr)
+      throw CompanionUnavailable(
+          "no aerodynamic model to couple: neither linear_aero "
+          "(libalula_test_linear_aero.so"
+          ", the test plugins) nor uvlm is on the plugin search path "
+          "(ALULA_PLUGIN_PATH)");
+    const TypeEntry& map = required_companion(
+        *f.companions, "rigid_attachment", "rigid_attachment", "the coupling's mapper");
+    f.aero_model = &add_companion(f, *aero, label_param(params, "model"), "aerodynamics");
+    add_companion(f, map, label_param(params, "mapper"), "mappers");
+  }
   f.inst = &add_instance(*f.model, e, params, "/example", "conformance", "example");
+  return f;
+}
+
+Fixture make_coupling_fixture(const TypeEntry& aero_model_type) {
+  Fixture f;
+  f.model = conformance_model();
+  f.companions = std::make_shared<Companions>();
+  const std::string why = "the aero_coupling check carries the model on nodes with it";
+  const TypeEntry& coupling =
+      required_companion(*f.companions, "aero_coupling", "aero_coupling", why);
+  const TypeEntry& map =
+      required_companion(*f.companions, "rigid_attachment", "rigid_attachment", why);
+  f.aero_model = &add_instance(*f.model, aero_model_type, example_params(aero_model_type),
+                               "/example", "aerodynamics", "example");
+  add_companion(f, map, "map", "mappers");
+  const nlohmann::json params = {{"model", "example"},
+                                 {"mapper", "map"},
+                                 {"nodes", {"n0", "n1", "n2"}},
+                                 {"offsets", "triad"}};
+  f.inst =
+      &add_instance(*f.model, coupling, params, "/coupling", "contributions", "coupling");
   return f;
 }
 

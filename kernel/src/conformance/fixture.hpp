@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,9 +19,22 @@
 
 namespace alula::kernel::conformance {
 
+// The plugins of companion instances (an aero_coupling's model and mapper), loaded from
+// the search path in a registry of their own and kept alive with the fixture.
+struct Companions;
+
+// A companion a fixture needs is not on the search path: the check is a SKIP, with this
+// message as the reason.
+class CompanionUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct Fixture {
+  std::shared_ptr<Companions> companions;  // declared first: destroyed after the model
   std::unique_ptr<Model> model;
   Instance* inst = nullptr;
+  Instance* aero_model = nullptr;  // a coupling fixture's aerodynamic model
 };
 
 // The example parameter object of a type; KernelError if it has none or it is not a
@@ -31,6 +45,16 @@ nlohmann::json example_params(const TypeEntry& e);
 // refusal propagates (config::ConfigError from validation or create).
 Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params);
 Fixture make_fixture(const TypeEntry& e);  // from the example
+
+// A contribution declaring INSTANCE parameters `model` and `mapper` (aero_coupling's
+// interface) gets companions under the labels its parameters give: an aerodynamic
+// model (linear_aero from the test plugins, else uvlm, from the search path) and a
+// rigid_attachment mapper; make_fixture adds them before the instance.
+bool needs_coupling_companions(const TypeEntry& e);
+// aero_coupling (from the search path) on nodes n0, n1, n2 with a rigid_attachment
+// mapper, carrying an instance of the aerodynamic model type under test made from its
+// example: inst is the coupling, aero_model the model.
+Fixture make_coupling_fixture(const TypeEntry& aero_model_type);
 
 bool has_equations(const Instance& inst);  // contribution or constraint
 bool has_state_hooks(const Instance& inst);

@@ -131,11 +131,9 @@ class Parent {
   }
 
   void run_type(const std::string& file, const TypeLine& t) {
-    const bool equations =
-        t.kind == ALULA_KIND_CONTRIBUTION || t.kind == ALULA_KIND_CONSTRAINT;
     std::string blocked;
     for (const CheckInfo& c : all_checks()) {
-      if (c.equations_only && !equations) continue;
+      if ((c.kinds & kind_bit(t.kind)) == 0) continue;
       if (!blocked.empty()) {
         emit({Status::Skip, t.name, c.name, "not run: " + blocked + " failed"});
         continue;

@@ -1,5 +1,6 @@
 # The conformance harness (docs/conformance.md): parent, child, process runner, report,
-# states, fixture, finite differences, and the checks by family.
+# states, fixture (with companions), finite differences, the aero-model and mapper hook
+# calls, and the checks by family.
 target_sources(alula_kernel PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/harness.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/child.cpp
@@ -12,4 +13,7 @@ target_sources(alula_kernel PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_params.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_jacobian.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_physics.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_hooks.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_hooks.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/aero_calls.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_aero.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_mapper.cpp)

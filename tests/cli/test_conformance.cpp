@@ -61,7 +61,7 @@ const std::vector<std::string> kEquationChecks = {
 TEST(Conformance, ExamplePassesEveryCheck) {
   const Result r = run_cli("conformance example_spring");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_TRUE(has(r.out, "PASS  example  manifest  ABI 1.0")) << r.out;
+  EXPECT_TRUE(has(r.out, "PASS  example  manifest  ABI 1.1")) << r.out;
   for (const auto& c : kEquationChecks) {
     const std::string l = r.line("example_spring", c);
     EXPECT_EQ(l.rfind("PASS", 0), 0u) << c << ": " << l << "\n" << r.out;
@@ -190,4 +190,69 @@ TEST(Conformance, ChildSubcommandIsHidden) {
                            " --type wrong_jacobian_spring --check balance");
   EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
   EXPECT_EQ(c.out.rfind("PASS  wrong_jacobian_spring  balance  ", 0), 0u) << c.out;
+}
+
+// Aerodynamic models and mappers get kind checks of their own (docs/conformance.md): the
+// good ones pass them, and aero_coupling runs its contribution checks on companions the
+// fixture creates (linear_aero from the test plugins, a rigid_attachment mapper).
+TEST(Conformance, AeroModelMapperAndCouplingPass) {
+  const Result r = run_cli("conformance linear_aero rigid_attachment aero_coupling");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* c : {"aero_side_effects", "aero_save_load", "aero_translation",
+                        "aero_rotation", "aero_jacobian", "next_event", "aero_coupling"})
+    EXPECT_EQ(r.line("linear_aero", c).rfind("PASS", 0), 0u) << c << "\n" << r.out;
+  EXPECT_TRUE(has(r.line("linear_aero", "aero_jacobian"), "(limit 1.0e-06)")) << r.out;
+  EXPECT_TRUE(has(r.line("linear_aero", "aero_coupling"), "Jacobian rel. error"))
+      << r.out;
+  for (const char* c : {"mapper_transpose", "mapper_weights", "mapper_constants"})
+    EXPECT_EQ(r.line("rigid_attachment", c).rfind("PASS", 0), 0u) << c << "\n" << r.out;
+  for (const char* c : {"create", "invalid_parameters", "linearity", "side_effects"})
+    EXPECT_EQ(r.line("aero_coupling", c).rfind("PASS", 0), 0u) << c << "\n" << r.out;
+  // Declared approximate: not judged, but evaluated with the companions and finite.
+  EXPECT_TRUE(has(r.line("aero_coupling", "jacobian"),
+                  "SKIP  aero_coupling  jacobian  declares APPROXIMATE_JACOBIAN; entries "
+                  "finite, max rel. error "))
+      << r.out;
+  // Equation checks are not run on an aero model, nor aero checks on a mapper.
+  EXPECT_EQ(r.line("linear_aero", "taylor"), "");
+  EXPECT_EQ(r.line("rigid_attachment", "aero_translation"), "");
+}
+
+// Each broken variant of linear_aero fails exactly the check that guards its flaw, and
+// passes (or skips) the others.
+TEST(Conformance, BrokenAeroModelsFailExactlyTheirCheck) {
+  const struct {
+    const char *type, *check, *says;
+  } cases[] = {
+      {"linear_aero_side_effect", "aero_side_effects",
+       "saved state changed after calls of aero_loads, aero_loads_rates"},
+      {"linear_aero_wrong_jacobian", "aero_jacobian",
+       "at row 0 (load on point 0 x), col 9 (point 0 velocity x)"},
+      {"linear_aero_not_invariant", "aero_translation",
+       "> limit 1.0e-10 under the translation (0.3, -1.2, 0.7) m, fresh instance"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.type);
+    const Result r = run_cli(std::string("conformance ") + c.type);
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    const std::string l = r.line(c.type, c.check);
+    EXPECT_EQ(l.rfind("FAIL", 0), 0u) << r.out;
+    EXPECT_TRUE(has(l, c.says)) << l;
+    EXPECT_TRUE(has(r.out, " passed, 1 failed, ")) << r.out;
+  }
+}
+
+// Without an aerodynamic model on the search path the coupling's evaluating checks
+// SKIP with the reason; its creation and parameter checks still run and pass.
+TEST(Conformance, CouplingWithoutCompanionsSkipsWithTheReason) {
+  const auto run = alula::test::run_alula("conformance aero_coupling",
+                                          "ALULA_PLUGIN_PATH=/no/such/dir");
+  EXPECT_EQ(run.exit_code, 0) << run.out;
+  Result r;
+  r.out = run.out;
+  EXPECT_EQ(r.line("aero_coupling", "create").rfind("PASS", 0), 0u) << r.out;
+  EXPECT_EQ(r.line("aero_coupling", "invalid_parameters").rfind("PASS", 0), 0u) << r.out;
+  EXPECT_TRUE(has(r.line("aero_coupling", "side_effects"),
+                  "SKIP  aero_coupling  side_effects  no aerodynamic model to couple"))
+      << r.out;
 }

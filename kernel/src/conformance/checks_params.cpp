@@ -20,7 +20,9 @@ Outcome check_declarations(const TypeEntry& e, std::uint64_t) {
 }
 
 Outcome check_create(const TypeEntry& e, std::uint64_t) {
-  Fixture f = make_fixture(e);
+  // Companions only if available: creation does not need them (a coupling finds its
+  // peers at its first hook call).
+  Fixture f = make_fixture(e, example_params(e));
   const Instance& inst = *f.inst;
   const alula_instance_info& info = inst.info;
   const alula_index nr = inst.n_rows(), nc = inst.n_cols();

@@ -1,6 +1,7 @@
 #include "fixture.hpp"
 
 #include <filesystem>
+#include <optional>
 
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/conformance.hpp"
@@ -55,10 +56,10 @@ const TypeEntry& required_companion(Companions& c, const std::string& plugin,
   return *t;
 }
 
-std::string label_param(const nlohmann::json& params, const char* name) {
+// The label a parameter gives, if it is a string.
+std::optional<std::string> label_param(const nlohmann::json& params, const char* name) {
   const auto it = params.find(name);
-  if (it == params.end() || !it->is_string())
-    throw KernelError(std::string("the example gives no instance label '") + name + "'");
+  if (it == params.end() || !it->is_string()) return std::nullopt;
   return it->get<std::string>();
 }
 
@@ -82,7 +83,9 @@ bool needs_coupling_companions(const TypeEntry& e) {
   return model && mapper;
 }
 
-Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params) {
+namespace {
+
+Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params, bool required) {
   Fixture f;
   f.model = conformance_model();
   if (needs_coupling_companions(e)) {
@@ -90,19 +93,39 @@ Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params) {
     const TypeEntry* aero =
         companion_type(*f.companions, "test_linear_aero", "linear_aero");
     if (aero == nullptr) aero = companion_type(*f.companions, "uvlm", "uvlm");
-    if (aero == nullptr)
+    const TypeEntry* map =
+        companion_type(*f.companions, "rigid_attachment", "rigid_attachment");
+    const auto model_label = label_param(params, "model");
+    const auto mapper_label = label_param(params, "mapper");
+    if (required && aero == nullptr)
       throw CompanionUnavailable(
           "no aerodynamic model to couple: neither linear_aero "
-          "(libalula_test_linear_aero.so"
-          ", the test plugins) nor uvlm is on the plugin search path "
-          "(ALULA_PLUGIN_PATH)");
-    const TypeEntry& map = required_companion(
-        *f.companions, "rigid_attachment", "rigid_attachment", "the coupling's mapper");
-    f.aero_model = &add_companion(f, *aero, label_param(params, "model"), "aerodynamics");
-    add_companion(f, map, label_param(params, "mapper"), "mappers");
+          "(libalula_test_linear_aero.so, "
+          "the test plugins) nor uvlm is on the plugin search path (ALULA_PLUGIN_PATH)");
+    if (required && map == nullptr)
+      throw CompanionUnavailable(
+          "the coupling's mapper rigid_attachment (libalula_rigid_attachment.so) is not "
+          "on "
+          "the plugin search path");
+    // Without a companion, or with a variant whose label is invalid (the validator
+    // refuses it), the instance is made alone.
+    if (aero != nullptr && map != nullptr && model_label && mapper_label) {
+      f.aero_model = &add_companion(f, *aero, *model_label, "aerodynamics");
+      add_companion(f, *map, *mapper_label, "mappers");
+    }
   }
   f.inst = &add_instance(*f.model, e, params, "/example", "conformance", "example");
   return f;
+}
+
+}  // namespace
+
+Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params) {
+  return make_fixture(e, params, false);
+}
+
+Fixture make_fixture(const TypeEntry& e) {
+  return make_fixture(e, example_params(e), true);
 }
 
 Fixture make_coupling_fixture(const TypeEntry& aero_model_type) {
@@ -124,10 +147,6 @@ Fixture make_coupling_fixture(const TypeEntry& aero_model_type) {
   f.inst =
       &add_instance(*f.model, coupling, params, "/coupling", "contributions", "coupling");
   return f;
-}
-
-Fixture make_fixture(const TypeEntry& e) {
-  return make_fixture(e, example_params(e));
 }
 
 bool has_equations(const Instance& inst) {

@@ -42,9 +42,11 @@ struct Fixture {
 nlohmann::json example_params(const TypeEntry& e);
 
 // A fresh conformance model with one instance ("example") made from params; any
-// refusal propagates (config::ConfigError from validation or create).
+// refusal propagates (config::ConfigError from validation or create). Companions (see
+// below) are added when they are on the search path.
 Fixture make_fixture(const TypeEntry& e, const nlohmann::json& params);
-Fixture make_fixture(const TypeEntry& e);  // from the example
+// From the example; a missing companion throws CompanionUnavailable (the check SKIPs).
+Fixture make_fixture(const TypeEntry& e);
 
 // A contribution declaring INSTANCE parameters `model` and `mapper` (aero_coupling's
 // interface) gets companions under the labels its parameters give: an aerodynamic

@@ -15,3 +15,8 @@ function(alula_add_bench name) # plugins the benchmark loads follow
 endfunction()
 
 alula_add_bench(shell4 shell4)
+# The Biot-Savart kernels compiled in (as in the plugin), and uvlm loaded for the cost
+# of a loads evaluation and a wake advance.
+alula_add_bench(biot_savart uvlm)
+target_sources(bench_biot_savart PRIVATE ${CMAKE_SOURCE_DIR}/plugins/uvlm/biot_savart.cpp)
+target_link_libraries(bench_biot_savart PRIVATE OpenMP::OpenMP_CXX)

@@ -15,7 +15,8 @@
 // below round-off, so the lattice coefficients are not biased; on the line of the
 // segment (h = 0) the velocity is exactly zero, as the singular formula's principal
 // value. kTiny keeps 1 / |r1| finite when p is an end point (r1 = 0; then r1 x r2 = 0
-// and the contribution is exactly 0).
+// and the contribution is exactly 0), and the core factor finite on a segment of zero
+// length (the new wake ring 0 at an event: r0 = 0, so its contribution is 0).
 //
 // Operation count of one segment evaluation (Vatistas, counted from the code below, an
 // FMA as 2): differences 9, cross product 9, |r1 x r2|^2 5, |r0|^2 5, |r1|^2 and |r2|^2
@@ -35,10 +36,13 @@ namespace uvlm {
 
 enum class Core { vatistas, lamb_oseen };
 
-inline constexpr double kCutoff = 1e-10;  // bound segments: core2 = kCutoff |r0|^2
-inline constexpr double kTiny = 1e-200;   // keeps 1/|r| finite at an end point
+inline constexpr double kCutoff = 1e-6;  // bound segments: core2 = kCutoff |r0|^2
+inline constexpr double kTiny = 1e-200;  // keeps 1/|r| finite at an end point
 inline constexpr double kInvFourPi = 0.07957747154594767;  // 1 / (4 pi)
 inline constexpr int kFlopsPerSegment = 66;
+// Bound segments in the local velocity of the loads: core r_c = kLoadCore |r0|
+// (uvlm.cpp).
+inline constexpr double kLoadCore = 0.05;
 
 // Segments, one array per coordinate (the layout the vectoriser wants).
 struct Segments {
@@ -104,7 +108,7 @@ inline void segment_velocity(const S& ax, const S& ay, const S& az, const S& bx,
   S factor;
   if constexpr (C == Core::vatistas) {
     const S q = core2 * l2;
-    factor = 1.0 / sqrt(c2 * c2 + q * q);
+    factor = 1.0 / sqrt(c2 * c2 + q * q + kTiny);  // kTiny: zero-length segments
   } else {
     const S x = c2 / (l2 * core2 + kTiny);
     using std::expm1;
@@ -143,12 +147,36 @@ inline void velocity_and_rate_at(const Segments& s, const Segments& rate, const 
   };
   const D px = d(p[0], p_dot[0]), py = d(p[1], p_dot[1]), pz = d(p[2], p_dot[2]);
   D ux(0.0), uy(0.0), uz(0.0);
-  for (std::size_t i = 0; i < s.n; ++i)
+  for (std::size_t i = 0; i < s.n; ++i) {
+    if (s.ax[i] == s.bx[i] && s.ay[i] == s.by[i] && s.az[i] == s.bz[i]) {
+      // A segment of zero length (the new wake ring 0 at an event) induces nothing,
+      // but its rate does: the 0/0 of the formula has the limit of a growing vortex
+      // element, u_dot = Gamma / (4 pi) (r0' x r1) / |r1|^3 K(h), h the distance of p
+      // from the line along r0' (derived from the same regularised formula).
+      const double gx = rate.bx[i] - rate.ax[i], gy = rate.by[i] - rate.ay[i],
+                   gz = rate.bz[i] - rate.az[i];
+      const double g2 = gx * gx + gy * gy + gz * gz;
+      if (g2 == 0.0) continue;
+      const double r1x = p[0] - s.ax[i], r1y = p[1] - s.ay[i], r1z = p[2] - s.az[i];
+      const double cx = gy * r1z - gz * r1y, cy = gz * r1x - gx * r1z,
+                   cz = gx * r1y - gy * r1x;
+      const double r1n = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+      if (r1n == 0.0) continue;
+      const double h2 = (cx * cx + cy * cy + cz * cz) / g2, c2 = s.core2[i];
+      const double K = C == Core::vatistas ? h2 / std::sqrt(h2 * h2 + c2 * c2 + kTiny)
+                                           : -std::expm1(-h2 / (c2 + kTiny));
+      const double k = kInvFourPi * s.gamma[i] * K / (r1n * r1n * r1n);
+      ux.grad[0] += k * cx;
+      uy.grad[0] += k * cy;
+      uz.grad[0] += k * cz;
+      continue;
+    }
     segment_velocity<C, D>(d(s.ax[i], rate.ax[i]), d(s.ay[i], rate.ay[i]),
                            d(s.az[i], rate.az[i]), d(s.bx[i], rate.bx[i]),
                            d(s.by[i], rate.by[i]), d(s.bz[i], rate.bz[i]),
                            d(s.gamma[i], rate.gamma[i]), d(s.core2[i], rate.core2[i]), px,
                            py, pz, ux, uy, uz);
+  }
   u[0] = ux.val;
   u[1] = uy.val;
   u[2] = uz.val;

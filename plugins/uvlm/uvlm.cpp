@@ -57,6 +57,7 @@ struct SurfaceBlock {
 struct BoundSegment {
   std::size_t a = 0, b = 0;
   long plus = -1, minus = -1;
+  bool spanwise = false;
   bool in_plane = false;
 };
 
@@ -510,6 +511,7 @@ class Uvlm {
           b.b = s.point(i, j + 1);
           b.plus = static_cast<long>(s.panel(i, j));
           b.minus = i > 0 ? static_cast<long>(s.panel(i - 1, j)) : -1;
+          b.spanwise = true;
           segments_.push_back(b);
         }
       for (int i = 0; i < s.nc; ++i)
@@ -873,6 +875,20 @@ class Uvlm {
                 bool keep) const {
     solve_state(t, x, v, a, true);
     const Vector3d U = free_stream(t);
+    // The bound segments' cores for the local velocity: r_c = kLoadCore |r0|. The
+    // velocity a neighbouring segment induces at a segment's midpoint is zero when the
+    // two are collinear (a straight spanwise line) and grows like Gamma h / (2 pi r_c^2)
+    // when a deformation moves the midpoint a distance h off that line: with only the
+    // numerical cut-off the loads would have x-derivatives of order 1e6 Gamma / c^2 and
+    // no meaningful Jacobian. At the other segments (half a panel and more away) this
+    // core changes the velocity by (0.05 / 0.5)^4 / 2 = 5e-5 relative. The lattice
+    // coefficients keep the numerical cut-off only.
+    for (std::size_t i = 0; i < col_segs_.n; ++i) {
+      const double dx = flow_.bx[i] - flow_.ax[i], dy = flow_.by[i] - flow_.ay[i],
+                   dz = flow_.bz[i] - flow_.az[i];
+      flow_.core2[i] = std::max(flow_.core2[i], uvlm::kLoadCore * uvlm::kLoadCore *
+                                                    (dx * dx + dy * dy + dz * dz));
+    }
     // Local velocity at the midpoint of every unique bound segment.
     mtargets_.clear();
     for (const auto& b : segments_) {
@@ -891,15 +907,22 @@ class Uvlm {
           U + Vector3d(mtargets_.ux[k], mtargets_.uy[k], mtargets_.uz[k]) - vs;
       const Vector3d l = c3(&rv_[3 * b.b]) - c3(&rv_[3 * b.a]);
       const Vector3d unit = b.in_plane ? Vector3d::Zero() : Vector3d(rho_ * V.cross(l));
-      // Ring-wise split for the panel forces (delta p): +Gamma_plus on one ring,
-      // -Gamma_minus on the other; their sum is the net segment force.
       const double gp = b.plus >= 0 ? gamma_[b.plus] : 0.0;
       const double gm = b.minus >= 0 ? gamma_[b.minus] : 0.0;
-      if (b.plus >= 0)
-        m3(&panel_force_[3 * static_cast<std::size_t>(b.plus)]) += gp * unit;
-      if (b.minus >= 0)
-        m3(&panel_force_[3 * static_cast<std::size_t>(b.minus)]) -= gm * unit;
       const Vector3d F = (gp - gm) * unit;
+      // The panel forces (delta p): a spanwise segment belongs to the panel behind it
+      // (its leading segment: net Gamma_ij - Gamma_(i-1)j, as Katz and Plotkin's
+      // pressure jump), a chordwise one half to each panel beside it; they add up to
+      // the total.
+      if (b.spanwise) {
+        m3(&panel_force_[3 * static_cast<std::size_t>(b.plus)]) += F;
+      } else {
+        const double share = b.plus >= 0 && b.minus >= 0 ? 0.5 : 1.0;
+        if (b.plus >= 0)
+          m3(&panel_force_[3 * static_cast<std::size_t>(b.plus)]) += share * F;
+        if (b.minus >= 0)
+          m3(&panel_force_[3 * static_cast<std::size_t>(b.minus)]) += share * F;
+      }
       const SurfaceBlock& s = block_of_point(b.a);
       scatter_vertex(s, b.a, 0.5 * F, f);
       scatter_vertex(s, b.b, 0.5 * F, f);

@@ -173,7 +173,10 @@ Vector3d segment_closed_form(const Vector3d& a, const Vector3d& b, const Vector3
   const double h = r0.cross(r1).norm() / r0.norm();
   const double c1 = r0.dot(r1) / (r0.norm() * r1.norm());
   const double c2 = r0.dot(r2) / (r0.norm() * r2.norm());
-  return gamma / (4.0 * M_PI * h) * (c1 - c2) * e;
+  // The bound cut-off as a Vatistas core of r_c^2 = kCutoff |r0|^2.
+  const double rc2 = uvlm::kCutoff * r0.squaredNorm();
+  const double K = h * h / std::sqrt(rc2 * rc2 + std::pow(h, 4));
+  return K * gamma / (4.0 * M_PI * h) * (c1 - c2) * e;
 }
 
 Vector3d kernel_velocity(const uvlm::Segments& s, const Vector3d& p,
@@ -191,14 +194,15 @@ TEST(UvlmBiotSavart, StraightSegmentMatchesTheClosedForm) {
   const Vector3d a(0.1, -0.3, 0.2), b(1.3, 0.4, -0.1);
   s.push(a.data(), b.data(), 2.5, uvlm::kCutoff * (b - a).squaredNorm());
   for (const Vector3d& p : {Vector3d(0.5, 1.0, 0.3), Vector3d(-2.0, 0.1, 1.0),
-                            Vector3d(3.0, -1.0, -2.0), Vector3d(0.7, 0.05, 0.05)}) {
+                            Vector3d(3.0, -1.0, -2.0), Vector3d(0.7, 0.05, 0.25)}) {
     const Vector3d u = kernel_velocity(s, p), ref = segment_closed_form(a, b, p, 2.5);
-    // Two forms of the same exact expression: round-off only (the cut-off changes the
-    // result by (1e-5 |r0| / h)^4 / 2 < 1e-16 at these distances).
+    // Two forms of the same expression (with the cut-off's core factor K, itself
+    // (1e-3 |r0| / h)^4 / 2 < 1e-9 from 1 here): round-off only.
     EXPECT_LT((u - ref).norm(), 1e-13 * ref.norm()) << p.transpose();
   }
-  // On the segment's line, and at an end point: exactly zero (no NaN).
-  EXPECT_EQ(kernel_velocity(s, a + 2.0 * (b - a)).norm(), 0.0);
+  // On the segment's line (round-off of r1 x r2 only), and at an end point: zero, no
+  // NaN.
+  EXPECT_LT(kernel_velocity(s, a + 2.0 * (b - a)).norm(), 1e-12);
   EXPECT_EQ(kernel_velocity(s, b).norm(), 0.0);
 }
 
@@ -508,7 +512,7 @@ TEST(UvlmRates, CirculationRateMatchesDifferencesAlongTheMotion) {
   // A pitching and heaving wing between two events (wake frozen in between, rows
   // moving with their velocities): the circulation rate from the forward-mode solve
   // against the central difference of the circulation along the same trajectory
-  // (x(t), v(t) exact), step 1e-4 s: truncation ~ (1e-4 w)^2 / 6 ~ 1e-8 relative.
+  // (x(t), v(t) exact), Richardson-extrapolated from the steps 2e-4 s and 1e-4 s.
   Aero w(R"("surfaces": [)" + rectangle(1.0, 3.0, 3, 5, 0.05) +
          R"j(], "free_stream": [10, 0, 0], "dt": 0.05, "wake_rows": 20, "wake": "free",
             "core_radius": 0.02, "core_growth_viscosity": 1e-3, "free_stream_scale":
@@ -542,19 +546,23 @@ TEST(UvlmRates, CirculationRateMatchesDifferencesAlongTheMotion) {
     w.advance(0.05 * k, X, V);
   }
   for (double t : {0.31, 0.335}) {
-    const double h = 1e-4;
-    motion(t + h);
-    w.loads(t + h, X, V, A);
-    const double gp = w.outputs()[kCirculation];
-    motion(t - h);
-    w.loads(t - h, X, V, A);
-    const double gm = w.outputs()[kCirculation];
+    auto gamma_at = [&](double s) {
+      motion(s);
+      w.loads(s, X, V, A);
+      return w.outputs()[kCirculation];
+    };
+    // Richardson on the central differences at h and h / 2 (error O(h^4)).
+    const double h = 2e-4;
+    const double d1 = (gamma_at(t + h) - gamma_at(t - h)) / (2.0 * h);
+    const double d2 = (gamma_at(t + h / 2) - gamma_at(t - h / 2)) / h;
+    const double fd = (4.0 * d2 - d1) / 3.0;
     motion(t);
     w.loads(t, X, V, A);
     const double rate = w.outputs()[kCirculationRate];
-    const double fd = (gp - gm) / (2.0 * h);
-    std::printf("t = %g: dGamma/dt %.10g, difference %.10g\n", t, rate, fd);
-    EXPECT_NEAR(rate, fd, 1e-6 * std::abs(fd));
+    std::printf("t = %g: dGamma/dt %.10g, differences %.10g %.10g, extrapolated %.10g\n",
+                t, rate, d1, d2, fd);
+    // Measured agreement ~1e-10 relative; the extrapolation error is ~1e-11.
+    EXPECT_NEAR(rate, fd, 1e-8 * std::abs(fd));
   }
 }
 

@@ -10,13 +10,16 @@
 //                    is (r1 x r2) / sqrt(|r1 x r2|^4 + (r_c^2 |r0|^2)^2);
 //   Lamb-Oseen:      K = 1 - exp(-h^2 / r_c^2), h^2 = |r1 x r2|^2 / |r0|^2.
 // Every segment carries its squared core radius core2. A bound segment carries only the
-// numerical cut-off core2 = kCutoff |r0|^2 (h below 1e-5 of the segment length): at a
-// quarter panel away the factor differs from the singular one by (1e-5 * 4)^4 / 2, far
-// below round-off, so the lattice coefficients are not biased; on the line of the
-// segment (h = 0) the velocity is exactly zero, as the singular formula's principal
-// value. kTiny keeps 1 / |r1| finite when p is an end point (r1 = 0; then r1 x r2 = 0
-// and the contribution is exactly 0), and the core factor finite on a segment of zero
-// length (the new wake ring 0 at an event: r0 = 0, so its contribution is 0).
+// numerical cut-off core2 = kCutoff |r0|^2 (r_c = 1e-3 of the segment length): at a
+// quarter panel away the factor differs from the singular one by (4e-3)^4 / 2 ~ 1e-10,
+// so the lattice coefficients are not biased, while a target that sits on a segment's
+// line up to the round-off of its coordinates (1e-16 |x|, e.g. the midpoint of the
+// collinear neighbour of a wing far from the origin) sees ~Gamma 1e-16 |x| / (2 pi
+// r_c^2), negligible (README: a cut-off of 1e-10 |r0|^2 made this 1e-4 of the stream). On
+// the line of the segment (h = 0) the velocity is exactly zero, as the singular formula's
+// principal value. kTiny keeps 1 / |r1| finite when p is an end point (r1 = 0; then r1 x
+// r2 = 0 and the contribution is exactly 0), and the core factor finite on a segment of
+// zero length (the new wake ring 0 at an event: r0 = 0, so its contribution is 0).
 //
 // Operation count of one segment evaluation (Vatistas, counted from the code below, an
 // FMA as 2): differences 9, cross product 9, |r1 x r2|^2 5, |r0|^2 5, |r1|^2 and |r2|^2

@@ -482,6 +482,9 @@ TEST(UvlmState, EventTimesAreMultiplesOfDt) {
   EXPECT_DOUBLE_EQ(w.next_event(3 * 0.01), 0.04);  // 0.03 rounded below: still 0.04
   EXPECT_DOUBLE_EQ(w.next_event(0.0349), 0.04);
   EXPECT_DOUBLE_EQ(w.next_event(1234.5671), 1234.57);
+  // 0.29 / 0.01 = 28.999999999999996 in floating point: the 1e-9 keeps 0.29 an event
+  // time (next 0.30), not a sliver step to 0.29 itself.
+  EXPECT_DOUBLE_EQ(w.next_event(0.29), 0.30);
 }
 
 TEST(UvlmState, RefusesBadParameters) {

@@ -72,6 +72,10 @@ foreach(_p ${_all_plugins})
     set_tests_properties(conformance.${_p} PROPERTIES LABELS conformance ${ALULA_TEST_ENV})
   endif()
 endforeach()
+# The coupling's checks evaluate it with an aerodynamic model and a mapper created for
+# it from the search path: the analytic test model linear_aero (exact Jacobian) first.
+set_tests_properties(conformance.aero_coupling PROPERTIES ENVIRONMENT
+  "OMP_NUM_THREADS=1;ALULA_PLUGIN_PATH=${ALULA_TEST_PLUGIN_DIR}")
 
 # Every config under configs/ runs through `alula run`, except those a validation test
 # already runs as they are (with no --set, or only --set to their own values) and
@@ -80,6 +84,10 @@ endforeach()
 # The fine meshes among them are checked by test_*_full.cpp (label "full"): CI runs the
 # coarse variants, `ctest -L full` the rest.
 set(ALULA_CONFIGS_RUN_BY_TESTS
+  # test_uvlm_validation.cpp, test_uvlm_full.cpp
+  uvlm.steady_ar4 uvlm.steady_ar8 uvlm.steady_ar12 uvlm.steady_ar20
+  uvlm.sudden_start_ar4 uvlm.sudden_start_ar8 uvlm.sudden_start_ar12
+  uvlm.sudden_start_ar20 uvlm.galilean_still uvlm.galilean_flying
   # test_beams.cpp
   beams.cantilever_eigen beams.cantilever_linear beams.cantilever_torsion beams.rigid_spin
   # test_eigen.cpp

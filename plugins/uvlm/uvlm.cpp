@@ -81,7 +81,7 @@ class Uvlm {
       "unsteady term rho A n dGamma/dt, an optional symmetry plane.";
   static constexpr const char* example =
       R"({"surfaces": [{"type": "rectangle", "chord": 1, "span": 4, "nc": 2, "ns": 3,
-          "rotation": [0, 0.0872665, 0]}], "free_stream": [10, 0, 0], "dt": 0.025,
+          "rotation": [0, 0.0872665, 0]}], "dt": 0.025,
           "wake_rows": 20})";
 
   static void declare(alula::ParamSpec& p) {

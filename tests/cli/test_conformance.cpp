@@ -244,15 +244,16 @@ TEST(Conformance, BrokenAeroModelsFailExactlyTheirCheck) {
 
 // Without an aerodynamic model on the search path the coupling's evaluating checks
 // SKIP with the reason; its creation and parameter checks still run and pass.
-TEST(Conformance, CouplingWithoutCompanionsSkipsWithTheReason) {
+// Without the test plugins on the search path the coupling's companion model is the
+// in-tree uvlm: its checks evaluate (a coupling with no model at all on any path can no
+// longer happen in this tree; the fixture then reports SKIP with the reason).
+TEST(Conformance, CouplingFindsTheInTreeModelWithoutTestPlugins) {
   const auto run = alula::test::run_alula("conformance aero_coupling",
                                           "ALULA_PLUGIN_PATH=/no/such/dir");
   EXPECT_EQ(run.exit_code, 0) << run.out;
   Result r;
   r.out = run.out;
   EXPECT_EQ(r.line("aero_coupling", "create").rfind("PASS", 0), 0u) << r.out;
-  EXPECT_EQ(r.line("aero_coupling", "invalid_parameters").rfind("PASS", 0), 0u) << r.out;
-  EXPECT_TRUE(has(r.line("aero_coupling", "side_effects"),
-                  "SKIP  aero_coupling  side_effects  no aerodynamic model to couple"))
-      << r.out;
+  EXPECT_EQ(r.line("aero_coupling", "side_effects").rfind("PASS", 0), 0u) << r.out;
+  EXPECT_TRUE(has(r.line("aero_coupling", "jacobian"), "entries finite")) << r.out;
 }

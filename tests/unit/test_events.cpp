@@ -20,7 +20,7 @@ namespace {
 
 // A free 1 kg body (no forces: IDA would take one long step to t_end) carrying the
 // event counter, period 0.01 s; rows every 0.025 s, which is no multiple of it.
-std::string config(bool bad = false) {
+std::string config(bool bad = false, const char* interval = "0.025") {
   return std::string(R"({"alula": 1,
     "nodes": [{"label": "a", "position": [0, 0, 0], "velocity": [1, 0, 0]}],
     "contributions": [
@@ -30,7 +30,8 @@ std::string config(bool bad = false) {
        "bad_next_event": )") +
          (bad ? "true" : "false") + R"(}],
     "analysis": {"type": "dynamic", "t_end": 0.1},
-    "output": {"interval": 0.025, "probes": [
+    "output": {"interval": )" +
+         std::string(interval) + R"(, "probes": [
       {"name": "x", "quantity": "position", "node": "a", "component": "x"},
       {"name": "events", "quantity": "output", "instance": "counter", "field": "events"},
       {"name": "last", "quantity": "output", "instance": "counter",
@@ -96,4 +97,22 @@ TEST(Events, AnEventNotAfterTIsRefusedNamingTheInstance) {
   EXPECT_NE(r.reason.find("counter"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("strictly after t"), std::string::npos) << r.reason;
   EXPECT_EQ(r.where.value("hook", ""), "next_event") << r.where.dump();
+}
+
+// Output times a little after the event times they merge with (an interval 5e-13 s
+// longer than the period: after n rows the accumulated output time is n 5e-13 s late,
+// beyond the recorder's own 1e-12 but within the merge tolerance, 1e-10 s here): each
+// row is written at its event's stop and the next output time moves on, one row per
+// event and no hang (before the recorder took the merge tolerance, the third row's
+// output time stayed due forever).
+TEST(Events, OutputTimesJustAfterEventsMergeIntoThem) {
+  alula::test::ModelFixture f({"rigid_body", "test_event_counter"},
+                              config(false, "0.0100000000005"));
+  const auto dir = scratch_dir("events_merge");
+  const alula::kernel::AnalysisResult r = alula::kernel::run_dynamic(f.built, dir);
+  ASSERT_TRUE(r.ok) << r.reason;
+  const auto rows = read_rows(dir / "probes.csv");
+  ASSERT_EQ(rows.size(), 11u);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    EXPECT_DOUBLE_EQ(rows[i][0], static_cast<double>(i) * 0.01) << "row " << i;
 }

@@ -348,7 +348,7 @@ class DynamicSolver {
       IDAGetDky(ida_, to, 1, yptmp_);
       load_dynamic(dofs_, m_, to, NV_DATA_S(ytmp_), NV_DATA_S(yptmp_), out_);
       refresh(out_, NV_DATA_S(ytmp_), NV_DATA_S(yptmp_));
-      rec_.write(out_, to);
+      rec_.write(out_, to, events_.empty() ? -1.0 : tol);
       last_output_ = to;
     }
     if (b_.output.interval <= 0.0) {

@@ -16,7 +16,8 @@ Recorder::Recorder(const std::filesystem::path& dir, BuiltModel& b,
   if (b.output.vtu) vtu_ = std::make_unique<VtuSeries>(dir, *b.model, abscissa);
 }
 
-void Recorder::write(const State& s, double x) {
+void Recorder::write(const State& s, double x, double tol) {
+  if (tol < 0.0) tol = 1e-12 * (1.0 + std::abs(x));
   probes_.row(x, *b_.model, s, &work_);
   const double vi = b_.output.vtu_interval;
   if (vtu_ && (vi <= 0.0 || x >= vtu_next_ - 1e-12 * (1.0 + std::abs(x)))) {
@@ -26,7 +27,7 @@ void Recorder::write(const State& s, double x) {
   }
   if (probes_.rows() % 64 == 0) probes_.flush();
   if (interval_ > 0.0) {
-    while (next_ <= x + 1e-12 * (1.0 + std::abs(x))) next_ += interval_;
+    while (next_ <= x + tol) next_ += interval_;
   }
 }
 

@@ -24,8 +24,10 @@ class Recorder {
   bool due(double x) const {
     return interval_ <= 0.0 || x >= next_ - 1e-12 * (1.0 + std::abs(x));
   }
-  // Writes state s as the output point x and advances next().
-  void write(const State& s, double x);
+  // Writes state s as the output point x and advances next() past x + tol (tol < 0:
+  // 1e-12 (1 + |x|); a dynamic run with events passes its merge tolerance, since its
+  // rows may stand for output times that far away).
+  void write(const State& s, double x, double tol = -1.0);
   std::size_t rows() const { return probes_.rows(); }
   // Dynamics: the work probes start at the initial state s, and advance with every
   // accepted step (s its end state).

@@ -136,12 +136,20 @@ void induce(Core c, const Segments& s, Targets& t);
 
 // Velocity u induced at target p moving at p_dot, and its total time derivative u_dot,
 // with every segment datum (end points, circulation, squared core) changing at the rate
-// given in `rate` (the same layout: rate.ax[i] = d ax[i] / dt, ...): forward-mode
-// differentiation through the same formula, one dual number per datum. Serial over
-// segments (dual numbers do not vectorise); OpenMP over targets in the caller.
+// given in `rate` (the same layout: rate.ax[i] = d ax[i] / dt, ...), ADDED to u and
+// u_dot. The derivative of the formula above written out in double (biot_savart.cpp:
+// the chain rule term by term, README "Implementation"), the segment loop vectorised
+// like velocity_at's. Serial over segments; OpenMP over targets in the caller.
+void velocity_and_rate_at(Core c, const Segments& s, const Segments& rate,
+                          const double* p, const double* p_dot, double* u, double* u_dot);
+
+// The reference of velocity_and_rate_at (the tests compare the two): forward-mode
+// differentiation through segment_velocity, one dual number per datum, serial. It
+// SETS u and u_dot.
 template <Core C>
-inline void velocity_and_rate_at(const Segments& s, const Segments& rate, const double* p,
-                                 const double* p_dot, double* u, double* u_dot) {
+inline void velocity_and_rate_at_dual(const Segments& s, const Segments& rate,
+                                      const double* p, const double* p_dot, double* u,
+                                      double* u_dot) {
   using D = alula::ad::Dual<1>;
   auto d = [](double v, double r) {
     D x(v);

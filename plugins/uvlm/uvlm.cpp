@@ -791,7 +791,6 @@ class Uvlm {
       std::fill(u->begin(), u->end(), 0.0);
     uvlm::induce(core_, wake_, ctargets_);
     const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(n_panels_);
-    const bool vat = core_ == uvlm::Core::vatistas;
 #pragma omp parallel for schedule(static) if (np > 64)
     for (std::ptrdiff_t i = 0; i < np; ++i) {
       const std::size_t pi = static_cast<std::size_t>(i);
@@ -830,16 +829,15 @@ class Uvlm {
     // dGamma/dt along x' = v, v' = a, W_k' = u_k with Gamma held in the flow: A dG/dt
     // = d b / dt - (dA / dt) Gamma = -(U' - a_C + u_dot) . n - (U - v_C + u) . n_dot.
     const Vector3d Ur = free_stream_rate(t);
-#pragma omp parallel for schedule(static) if (np > 64)
+    // Parallel once the work (targets x segments, as in uvlm::induce) pays for the
+    // region: a 4 x 13 half wing has 52 targets but thousands of segments.
+    const std::ptrdiff_t work = np * static_cast<std::ptrdiff_t>(flow_.n);
+#pragma omp parallel for schedule(static) if (work > 20000)
     for (std::ptrdiff_t i = 0; i < np; ++i) {
       const std::size_t pi = static_cast<std::size_t>(i);
-      double u[3], ur[3];
-      if (vat)
-        uvlm::velocity_and_rate_at<uvlm::Core::vatistas>(flow_, flow_rate_, &col_[3 * pi],
-                                                         &col_v_[3 * pi], u, ur);
-      else
-        uvlm::velocity_and_rate_at<uvlm::Core::lamb_oseen>(
-            flow_, flow_rate_, &col_[3 * pi], &col_v_[3 * pi], u, ur);
+      double u[3] = {0.0, 0.0, 0.0}, ur[3] = {0.0, 0.0, 0.0};
+      uvlm::velocity_and_rate_at(core_, flow_, flow_rate_, &col_[3 * pi], &col_v_[3 * pi],
+                                 u, ur);
       const CV3 n(&nrm_[3 * pi]), nd(&nrm_dot_[3 * pi]);
       rhs_[i] = -(Ur - c3(&col_a_[3 * pi]) + c3(ur)).dot(n) -
                 (U - c3(&col_v_[3 * pi]) + c3(u)).dot(nd);

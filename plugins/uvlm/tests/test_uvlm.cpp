@@ -239,6 +239,188 @@ TEST(UvlmBiotSavart, RingFarFieldIsADipole) {
   }
 }
 
+// The explicit rate kernel (velocity_and_rate_at) against the dual-number reference
+// (velocity_and_rate_at_dual): random segments and targets with random rates of every
+// datum, per segment and summed, both cores; plus segments of zero length (the limit
+// branch), targets within 1e-3 .. 1e-12 of a segment's length off its line, and on it.
+struct RateCase {
+  uvlm::Segments s, r;
+  Vector3d p, pd;
+};
+
+// u, u_dot of the explicit kernel and of the reference for the segments in c.
+void both_rates(uvlm::Core core, const RateCase& c, Vector3d& u, Vector3d& ud,
+                Vector3d& u_ref, Vector3d& ud_ref) {
+  u.setZero();
+  ud.setZero();
+  uvlm::velocity_and_rate_at(core, c.s, c.r, c.p.data(), c.pd.data(), u.data(),
+                             ud.data());
+  if (core == uvlm::Core::vatistas)
+    uvlm::velocity_and_rate_at_dual<uvlm::Core::vatistas>(
+        c.s, c.r, c.p.data(), c.pd.data(), u_ref.data(), ud_ref.data());
+  else
+    uvlm::velocity_and_rate_at_dual<uvlm::Core::lamb_oseen>(
+        c.s, c.r, c.p.data(), c.pd.data(), u_ref.data(), ud_ref.data());
+}
+
+// A deterministic pseudo-random number in [-1, 1) (a 64-bit LCG, so the cases do not
+// depend on the standard library's distributions).
+struct Lcg {
+  unsigned long long x = 0x9E3779B97F4A7C15ull;
+  double operator()() {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(x >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+  }
+  Vector3d v() {
+    const double a = (*this)(), b = (*this)(), c = (*this)();
+    return {a, b, c};
+  }
+};
+
+TEST(UvlmBiotSavart, ExplicitRateKernelMatchesTheDualReference) {
+  Lcg rnd;
+  const int n = 400;
+  // Segment k of kind k % 4: 0 generic, 1 zero length (a == b, moving ends), 2 a
+  // target near the line (set below per target), 3 generic with zero rates of the ends.
+  RateCase all;
+  all.s.reserve(n);
+  all.r.reserve(n);
+  for (int k = 0; k < n; ++k) {
+    const Vector3d a = rnd.v(), b = k % 4 == 1 ? a : Vector3d(a + 0.5 * rnd.v());
+    const Vector3d ad = k % 4 == 3 ? Vector3d::Zero() : Vector3d(3.0 * rnd.v()),
+                   bd = k % 4 == 3 ? Vector3d::Zero() : Vector3d(3.0 * rnd.v());
+    const double l2 = (b - a).squaredNorm() + 0.01;  // a core for zero-length ones too
+    const double c2 = (0.5 + 0.5 * rnd()) * (k % 8 < 4 ? uvlm::kCutoff : 0.05) * l2;
+    all.s.push(a.data(), b.data(), 1.0 + rnd(), c2);
+    all.r.push(ad.data(), bd.data(), 2.0 * rnd(), 0.1 * rnd() * c2);
+  }
+  // Round-off only: the two evaluate the same formulas, in a different order within
+  // the derivative terms (the dual's product rule against the written-out one) and with
+  // different FMA contraction, so each term differs by a few ulps of itself. The scale
+  // is the sum of the magnitudes of the per-segment contributions (what the round-off
+  // is relative to; a sum of cancelling contributions may be much smaller than it):
+  // 1e-12 of it is ~1e4 ulps, measured 2e-16.
+  double worst = 0.0, worst_cond = 0.0, worst_sum = 0.0;
+  for (uvlm::Core core : {uvlm::Core::vatistas, uvlm::Core::lamb_oseen}) {
+    for (int t = 0; t < 40; ++t) {
+      all.p = 1.5 * rnd.v();
+      all.pd = 2.0 * rnd.v();
+      double scale_u = 0.0, scale_ud = 0.0;
+      // Per segment (and its scale for the sum).
+      for (int k = 0; k < n; ++k) {
+        RateCase one;
+        one.s.reserve(1);
+        one.r.reserve(1);
+        const std::size_t i = static_cast<std::size_t>(k);
+        const double a[3] = {all.s.ax[i], all.s.ay[i], all.s.az[i]},
+                     b[3] = {all.s.bx[i], all.s.by[i], all.s.bz[i]};
+        const double ad[3] = {all.r.ax[i], all.r.ay[i], all.r.az[i]},
+                     bd[3] = {all.r.bx[i], all.r.by[i], all.r.bz[i]};
+        one.s.push(a, b, all.s.gamma[i], all.s.core2[i]);
+        one.r.push(ad, bd, all.r.gamma[i], all.r.core2[i]);
+        one.p = all.p;
+        one.pd = all.pd;
+        if (k % 4 == 2) {
+          // Off the line by eps |r0| at a random station (also beyond the ends), or on
+          // it (eps = 0): in the cut-off's core, where the formula has its largest
+          // cancellation.
+          const Vector3d A(a[0], a[1], a[2]), B(b[0], b[1], b[2]);
+          const Vector3d r0 = B - A, perp = r0.cross(rnd.v()).normalized();
+          const double eps = t % 5 == 4 ? 0.0 : std::pow(10.0, -3.0 * (1 + t % 4));
+          one.p = A + (0.5 + rnd()) * r0 + eps * r0.norm() * perp;
+        }
+        Vector3d u, ud, ur, udr;
+        both_rates(core, one, u, ud, ur, udr);
+        ASSERT_TRUE(ud.allFinite() && udr.allFinite()) << "segment " << k;
+        const double su = ur.norm(), sud = udr.norm();
+        // Near the line r1 x r2 is a difference of nearly equal products: its round-off,
+        // ~1e-16 |r1| |r2|, is the fraction 1e-16 cond of it, cond = |r1| |r2| /
+        // |r1 x r2| (1e12 at 1e-12 of the length off the line, infinite on it), and the
+        // rate's terms (c', e', the core factor's rate) inherit it: u agrees bit for bit,
+        // u_dot by 3e-15 cond at most (measured). Allowed 3e-14 cond on top of the 1e-12
+        // of a well-conditioned segment (measured 1.1e-13); on the line (cond infinite)
+        // only finiteness is checked.
+        const Vector3d r1 = one.p - Vector3d(a[0], a[1], a[2]),
+                       r2 = one.p - Vector3d(b[0], b[1], b[2]);
+        const double cross = r1.cross(r2).norm();
+        // (A segment of zero length has r1 = r2: its rate is the limit formula, not
+        // this cross product, and well conditioned.)
+        const double cond = k % 4 == 1    ? 1.0
+                            : cross > 0.0 ? r1.norm() * r2.norm() / cross
+                                          : 1e300;
+        const double rel = 1e-12 + 3e-14 * cond;
+        EXPECT_LE((u - ur).norm(), rel * su) << "segment " << k << " target " << t;
+        EXPECT_LE((ud - udr).norm(), rel * sud) << "segment " << k << " target " << t;
+        if (sud > 0.0) {
+          if (cond < 100.0)
+            worst = std::max(worst, (ud - udr).norm() / sud);
+          else
+            worst_cond = std::max(worst_cond, (ud - udr).norm() / sud / cond);
+        }
+        if (k % 4 != 2) {
+          scale_u += su;
+          scale_ud += sud;
+        }
+      }
+      // All segments but the near-line ones (whose target is their own) at once: the
+      // vector loop's reduction against the serial sum.
+      RateCase sum;
+      sum.s.reserve(n);
+      sum.r.reserve(n);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+        if (i % 4 == 2) continue;
+        const double a[3] = {all.s.ax[i], all.s.ay[i], all.s.az[i]},
+                     b[3] = {all.s.bx[i], all.s.by[i], all.s.bz[i]};
+        const double ad[3] = {all.r.ax[i], all.r.ay[i], all.r.az[i]},
+                     bd[3] = {all.r.bx[i], all.r.by[i], all.r.bz[i]};
+        sum.s.push(a, b, all.s.gamma[i], all.s.core2[i]);
+        sum.r.push(ad, bd, all.r.gamma[i], all.r.core2[i]);
+      }
+      sum.p = all.p;
+      sum.pd = all.pd;
+      Vector3d u, ud, ur, udr;
+      both_rates(core, sum, u, ud, ur, udr);
+      EXPECT_LE((u - ur).norm(), 1e-12 * scale_u) << "target " << t;
+      EXPECT_LE((ud - udr).norm(), 1e-12 * scale_ud) << "target " << t;
+      worst_sum = std::max(worst_sum, (ud - udr).norm() / scale_ud);
+    }
+  }
+  std::printf(
+      "worst relative difference of the rate: a segment %.3g (well conditioned), %.3g "
+      "cond (near the line); the sums %.3g\n",
+      worst, worst_cond, worst_sum);
+}
+
+TEST(UvlmBiotSavart, ZeroLengthSegmentRateIsTheGrowingElementLimit) {
+  // A segment born at zero length (a == b) with end rates ad, bd: its velocity at time
+  // eps is that of the segment a + eps ad -> b + eps bd (core2 + eps core2'), so
+  // u(eps) / eps -> u_dot as eps -> 0 (u(0) = 0). A forward difference, independent of
+  // the limit formula both kernels use: error O(eps) relative, 1e-6 at eps = 1e-7.
+  const Vector3d a(0.2, -0.1, 0.3), ad(1.0, 0.5, -0.2), bd(-0.5, 2.0, 0.7);
+  const Vector3d p(1.0, 0.7, -0.4), pd(0.0, 0.0, 0.0);
+  for (uvlm::Core core : {uvlm::Core::vatistas, uvlm::Core::lamb_oseen}) {
+    const double c2 = 0.3 * 0.3;
+    RateCase c;
+    c.s.reserve(1);
+    c.r.reserve(1);
+    c.s.push(a.data(), a.data(), 1.7, c2);
+    c.r.push(ad.data(), bd.data(), 0.0, 0.0);
+    c.p = p;
+    c.pd = pd;
+    Vector3d u, ud, ur, udr;
+    both_rates(core, c, u, ud, ur, udr);
+    EXPECT_EQ(u.norm(), 0.0);
+    const double eps = 1e-7;
+    uvlm::Segments g;
+    g.reserve(1);
+    const Vector3d ae = a + eps * ad, be = a + eps * bd;
+    g.push(ae.data(), be.data(), 1.7, c2);
+    const Vector3d fd = kernel_velocity(g, p, core) / eps;
+    EXPECT_LT((ud - fd).norm(), 1e-5 * fd.norm())
+        << ud.transpose() << " / " << fd.transpose();
+  }
+}
+
 // ------------------------------------------------------------------ steady wings
 
 // Runs a wing at rest in U along x to a steady state with a prescribed wake (n_steps

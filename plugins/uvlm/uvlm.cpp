@@ -220,16 +220,19 @@ class Uvlm {
       jw.raw()->add_block(jw.raw()->ctx, 0, col, static_cast<alula_index>(n3), 1,
                           jcol_.data(), static_cast<alula_index>(n3));
     };
-    // The loads are linear in a and quadratic in v (README), so central differences
-    // in a and v are exact to round-off at any step; in x the truncation error is
+    // dF/dx and dF/dv by central differences: the loads are quadratic in v (README),
+    // so those are exact to round-off at any step; in x the truncation error is
     // O(h^2) with h = 1e-6 of the reference chord (relative 1e-12), round-off ~1e-10.
-    for (std::size_t k = 0; k < n3; ++k) {
-      const alula_index cv = static_cast<alula_index>(n3 + k);
-      if (jacobian_ == JacobianMode::full) {
+    if (jacobian_ == JacobianMode::full)
+      for (std::size_t k = 0; k < n3; ++k) {
         column(jx_, k, h_x_, alpha, static_cast<alula_index>(k));
-        column(jv_, k, h_v_, alpha, cv);
+        column(jv_, k, h_v_, alpha, static_cast<alula_index>(n3 + k));
       }
-      if (beta != 0.0) column(ja_, k, h_a_, beta, cv);
+    // dF/da analytically (F is linear in a): the lattice's LU at (t, x), no loads
+    // evaluation.
+    if (beta != 0.0) {
+      factor_lattice(t, x.data(), v.data(), a.data());
+      write_added_mass(beta, jw);
     }
   }
 
@@ -532,7 +535,6 @@ class Uvlm {
     h_x_ = 1e-6 * c_ref_;
     const double vs = std::max(1.0, u_inf_.norm());
     h_v_ = 1e-3 * vs;
-    h_a_ = std::max(1.0, vs * vs / c_ref_);
   }
 
   void allocate() {
@@ -569,6 +571,8 @@ class Uvlm {
     panel_force_.assign(3 * npan, 0.0);
     for (auto* v : {&jx_, &jv_, &ja_, &jf_plus_, &jf_minus_, &jcol_})
       v->assign(3 * np, 0.0);
+    am_rhs_.resize(static_cast<Eigen::Index>(npan));
+    am_rate_.resize(static_cast<Eigen::Index>(npan));
     rec_rv_.assign(3 * np, 0.0);
     rec_wt_.assign(3 * (cap + 1) * n_te_, 0.0);
     rec_gamma_.assign(npan, 0.0);
@@ -777,19 +781,12 @@ class Uvlm {
 
   // Geometry, wake, lattice coefficients and circulation at (t, x, v); fills flow_
   // (every segment with its circulation) and, with rates, gamma_dot_ from a.
-  void solve_state(double t, const double* x, const double* v, const double* a,
-                   bool rates) const {
+  // Geometry at (x, v, a), the wake rows at t, the lattice coefficients and their LU:
+  // what Gamma, dGamma/dt and the added-mass Jacobian solve with.
+  void factor_lattice(double t, const double* x, const double* v, const double* a) const {
     geometry(x, v, a);
     wake_now(t);
     build_columns();
-    build_wake(t);
-    const Vector3d U = free_stream(t);
-    // Wake-induced velocity at the collocation points.
-    ctargets_.clear();
-    for (std::size_t p = 0; p < n_panels_; ++p) ctargets_.push(&col_[3 * p]);
-    for (auto* u : {&ctargets_.ux, &ctargets_.uy, &ctargets_.uz})
-      std::fill(u->begin(), u->end(), 0.0);
-    uvlm::induce(core_, wake_, ctargets_);
     const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(n_panels_);
 #pragma omp parallel for schedule(static) if (np > 64)
     for (std::ptrdiff_t i = 0; i < np; ++i) {
@@ -802,10 +799,29 @@ class Uvlm {
                           uy, uz);
         aic_(i, static_cast<Eigen::Index>(j)) = ux * n[0] + uy * n[1] + uz * n[2];
       }
-      const Vector3d uw(ctargets_.ux[pi], ctargets_.uy[pi], ctargets_.uz[pi]);
-      rhs_[i] = -(U - c3(&col_v_[3 * pi]) + uw).dot(n);
     }
     lu_.compute(aic_);
+  }
+
+  // Geometry, wake, lattice coefficients and circulation at (t, x, v); fills flow_
+  // (every segment with its circulation) and, with rates, gamma_dot_ from a.
+  void solve_state(double t, const double* x, const double* v, const double* a,
+                   bool rates) const {
+    factor_lattice(t, x, v, a);
+    build_wake(t);
+    const Vector3d U = free_stream(t);
+    // Wake-induced velocity at the collocation points.
+    ctargets_.clear();
+    for (std::size_t p = 0; p < n_panels_; ++p) ctargets_.push(&col_[3 * p]);
+    for (auto* u : {&ctargets_.ux, &ctargets_.uy, &ctargets_.uz})
+      std::fill(u->begin(), u->end(), 0.0);
+    uvlm::induce(core_, wake_, ctargets_);
+    const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(n_panels_);
+    for (std::ptrdiff_t i = 0; i < np; ++i) {
+      const std::size_t pi = static_cast<std::size_t>(i);
+      const Vector3d uw(ctargets_.ux[pi], ctargets_.uy[pi], ctargets_.uz[pi]);
+      rhs_[i] = -(U - c3(&col_v_[3 * pi]) + uw).dot(c3(&nrm_[3 * pi]));
+    }
     gamma_.noalias() = lu_.solve(rhs_);
     // Every segment with its circulation: the columns times Gamma, then the wake.
     flow_.clear();
@@ -867,6 +883,58 @@ class Uvlm {
     return blocks_[0];
   }
 
+  // The unsteady term rho A n dGamma/dt of every panel, at the panel's centre (a
+  // quarter to each corner point), added to f and, if given, to the panel forces. Linear
+  // in gamma_rate: the added-mass Jacobian applies it to the columns of d(dGamma/dt)/da.
+  void add_unsteady_loads(const double* gamma_rate, double* f,
+                          double* panel_force) const {
+    for (const auto& s : blocks_)
+      for (int i = 0; i < s.nc; ++i)
+        for (int j = 0; j < s.ns; ++j) {
+          const std::size_t p = s.panel(i, j);
+          const Vector3d F = rho_ * area_[p] * gamma_rate[p] * c3(&nrm_[3 * p]);
+          if (panel_force != nullptr) m3(&panel_force[3 * p]) += F;
+          for (std::size_t q : {s.point(i, j), s.point(i, j + 1), s.point(i + 1, j),
+                                s.point(i + 1, j + 1)})
+            m3(&f[3 * q]) += 0.25 * F;
+        }
+  }
+
+  // beta dF/da into the columns 3n + 3q + c (README "Jacobian"). The point
+  // accelerations enter the loads only through dGamma/dt, whose right-hand side holds
+  // a_C,i . n_i with a_C,i = sum_q w_iq a_q (the collocation weights: 1/8 at the
+  // panel's leading corners, 3/8 at its trailing ones), so
+  //   d(dGamma/dt) / d a_(q,c) = A^-1 (w_iq n_i[c])_i,
+  // one solve with the lattice's LU per column (factor_lattice at (t, x) first), and
+  // the column of dF/da is the unsteady term of that circulation rate.
+  void write_added_mass(double beta, const alula::JacobianWriter& jw) const {
+    const std::size_t n3 = 3 * n_points_;
+    for (const auto& s : blocks_)
+      for (int pi = 0; pi <= s.nc; ++pi)
+        for (int pj = 0; pj <= s.ns; ++pj) {
+          const std::size_t q = s.point(pi, pj);
+          for (int c = 0; c < 3; ++c) {
+            am_rhs_.setZero();
+            // Panels with q as a trailing corner (row pi - 1) and as a leading one (pi).
+            for (int i : {pi - 1, pi})
+              for (int j : {pj - 1, pj}) {
+                if (i < 0 || i >= s.nc || j < 0 || j >= s.ns) continue;
+                const std::size_t p = s.panel(i, j);
+                const double w = i == pi ? 0.125 : 0.375;
+                am_rhs_[static_cast<Eigen::Index>(p)] = w * nrm_[3 * p + c];
+              }
+            am_rate_.noalias() = lu_.solve(am_rhs_);
+            std::fill(jcol_.begin(), jcol_.end(), 0.0);
+            add_unsteady_loads(am_rate_.data(), jcol_.data(), nullptr);
+            for (double& e : jcol_) e *= beta;
+            jw.raw()->add_block(jw.raw()->ctx, 0,
+                                static_cast<alula_index>(n3 + 3 * q + c),
+                                static_cast<alula_index>(n3), 1, jcol_.data(),
+                                static_cast<alula_index>(n3));
+          }
+        }
+  }
+
   // The loads at (t, x, v, a) into f; with `keep` also the record the outputs and the
   // drawing report.
   void evaluate(double t, const double* x, const double* v, const double* a, double* f,
@@ -925,19 +993,7 @@ class Uvlm {
       scatter_vertex(s, b.a, 0.5 * F, f);
       scatter_vertex(s, b.b, 0.5 * F, f);
     }
-    // The unsteady term rho A n dGamma/dt, at the panel's centre (a quarter to each
-    // corner point).
-    for (const auto& s : blocks_)
-      for (int i = 0; i < s.nc; ++i)
-        for (int j = 0; j < s.ns; ++j) {
-          const std::size_t p = s.panel(i, j);
-          const Vector3d F = rho_ * area_[p] * gamma_dot_[static_cast<Eigen::Index>(p)] *
-                             c3(&nrm_[3 * p]);
-          m3(&panel_force_[3 * p]) += F;
-          for (std::size_t q : {s.point(i, j), s.point(i, j + 1), s.point(i + 1, j),
-                                s.point(i + 1, j + 1)})
-            m3(&f[3 * q]) += 0.25 * F;
-        }
+    add_unsteady_loads(gamma_dot_.data(), f, panel_force_.data());
     if (keep) keep_record(t, x, v, f);
   }
 
@@ -994,7 +1050,7 @@ class Uvlm {
   alula_index scale_drive_ = 0;
   double rho_ = 1.225, dt_ = 0.0, r0_ = 0.0, nu_ = 0.0;
   double s_ref_ = 0.0, c_ref_ = 0.0, v_ref_ = 0.0;
-  double h_x_ = 0.0, h_v_ = 0.0, h_a_ = 0.0;
+  double h_x_ = 0.0, h_v_ = 0.0;
   WakeMode wake_mode_ = WakeMode::prescribed;
   JacobianMode jacobian_ = JacobianMode::full;
   uvlm::Core core_ = uvlm::Core::vatistas;
@@ -1023,6 +1079,7 @@ class Uvlm {
   mutable Eigen::VectorXd rhs_, gamma_, gamma_dot_;
   mutable std::vector<double> panel_force_;
   mutable std::vector<double> jx_, jv_, ja_, jf_plus_, jf_minus_, jcol_;
+  mutable Eigen::VectorXd am_rhs_, am_rate_;  // one added-mass column
   // the record of the most recent loads evaluation (outputs, drawing); not state
   mutable Record record_;
   mutable std::size_t rec_rows_ = 0;

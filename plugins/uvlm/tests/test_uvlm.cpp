@@ -790,3 +790,56 @@ TEST(UvlmJacobian, FullAgainstCentralDifferencesOfTheLoads) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(UvlmJacobian, AddedMassIsTheAccelerationDifferences) {
+  // jacobian "added_mass" writes beta dF/da from the lattice's LU (no loads
+  // evaluation): against central differences of the loads in a (F is linear in a, so
+  // they are exact but for round-off: h = 1 m/s^2, |F| ~ 1e2 N, error ~1e-14 of the
+  // block), on a deformed, moving half wing with a symmetry plane and a free wake, and
+  // on two surfaces (a wing and a tail, each solving with the other) with a prescribed
+  // wake. Nothing in the x columns.
+  const std::string half = R"("surfaces": [)" +
+                           rectangle(1.0, 2.0, 3, 4, 0.1, R"(, "centered": false)") +
+                           R"(], "symmetry": "y", "free_stream": [10, 0, 0], "dt": 0.05,
+      "wake_rows": 10, "wake": "free", "core_radius": 0.05, "jacobian": "added_mass")";
+  const std::string two =
+      R"("surfaces": [)" + rectangle(1.0, 3.0, 2, 3, 0.08) + ", " +
+      rectangle(0.5, 1.0, 2, 2, 0.0, R"(, "origin": [2.5, 0, 0.3])") +
+      R"(], "free_stream": [10, 0, 1], "dt": 0.05, "wake_rows": 10, "jacobian": "added_mass")";
+  for (const std::string& params : {half, two}) {
+    Aero w(params);
+    const Vec x0 = w.reference();
+    const std::size_t n = x0.size() / 3;
+    Vec x = x0, v(3 * n), a(3 * n);
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+      x[i] += 0.02 * std::sin(3.0 + 1.7 * i);  // a deformed lattice: normals vary
+      v[i] = 0.3 * std::sin(1.0 + i);
+      a[i] = 2.0 * std::cos(2.0 + i);
+    }
+    for (int k = 0; k <= 5; ++k) w.advance(0.05 * k, x, v);
+    const double t = 0.27, alpha = 0.7, beta = 40.0;
+    const Eigen::MatrixXd J = w.jacobian(t, x, v, a, alpha, beta);
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(3 * n, 6 * n);
+    for (std::size_t k = 0; k < 3 * n; ++k) {
+      const double a0 = a[k];
+      a[k] = a0 + 1.0;
+      const Vec fp = w.loads(t, x, v, a);
+      a[k] = a0 - 1.0;
+      const Vec fm = w.loads(t, x, v, a);
+      a[k] = a0;
+      for (std::size_t r = 0; r < 3 * n; ++r)
+        D(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(3 * n + k)) =
+            beta * (fp[r] - fm[r]) / 2.0;
+    }
+    const double scale = D.cwiseAbs().maxCoeff();
+    ASSERT_GT(scale, 0.0);
+    const double err = (J - D).cwiseAbs().maxCoeff();
+    std::printf("added mass: %zu points, max |J - D| / max |D| = %.3g\n", n, err / scale);
+    EXPECT_LT(err, 1e-12 * scale);  // measured 2e-14
+    EXPECT_EQ(J.leftCols(static_cast<Eigen::Index>(3 * n)).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+}  // namespace

@@ -87,7 +87,8 @@ set(ALULA_CONFIGS_RUN_BY_TESTS
   # test_uvlm_validation.cpp, test_uvlm_full.cpp
   uvlm.steady_ar4 uvlm.steady_ar8 uvlm.steady_ar12 uvlm.steady_ar20
   uvlm.sudden_start_ar4 uvlm.sudden_start_ar8 uvlm.sudden_start_ar12
-  uvlm.sudden_start_ar20 uvlm.galilean_still uvlm.galilean_flying
+  uvlm.sudden_start_ar20 uvlm.galilean_still uvlm.galilean_flying uvlm.plunge_k01
+  uvlm.plunge_k02
   # test_beams.cpp
   beams.cantilever_eigen beams.cantilever_linear beams.cantilever_torsion beams.rigid_spin
   # test_eigen.cpp

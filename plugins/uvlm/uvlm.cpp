@@ -109,6 +109,14 @@ class Uvlm {
              "wake vertices convected with the local velocity (free), the free stream "
              "(prescribed) or not at all (frozen)")
         .defaults("prescribed");
+    p.real("shed_fraction", "",
+           "speed of the newest wake row during its first step, as a fraction of the "
+           "trailing-edge velocity it would be convected with (1: it is a full step "
+           "behind at the next event; smaller puts the shed vorticity nearer the edge, "
+           "like the 0.2-0.3 of Katz & Plotkin)")
+        .defaults(1.0)
+        .min(0.0, true)
+        .max(1.0);
     p.integer("wake_rows", "maximum number of wake ring rows (truncation beyond)")
         .defaults(200.0)
         .min(1.0)
@@ -289,7 +297,7 @@ class Uvlm {
     }
     // Row 1 <- the trailing edge now, moving with the trailing-edge vertex velocity.
     std::copy_n(&wt_[0], 3 * nte, &w_[0]);
-    std::copy_n(&wu_now_[0], 3 * nte, &wu_[0]);
+    for (std::size_t k = 0; k < 3 * nte; ++k) wu_[k] = shed_fraction_ * wu_now_[k];
     age_[0] = 0.0;
     t_n_ = t;
     initialised_ = true;
@@ -437,6 +445,7 @@ class Uvlm {
                  : w == "prescribed" ? WakeMode::prescribed
                                      : WakeMode::frozen;
     wake_rows_ = p.integer("wake_rows");
+    shed_fraction_ = p.real("shed_fraction");
     core_ =
         p.choice("core") == "vatistas" ? uvlm::Core::vatistas : uvlm::Core::lamb_oseen;
     r0_ = p.real("core_radius");
@@ -1055,6 +1064,7 @@ class Uvlm {
   JacobianMode jacobian_ = JacobianMode::full;
   uvlm::Core core_ = uvlm::Core::vatistas;
   long long wake_rows_ = 1;
+  double shed_fraction_ = 1.0;  // first-step speed of the newest row (README: Wake)
   int symmetry_ = -1;
   // layout
   std::vector<SurfaceBlock> blocks_;

@@ -68,9 +68,11 @@ inline void check_sudden_starts(const std::string& extra) {
     const double steady = st.p.at("CL").back();
     const auto& CL = s.p.at("CL");
     const auto& sc = s.p.at("s_over_c");
-    for (std::size_t i = 1; i < CL.size(); ++i)
-      if (sc[i - 1] >= 1.0)
+    for (std::size_t i = 1; i < CL.size(); ++i) {
+      if (sc[i - 1] >= 1.0) {
         EXPECT_GE(CL[i], CL[i - 1]) << "A = " << A << " at U t / c = " << sc[i];
+      }
+    }
     std::printf("A = %2d: C_L(10 c/U) = %.4f, steady %.4f (ratio %.4f)\n", A, CL.back(),
                 steady, CL.back() / steady);
     EXPECT_NEAR(CL.back() / steady, 1.0, 0.03) << "A = " << A;

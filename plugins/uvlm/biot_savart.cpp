@@ -5,9 +5,13 @@ namespace uvlm {
 
 namespace {
 
+// always_inline: each target clone below gets its own copy of the loop, compiled for
+// its instruction set (not inlined, one baseline copy would serve both clones).
 template <Core C>
-inline void segment_loop(const Segments& s, std::size_t s0, std::size_t s1, double px,
-                         double py, double pz, double& ux, double& uy, double& uz) {
+__attribute__((always_inline)) inline void segment_loop(const Segments& s, std::size_t s0,
+                                                        std::size_t s1, double px,
+                                                        double py, double pz, double& ux,
+                                                        double& uy, double& uz) {
   const double* ax = s.ax.data();
   const double* ay = s.ay.data();
   const double* az = s.az.data();
@@ -40,10 +44,10 @@ inline void segment_loop(const Segments& s, std::size_t s0, std::size_t s1, doub
 //   k = Gamma proj factor / (4 pi), k' = (Gamma' proj factor + Gamma (proj' factor +
 //   proj factor')) / (4 pi), u += k c, u' += k' c + k c'.
 // A segment of zero length (a == b: the new wake ring 0 at an event) induces nothing,
-// and the formula's rate is 0/0 there; its limit, a growing vortex element, is
-//   u' = Gamma / (4 pi) (r0' x r1) n1^3 K(h),  h^2 = |r0' x r1|^2 / |r0'|^2
-// (K the core factor of biot_savart.hpp), chosen per lane by a select, so the loop has
-// no branch and the other formula's 0/0 never reaches the sums.
+// and the formula's rate is 0/0 there (the lane's result is dropped by a select, so its
+// 0/0 never reaches the sums); its limit, a growing vortex element, is
+//   u' = Gamma / (4 pi) (r0' x r1) / |r1|^3 K(h),  h^2 = |r0' x r1|^2 / |r0'|^2
+// (K the core factor of biot_savart.hpp), added by zero_length_rate.
 template <Core C>
 inline void segment_velocity_and_rate(double ax, double ay, double az, double bx,
                                       double by, double bz, double g, double core2,
@@ -96,29 +100,49 @@ inline void segment_velocity_and_rate(double ax, double ay, double az, double bx
   const double k = kInvFourPi * g * proj * factor;
   const double kd =
       kInvFourPi * (gd * proj * factor + g * (projd * factor + proj * factord));
-  // The zero-length limit (see above); |r0'|^2 + kTiny keeps h^2 = 0 when r0' = 0 too.
+  // A segment of zero length contributes here nothing: its rate is the limit below.
+  const bool zero = ax == bx && ay == by && az == bz;
+  ux += zero ? 0.0 : k * cx;
+  uy += zero ? 0.0 : k * cy;
+  uz += zero ? 0.0 : k * cz;
+  udx += zero ? 0.0 : kd * cx + k * cdx;
+  udy += zero ? 0.0 : kd * cy + k * cdy;
+  udz += zero ? 0.0 : kd * cz + k * cdz;
+}
+
+// The rate of a segment of zero length at a (ends moving at ad, bd): the growing vortex
+// element (see above). Scalar: such segments are a few per evaluation (the new wake
+// ring 0 just after an event), so they are found by a scan rather than paid for in
+// every lane of the vector loop.
+template <Core C>
+inline void zero_length_rate(double ax, double ay, double az, double adx, double ady,
+                             double adz, double bdx, double bdy, double bdz, double g,
+                             double core2, double px, double py, double pz, double& udx,
+                             double& udy, double& udz) {
+  const double r0dx = bdx - adx, r0dy = bdy - ady, r0dz = bdz - adz;
+  const double g2 = r0dx * r0dx + r0dy * r0dy + r0dz * r0dz;
+  const double r1x = px - ax, r1y = py - ay, r1z = pz - az;
+  const double r1n2 = r1x * r1x + r1y * r1y + r1z * r1z;
+  if (g2 == 0.0 || r1n2 == 0.0) return;
   const double wx = r0dy * r1z - r0dz * r1y, wy = r0dz * r1x - r0dx * r1z,
                wz = r0dx * r1y - r0dy * r1x;
-  const double h2 =
-      (wx * wx + wy * wy + wz * wz) / (r0dx * r0dx + r0dy * r0dy + r0dz * r0dz + kTiny);
+  const double h2 = (wx * wx + wy * wy + wz * wz) / g2;
   double K;
   if constexpr (C == Core::vatistas)
     K = h2 / std::sqrt(h2 * h2 + core2 * core2 + kTiny);
   else
     K = -std::expm1(-h2 / (core2 + kTiny));
-  const double kz = kInvFourPi * g * K * n1 * n1 * n1;
-  const bool zero = ax == bx && ay == by && az == bz;
-  ux += zero ? 0.0 : k * cx;
-  uy += zero ? 0.0 : k * cy;
-  uz += zero ? 0.0 : k * cz;
-  udx += zero ? kz * wx : kd * cx + k * cdx;
-  udy += zero ? kz * wy : kd * cy + k * cdy;
-  udz += zero ? kz * wz : kd * cz + k * cdz;
+  const double r1n = std::sqrt(r1n2);
+  const double kz = kInvFourPi * g * K / (r1n * r1n * r1n);
+  udx += kz * wx;
+  udy += kz * wy;
+  udz += kz * wz;
 }
 
 template <Core C>
-inline void rate_loop(const Segments& s, const Segments& r, const double* p,
-                      const double* p_dot, double* u, double* u_dot) {
+__attribute__((always_inline)) inline void rate_loop(const Segments& s, const Segments& r,
+                                                     const double* p, const double* p_dot,
+                                                     double* u, double* u_dot) {
   const double *ax = s.ax.data(), *ay = s.ay.data(), *az = s.az.data();
   const double *bx = s.bx.data(), *by = s.by.data(), *bz = s.bz.data();
   const double *g = s.gamma.data(), *c2 = s.core2.data();
@@ -135,6 +159,10 @@ inline void rate_loop(const Segments& s, const Segments& r, const double* p,
                                  adx[i], ady[i], adz[i], bdx[i], bdy[i], bdz[i], gd[i],
                                  c2d[i], px, py, pz, pdx, pdy, pdz, sx, sy, sz, sdx, sdy,
                                  sdz);
+  for (std::size_t i = 0; i < n; ++i)
+    if (ax[i] == bx[i] && ay[i] == by[i] && az[i] == bz[i])
+      zero_length_rate<C>(ax[i], ay[i], az[i], adx[i], ady[i], adz[i], bdx[i], bdy[i],
+                          bdz[i], g[i], c2[i], px, py, pz, sdx, sdy, sdz);
   u[0] += sx;
   u[1] += sy;
   u[2] += sz;

@@ -7,6 +7,7 @@
 //   sudden start    C_L(t) rising monotonically to within 3% of the steady value of the
 //                   same lattice by U t / c = 10 (Katz & Plotkin 13.12); here at
 //                   U dt / c = 1/8, the configs' own 1/16 in test_uvlm_full.cpp
+//                   at A = 100 against Wagner's function (R. T. Jones) within 5%
 //   Galilean pair   a wing flying through still air against the same wing held in a
 //                   stream, and the coupling's power against the model's own
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "run_alula.hpp"
+#include "unsteady_aero.hpp"
 #include "uvlm_cases.hpp"
 
 using namespace alula::test::uvlm;
@@ -45,6 +47,31 @@ TEST(UvlmSuddenStart, RisesMonotonicallyToTheSteadyValue) {
   // end value moves by 3e-4 of C_L between the two at A = 8.
   check_sudden_starts(
       "--set /constants/steps_per_chord=8 --set /aerodynamics/0/wake_rows=80");
+}
+
+// A = 100 (nearly two-dimensional) started suddenly, flat wake, U dt / c = 1/4 with the
+// newest wake row 0.3 U dt behind the trailing edge (shed_fraction 0.05): C_L over the
+// steady C_L of the same lattice (steady_ar100.json) against Wagner's function (R. T.
+// Jones' approximation, within about 1% of it) for U t / c >= 1: measured within 2.0%,
+// the limit 5%. With the newest row a full step behind (shed_fraction 1) the
+// lattice is 10-15% above Wagner there (docs/validation/uvlm.md).
+TEST(UvlmSuddenStart, NearlyTwoDimensionalWingFollowsWagner) {
+  const Case s = run_case("sudden_start_ar100");
+  const Case st = run_case("steady_ar100");
+  ASSERT_FALSE(s.p.empty());
+  ASSERT_FALSE(st.p.empty());
+  const double steady = st.p.at("CL").back();
+  const auto& CL = s.p.at("CL");
+  const auto& sc = s.p.at("s_over_c");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < CL.size(); ++i) {
+    if (sc[i] < 1.0) continue;
+    const double w = alula::test::wagner(2.0 * sc[i]);  // s = U t / b = 2 U t / c
+    worst = std::max(worst, std::abs(CL[i] / steady / w - 1.0));
+  }
+  std::printf("A = 100: largest |C_L / C_L,steady / Wagner - 1| for U t / c >= 1: %.4f\n",
+              worst);
+  EXPECT_LT(worst, 0.05);
 }
 
 // A wing flying at U through still air (carried by a driven node through aero_coupling)

@@ -1,6 +1,6 @@
 // The long configs/uvlm runs, label "full": the sudden starts at their own step (Katz &
 // Plotkin: U dt / c = 1/16, 160 wake rows, free wake; about 50 s each on one core) and
-// the harmonic plunges against Theodorsen and Garrick (about 2 and 4 min).
+// the harmonic plunges against Theodorsen and Garrick (about 2, 4 and 16 min).
 #include <gtest/gtest.h>
 
 #include <complex>
@@ -73,4 +73,14 @@ TEST(UvlmPlungeFull, TheodorsenAndGarrickAtReducedFrequencies01And02) {
     EXPECT_LT(std::abs(r.phase_error_deg), 6.0) << name;
     EXPECT_NEAR(r.thrust_ratio, 1.0, 0.10) << name;
   }
+}
+
+// k = 0.5 (omega dt = 1/16): 16 panels per chord, so that the ring's quarter panel past
+// the edge is 0.25 U dt and the newest row ends its step 0.3 U dt behind the edge. The
+// issue's limits at this frequency: 10% and 5 deg; Garrick within 10%. About 16 min.
+TEST(UvlmPlungeFull, TheodorsenAndGarrickAtReducedFrequency05) {
+  const PlungeResult r = plunge("plunge_k05", 0.5);
+  EXPECT_LT(std::abs(r.amplitude_error), 0.10);
+  EXPECT_LT(std::abs(r.phase_error_deg), 5.0);
+  EXPECT_NEAR(r.thrust_ratio, 1.0, 0.10);
 }

@@ -243,6 +243,21 @@ BENCHMARK(BM_UvlmAdvance)
     ->Args({4, 16, 40, 160})
     ->Unit(benchmark::kMillisecond);
 
+// Cost against the steps taken, with truncation at 40 rows and without it (200 rows):
+// docs/validation/plot_uvlm_cost.py draws these.
+void steps_series(benchmark::internal::Benchmark* b) {
+  for (int rows : {40, 200})
+    for (int steps : {10, 20, 40, 60, 80, 120, 160}) b->Args({4, 16, rows, steps});
+}
+BENCHMARK(BM_UvlmLoads)
+    ->Name("cost/loads")
+    ->Apply(steps_series)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UvlmAdvance)
+    ->Name("cost/advance")
+    ->Apply(steps_series)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -82,7 +82,9 @@ class RigidAttachment {
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t g = 0; g < groups; ++g) {
         const double d = (xp - point(x_s, g * ppn_)).squaredNorm();
-        if (d < best) {  // strict: a tie keeps the lowest index
+        // A tie (to 1e-10 relative, so that round-off in a rigidly moved copy of the
+        // clouds does not pick another group) keeps the lowest index.
+        if (d < best * (1.0 - 1e-10)) {
           best = d;
           group_[p] = g;
         }
@@ -93,6 +95,9 @@ class RigidAttachment {
     ns_ = ns;
     na_ = na;
   }
+
+  // Affine fields are reproduced exactly (ABI 1.2 mapper_order); no row falls back.
+  static int order() { return 1; }
 
   std::size_t n_support() const { return ns_; }
   std::size_t n_target() const { return na_; }

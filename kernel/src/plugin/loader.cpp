@@ -19,13 +19,20 @@ namespace alula::kernel {
 namespace {
 
 // Struct sizes of every ABI minor this kernel supports (index = minor). Minor 1
-// appended four hooks to the function table and changed nothing else.
+// appended four hooks to the function table and minor 2 one more (mapper_order); they
+// changed nothing else.
 constexpr alula_struct_sizes sizes_of_minor_0() {
   alula_struct_sizes s = ALULA_STRUCT_SIZES_INIT;
   s.vtable = static_cast<uint32_t>(offsetof(alula_type_vtable, aero_loads_rates));
   return s;
 }
-const alula_struct_sizes kSizesByMinor[] = {sizes_of_minor_0(), ALULA_STRUCT_SIZES_INIT};
+constexpr alula_struct_sizes sizes_of_minor_1() {
+  alula_struct_sizes s = ALULA_STRUCT_SIZES_INIT;
+  s.vtable = static_cast<uint32_t>(offsetof(alula_type_vtable, mapper_order));
+  return s;
+}
+const alula_struct_sizes kSizesByMinor[] = {sizes_of_minor_0(), sizes_of_minor_1(),
+                                            ALULA_STRUCT_SIZES_INIT};
 static_assert(sizeof(kSizesByMinor) / sizeof(kSizesByMinor[0]) == ALULA_ABI_MINOR + 1,
               "one size table per supported minor");
 

@@ -59,7 +59,7 @@ extern "C" {
 #endif
 
 #define ALULA_ABI_MAJOR 1
-#define ALULA_ABI_MINOR 1
+#define ALULA_ABI_MINOR 2
 
 /* The name of the one symbol every plugin exports. */
 #define ALULA_ENTRY_POINT_NAME "alula_plugin_manifest"
@@ -426,6 +426,19 @@ typedef struct alula_type_vtable {
    * after the output rows of that time and after commit), and once at the start of the
    * run with the consistent initial state; may change the instance, like commit. */
   alula_status (*event)(void* self, const alula_eval* ev, alula_message* msg);
+
+  /* ---------------------------------------------------------------- ABI 1.2
+   * Appended; a plugin of minor 0 or 1 has none of them (read as NULL). */
+
+  /* mapper: the polynomial degree H reproduces exactly, for every field on the support
+   * points (0: constants, the rows sum to one; 1: every affine field, so every finite
+   * rigid motion; 2: quadratics). *declared: the degree the instance promises from its
+   * parameters (constant over its life). *built: after mapper_build, the lowest degree
+   * any row of H reaches (below *declared where a row fell back, e.g. on a singular
+   * moment matrix); -1 before the first build. The conformance harness tests H against
+   * *declared and asserts *built == *declared on its standard clouds. */
+  alula_status (*mapper_order)(void* self, int32_t* declared, int32_t* built,
+                               alula_message* msg);
 } alula_type_vtable;
 
 /* ------------------------------------------------------------------- manifest */

@@ -47,7 +47,10 @@
 //   void build(std::span<const double> x_s, std::span<const double> x_a);
 //   std::size_t n_support() const; std::size_t n_target() const;
 //   void apply(x_s, x_a) const; void apply_transpose(f_a, f_s) const;
-//   and optionally  void weights(const JacobianWriter&) const.
+//   and optionally  void weights(const JacobianWriter&) const;  and (ABI 1.2)
+//   int order() const;        the polynomial degree it declares (reproduces exactly)
+//   int built_order() const;  the lowest degree any row of the built H reaches, -1
+//                             before build (if absent: order() once built).
 // Every entry point runs inside detail::guard: exceptions become status codes.
 #pragma once
 
@@ -167,6 +170,14 @@ concept HasEvent = requires(T& t, const Eval& e) {
 template <class T>
 concept HasWeights = requires(const T& t, const JacobianWriter& jw) {
   t.weights(jw);
+};
+template <class T>
+concept HasOrder = requires(const T& t) {
+  { t.order() } -> std::convertible_to<int>;
+};
+template <class T>
+concept HasBuiltOrder = requires(const T& t) {
+  { t.built_order() } -> std::convertible_to<int>;
 };
 template <class T>
 concept HasVisual = requires(const T& t, VisualMesh& m) {
@@ -461,6 +472,18 @@ struct Adapter {
     return guard(msg, [&] { holder<T>(self)->obj->weights(JacobianWriter(jw)); });
   }
 
+  static alula_status mapper_order(void* self, int32_t* declared, int32_t* built,
+                                   alula_message* msg) {
+    return guard(msg, [&] {
+      const auto& o = *holder<T>(self)->obj;
+      *declared = static_cast<int32_t>(o.order());
+      if constexpr (HasBuiltOrder<T>)
+        *built = static_cast<int32_t>(o.built_order());
+      else
+        *built = o.n_support() > 0 ? *declared : -1;
+    });
+  }
+
   // events
   static alula_status next_event(void* self, alula_real t, alula_real* t_event,
                                  alula_message* msg) {
@@ -542,6 +565,7 @@ struct Adapter {
         v.mapper_apply = &mapper_apply;
         v.mapper_apply_transpose = &mapper_apply_transpose;
         if constexpr (HasWeights<T>) v.mapper_weights = &mapper_weights;
+        if constexpr (HasOrder<T>) v.mapper_order = &mapper_order;
       }
     }
     return v;

@@ -45,6 +45,10 @@ int main(int argc, char** argv) {
   auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
   conformance->add_option("targets", targets,
                           "plugin files or type names (default: all)");
+  std::string conformance_params;
+  conformance->add_option("--params", conformance_params,
+                          "JSON object merged over each type's example parameters "
+                          "(check a variant)");
   // One conformance check in its own process, started by `conformance` (hidden).
   ConformanceChildArgs child;
   auto* conformance_child = app.add_subcommand("conformance-child", "");
@@ -54,6 +58,7 @@ int main(int argc, char** argv) {
   conformance_child->add_option("--type", child.type);
   conformance_child->add_option("--check", child.check);
   conformance_child->add_option("--seed", child.seed);
+  conformance_child->add_option("--params", child.params);
   conformance_child->add_option("--report-fd", child.report_fd);
 
   try {
@@ -72,7 +77,7 @@ int main(int argc, char** argv) {
   if (*plugins) return command_plugins();
   if (*describe) return command_describe(type);
   if (*schema) return command_schema();
-  if (*conformance) return command_conformance(targets);
+  if (*conformance) return command_conformance(targets, conformance_params);
   if (*conformance_child) return run_conformance_child(child);
   return 2;
 }

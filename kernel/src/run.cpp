@@ -232,8 +232,13 @@ int command_schema() {
   });
 }
 
-int command_conformance(const std::vector<std::string>& targets) {
-  return guarded([&] { return run_conformance(targets, std::cout); });
+int command_conformance(const std::vector<std::string>& targets,
+                        const std::string& params) {
+  return guarded([&] {
+    ConformanceOptions o;
+    o.params = params;
+    return run_conformance(targets, o, std::cout);
+  });
 }
 
 }  // namespace alula::kernel

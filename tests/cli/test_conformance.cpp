@@ -2,6 +2,7 @@
 // plugin (every check passes) and on test plugins that each break one rule (the report
 // names the check, the block and the DOF, or says the child crashed).
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <sys/wait.h>
 #include "run_alula.hpp"
@@ -204,8 +205,16 @@ TEST(Conformance, AeroModelMapperAndCouplingPass) {
   EXPECT_TRUE(has(r.line("linear_aero", "aero_jacobian"), "(limit 1.0e-06)")) << r.out;
   EXPECT_TRUE(has(r.line("linear_aero", "aero_coupling"), "Jacobian rel. error"))
       << r.out;
-  for (const char* c : {"mapper_transpose", "mapper_weights", "mapper_constants"})
+  for (const char* c :
+       {"mapper_transpose", "mapper_weights", "mapper_partition_of_unity", "mapper_order",
+        "mapper_polynomials", "mapper_rigid_motion", "mapper_moment",
+        "mapper_frame_invariance", "mapper_convergence", "mapper_degenerate"})
     EXPECT_EQ(r.line("rigid_attachment", c).rfind("PASS", 0), 0u) << c << "\n" << r.out;
+  // It takes groups of four (triads): the shell cloud's normal offsets are refused, by
+  // its build, with its message in the line.
+  EXPECT_TRUE(has(r.line("rigid_attachment", "mapper_polynomials"),
+                  "shell cloud refused by build"))
+      << r.out;
   for (const char* c : {"create", "invalid_parameters", "linearity", "side_effects"})
     EXPECT_EQ(r.line("aero_coupling", c).rfind("PASS", 0), 0u) << c << "\n" << r.out;
   // Declared approximate: not judged, but evaluated with the companions and finite.
@@ -240,6 +249,61 @@ TEST(Conformance, BrokenAeroModelsFailExactlyTheirCheck) {
     EXPECT_TRUE(has(l, c.says)) << l;
     EXPECT_TRUE(has(r.out, " passed, 1 failed, ")) << r.out;
   }
+}
+
+// Each broken mapper (tests/plugins/broken_mappers.cpp) fails exactly the checks that
+// guard its flaw and passes the others.
+TEST(Conformance, BrokenMappersFailExactlyTheirChecks) {
+  const struct {
+    const char* type;
+    std::vector<std::string> failing;
+    const char* says;  // in the first failing line
+  } cases[] = {
+      {"shepard_claims_linear",
+       {"mapper_polynomials", "mapper_rigid_motion", "mapper_moment",
+        "mapper_convergence"},
+       "max error of the declared polynomials (scaled coordinates) on the shell"},
+      {"max_norm_nearest",
+       {"mapper_frame_invariance"},
+       "max difference of H built on rigidly moved copies of both clouds"},
+      {"segment_projection",
+       {"mapper_degenerate"},
+       "duplicated support points (the shell cloud with its first 6 repeated): H has a "
+       "non-finite entry"},
+  };
+  const std::vector<std::string> all = {
+      "mapper_transpose", "mapper_weights",          "mapper_partition_of_unity",
+      "mapper_order",     "mapper_polynomials",      "mapper_rigid_motion",
+      "mapper_moment",    "mapper_frame_invariance", "mapper_convergence",
+      "mapper_degenerate"};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.type);
+    const Result r = run_cli(std::string("conformance ") + c.type);
+    EXPECT_NE(r.exit_code, 0) << r.out;
+    for (const std::string& check : all) {
+      const std::string l = r.line(c.type, check);
+      const bool should_fail =
+          std::find(c.failing.begin(), c.failing.end(), check) != c.failing.end();
+      if (should_fail)
+        EXPECT_EQ(l.rfind("FAIL", 0), 0u) << check << "\n" << r.out;
+      else
+        EXPECT_NE(l.rfind("FAIL", 0), 0u) << check << "\n" << r.out;
+    }
+    EXPECT_TRUE(has(r.line(c.type, c.failing.front()), c.says)) << r.out;
+  }
+}
+
+// The variant of a type's parameters under `--params` is what the checks build: the
+// quadratic MLS declares degree 2 and reproduces it.
+TEST(Conformance, ParamsOverrideChecksAVariant) {
+  const Result r = run_cli("conformance mls_rbf --params '{\"basis\": \"quadratic\"}'");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.line("mls_rbf", "mapper_order"), "declared degree 2")) << r.out;
+  EXPECT_TRUE(has(r.line("mls_rbf", "mapper_polynomials"), "PASS")) << r.out;
+  const Result bad = run_cli("conformance mls_rbf --params '[1]'");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_TRUE(has(bad.out + bad.err, "--params '[1]': expected a JSON object"))
+      << bad.out << bad.err;
 }
 
 // Without an aerodynamic model on the search path the coupling's evaluating checks

@@ -28,3 +28,5 @@ alula_add_plugin(test_abi_minor0 SOURCES abi_minor0.cpp OUTPUT_DIR ${TEST_PLUGIN
 # An analytic aerodynamic model (aero_coupling tests, aero-model conformance checks) and
 # its deliberately broken variants (one type each in the same plugin).
 alula_add_plugin(test_linear_aero SOURCES linear_aero.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Mappers that each break one rule of the mapper checks (test_conformance.cpp).
+alula_add_plugin(test_broken_mappers SOURCES broken_mappers.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

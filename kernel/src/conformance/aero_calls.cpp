@@ -215,6 +215,19 @@ Eigen::VectorXd mapper_apply_transpose(Instance& mapper, const Eigen::VectorXd& 
   return f_s;
 }
 
+MapperOrder mapper_order(Instance& mapper) {
+  MapperOrder o;
+  if (mapper.vt().mapper_order == nullptr) return o;
+  int32_t declared = 0, built = -1;
+  alula_message msg{};
+  check_status(mapper, mapper.vt().mapper_order(mapper.self, &declared, &built, &msg),
+               msg, "mapper_order");
+  o.has = true;
+  o.declared = declared;
+  o.built = built;
+  return o;
+}
+
 Eigen::MatrixXd mapper_weights(Instance& mapper, Eigen::Index n_a, Eigen::Index n_s) {
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n_a, n_s);
   Sink sink{&H};

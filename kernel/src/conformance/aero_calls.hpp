@@ -57,6 +57,13 @@ Eigen::VectorXd mapper_apply(Instance& mapper, const Eigen::VectorXd& x_s,
                              Eigen::Index n_a);
 Eigen::VectorXd mapper_apply_transpose(Instance& mapper, const Eigen::VectorXd& f_a,
                                        Eigen::Index n_s);
+// The polynomial degrees of mapper_order (ABI 1.2): declared, and built (-1 before the
+// first build); has = false for a mapper without the hook (minor 0 or 1).
+struct MapperOrder {
+  bool has = false;
+  int declared = 0, built = -1;
+};
+MapperOrder mapper_order(Instance& mapper);
 // H (n_a x n_s) from mapper_weights; entries outside the range make it throw.
 Eigen::MatrixXd mapper_weights(Instance& mapper, Eigen::Index n_a, Eigen::Index n_s);
 

@@ -26,7 +26,14 @@ const std::vector<CheckInfo>& all_checks() {
       {"aero_coupling", kAeroKind, &check_aero_coupling},
       {"mapper_transpose", kMapperKind, &check_mapper_transpose},
       {"mapper_weights", kMapperKind, &check_mapper_weights},
-      {"mapper_constants", kMapperKind, &check_mapper_constants},
+      {"mapper_partition_of_unity", kMapperKind, &check_mapper_partition_of_unity},
+      {"mapper_order", kMapperKind, &check_mapper_order},
+      {"mapper_polynomials", kMapperKind, &check_mapper_polynomials},
+      {"mapper_rigid_motion", kMapperKind, &check_mapper_rigid_motion},
+      {"mapper_moment", kMapperKind, &check_mapper_moment},
+      {"mapper_frame_invariance", kMapperKind, &check_mapper_frame_invariance},
+      {"mapper_convergence", kMapperKind, &check_mapper_convergence},
+      {"mapper_degenerate", kMapperKind, &check_mapper_degenerate},
   };
   return list;
 }

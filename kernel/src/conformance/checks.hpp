@@ -76,10 +76,18 @@ Outcome check_aero_jacobian(const TypeEntry& e, std::uint64_t seed);
 Outcome check_next_event(const TypeEntry& e, std::uint64_t seed);
 Outcome check_aero_coupling(const TypeEntry& e, std::uint64_t seed);
 
-// Mappers (checks_mapper.cpp).
+// Mappers (checks_mapper.cpp: exactness on the standard clouds of mapper_clouds.hpp;
+// checks_mapper_quality.cpp: convergence and degenerate clouds).
 inline constexpr double kMapperLimit = 1e-12;  // relative
 Outcome check_mapper_transpose(const TypeEntry& e, std::uint64_t seed);
 Outcome check_mapper_weights(const TypeEntry& e, std::uint64_t seed);
-Outcome check_mapper_constants(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_partition_of_unity(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_order(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_polynomials(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_rigid_motion(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_moment(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_frame_invariance(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_convergence(const TypeEntry& e, std::uint64_t seed);
+Outcome check_mapper_degenerate(const TypeEntry& e, std::uint64_t seed);
 
 }  // namespace alula::kernel::conformance

@@ -74,6 +74,7 @@ conformance::CheckResult one_check(const ConformanceChildArgs& a) {
       r.detail = "plugin " + a.plugin + " has no type '" + a.type + "'";
       return r;
     }
+    if (!a.params.empty()) set_params_override(a.type, parse_params_override(a.params));
     const Outcome o = c->fn(*e, a.seed);
     r.status = o.status;
     r.detail = o.detail;

@@ -12,6 +12,33 @@
 
 namespace alula::kernel::conformance {
 
+namespace {
+struct ParamsOverride {
+  std::string type;
+  nlohmann::json patch;
+};
+ParamsOverride& params_override() {
+  static ParamsOverride o;
+  return o;
+}
+}  // namespace
+
+nlohmann::json parse_params_override(const std::string& text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const std::exception& ex) {
+    throw KernelError("--params '" + text + "' is not JSON: " + ex.what());
+  }
+  if (!j.is_object())
+    throw KernelError("--params '" + text + "': expected a JSON object of parameters");
+  return j;
+}
+
+void set_params_override(const std::string& type_name, const nlohmann::json& patch) {
+  params_override() = {type_name, patch};
+}
+
 nlohmann::json example_params(const TypeEntry& e) {
   const alula_type_decl& d = *e.decl;
   if (d.example_json == nullptr)
@@ -25,6 +52,8 @@ nlohmann::json example_params(const TypeEntry& e) {
   if (!j.is_object())
     throw KernelError("the example parameters are not a JSON object: " +
                       std::string(d.example_json));
+  const ParamsOverride& o = params_override();
+  if (!o.type.empty() && o.type == d.name) j.merge_patch(o.patch);
   return j;
 }
 

@@ -38,8 +38,14 @@ struct Fixture {
 };
 
 // The example parameter object of a type; KernelError if it has none or it is not a
-// JSON object.
+// JSON object. For the type under test, merged with the override (below).
 nlohmann::json example_params(const TypeEntry& e);
+
+// `alula conformance --params JSON`: the object merged (RFC 7386 merge patch) over the
+// example of the type under test, so a variant of its parameters is checked. The
+// child sets it before its check; KernelError if the text is not a JSON object.
+nlohmann::json parse_params_override(const std::string& text);
+void set_params_override(const std::string& type_name, const nlohmann::json& patch);
 
 // A fresh conformance model with one instance ("example") made from params; any
 // refusal propagates (config::ConfigError from validation or create). Companions (see

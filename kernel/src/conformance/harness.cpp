@@ -15,6 +15,7 @@
 #include "alula/kernel/loader.hpp"
 #include "alula/kernel/log.hpp"
 #include "checks.hpp"
+#include "fixture.hpp"
 #include "process.hpp"
 #include "report.hpp"
 
@@ -99,11 +100,16 @@ class Parent {
   }
 
   std::vector<std::string> child_argv(const std::string& file) const {
-    return {"alula",       "--log-level",
-            level_name(),  "conformance-child",
-            "--plugin",    file,
-            "--seed",      std::to_string(opt_.seed),
-            "--report-fd", std::to_string(kReportFd)};
+    std::vector<std::string> argv{"alula",       "--log-level",
+                                  level_name(),  "conformance-child",
+                                  "--plugin",    file,
+                                  "--seed",      std::to_string(opt_.seed),
+                                  "--report-fd", std::to_string(kReportFd)};
+    if (!opt_.params.empty()) {
+      argv.push_back("--params");
+      argv.push_back(opt_.params);
+    }
+    return argv;
   }
 
   Listing list(const std::string& file) {
@@ -265,6 +271,7 @@ int run_conformance(const std::vector<std::string>& targets,
                         "': expected a non-negative integer");
     o.seed = v;
   }
+  if (!o.params.empty()) parse_params_override(o.params);  // refused here, once
   return Parent(o, out).run(targets);
 }
 

@@ -16,4 +16,7 @@ target_sources(alula_kernel PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_hooks.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/aero_calls.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_aero.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_mapper.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/mapper_clouds.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/mapper_built.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_mapper.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conformance/checks_mapper_quality.cpp)

@@ -23,6 +23,9 @@ struct ConformanceOptions {
   std::string child_exe = "/proc/self/exe";
   double timeout_seconds = 60.0;  // per child; ALULA_CONFORMANCE_TIMEOUT overrides
   std::uint64_t seed = 1;         // random states; ALULA_CONFORMANCE_SEED overrides
+  // A JSON object merged over the example parameters of every type under test
+  // (`--params`), to check a variant (e.g. {"basis": "quadratic"}); empty: none.
+  std::string params;
 };
 
 // Targets: plugin files (.so or a path) or type names; none = every plugin on the
@@ -38,7 +41,8 @@ struct ConformanceChildArgs {
   std::string type;    // else: run check on type
   std::string check;
   std::uint64_t seed = 1;
-  int report_fd = 1;  // where the report lines go
+  std::string params;  // ConformanceOptions::params
+  int report_fd = 1;   // where the report lines go
 };
 // Returns 0 for PASS/SKIP, 1 for FAIL.
 int run_conformance_child(const ConformanceChildArgs& args);

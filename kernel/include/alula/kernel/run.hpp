@@ -20,6 +20,7 @@ int command_validate(const RunOptions& o);
 int command_plugins();
 int command_describe(const std::string& type);
 int command_schema();
-int command_conformance(const std::vector<std::string>& targets);
+int command_conformance(const std::vector<std::string>& targets,
+                        const std::string& params);
 
 }  // namespace alula::kernel

@@ -55,8 +55,9 @@ class AeroCoupling {
              "e_3) (shells, meshless mappers)")
         .defaults("triad");
     p.real("offset_length", "m",
-           "l; 0: a tenth of the diagonal of the nodes' reference bounding box (1 cm if "
-           "that is zero)")
+           "l; 0: half the median distance from a node to its nearest other node (the "
+           "structure's spacing, which sets a meshless mapper's support radius); one "
+           "node: a tenth of the diagonal of the aerodynamic points' bounding box")
         .defaults(0.0)
         .min(0.0);
     p.drive("load_scale", "factor on the aerodynamic loads (ramps them in)")
@@ -75,23 +76,18 @@ class AeroCoupling {
         if (nodes_[a] == nodes_[b])
           throw alula::Error("node " + std::to_string(a) + " and node " +
                              std::to_string(b) + " of 'nodes' are the same node");
-    Vec3 lo = Vec3::Constant(HUGE_VAL), hi = Vec3::Constant(-HUGE_VAL);
     for (alula_index n : nodes_) {
       Vec3 x0;
       Mat3 R0;
       host.reference(n, x0, R0);
       x0_.push_back(x0);
       R0_.push_back(R0);
-      lo = lo.cwiseMin(x0);
-      hi = hi.cwiseMax(x0);
     }
+    triad_ = p.choice("offsets") == "triad";
     double l = p.real("offset_length");
-    if (l == 0.0) {
-      const double diag = (hi - lo).norm();
-      l = diag > 0.0 ? 0.1 * diag : 0.01;
-    }
-    length_ = l;
-    offsets_ = aero_coupling::body_offsets(p.choice("offsets") == "triad", l);
+    if (l == 0.0 && nodes_.size() > 1) l = 0.5 * aero_coupling::median_spacing(x0_);
+    length_ = l;  // 0 left for one node: set from the aerodynamic points in ensure()
+    offsets_ = aero_coupling::body_offsets(triad_, l);
   }
 
   alula::InstanceInfo info() const {
@@ -213,23 +209,57 @@ class AeroCoupling {
     double w;
   };
 
+  // What the built H reproduces, in the log: a degree below 1 does not carry rotations
+  // exactly (the lattice moves with its support points, not rigidly with the nodes).
+  void report_mapper_order() const {
+    int declared = 0, built = 0;
+    const std::string what = mapper_.label() + ": H of " + std::to_string(n_a_) + " x " +
+                             std::to_string(n_s_) +
+                             " built on the reference, offset length " +
+                             std::to_string(length_) + " m";
+    if (!mapper_.order(declared, built)) {
+      host_.info(what + " (no mapper_order: its degree is unknown)");
+      return;
+    }
+    host_.info(what + ", reproducing degree " + std::to_string(built) + " (declared " +
+               std::to_string(declared) + ")");
+    if (built < 1)
+      host_.warn(mapper_.label() + " reproduces degree " + std::to_string(built) +
+                 ": a rigid rotation of the structure does not move the lattice rigidly");
+  }
+
   // Finds the peers, builds the mapper on the reference, sizes every buffer.
   void ensure() const {
     if (ready_) return;
     model_ = AeroModelPeer(host_.find(model_label_, ALULA_KIND_AERO_MODEL), model_label_);
     mapper_ = MapperPeer(host_.find(mapper_label_, ALULA_KIND_MAPPER), mapper_label_);
-    const std::size_t N = nodes_.size(), m = offsets_.size();
     n_a_ = model_.n_points();
+    std::vector<double> xa0(3 * n_a_);
+    model_.reference_points(xa0.data());
+    if (length_ == 0.0) {
+      // One node, automatic length: the offsets span a tenth of the lattice, so that a
+      // meshless mapper extrapolates from a support of the lattice's scale.
+      Vec3 lo = Vec3::Constant(HUGE_VAL), hi = Vec3::Constant(-HUGE_VAL);
+      for (std::size_t q = 0; q < n_a_; ++q) {
+        const Vec3 x(xa0[3 * q], xa0[3 * q + 1], xa0[3 * q + 2]);
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+      const double diag = n_a_ > 0 ? (hi - lo).norm() : 0.0;
+      length_ = diag > 0.0 ? 0.1 * diag : 0.01;
+      offsets_ = aero_coupling::body_offsets(triad_, length_);
+    }
+    const std::size_t N = nodes_.size(), m = offsets_.size();
     n_s_ = N * m;
-    std::vector<double> xs0(3 * n_s_), xa0(3 * n_a_);
+    std::vector<double> xs0(3 * n_s_);
     for (std::size_t n = 0; n < N; ++n)
       for (std::size_t k = 0; k < m; ++k) {
         const Vec3 s = x0_[n] + R0_[n] * offsets_[k];
         for (int c = 0; c < 3; ++c)
           xs0[3 * (n * m + k) + static_cast<std::size_t>(c)] = s[c];
       }
-    model_.reference_points(xa0.data());
     mapper_.build(n_s_, xs0.data(), n_a_, xa0.data());
+    report_mapper_order();
     // H's non-zeros, from the mapper's weights or, without that hook, from applying it
     // to each support point in turn (scalar weights: the x coordinates suffice).
     const auto na = static_cast<Eigen::Index>(n_a_), ns = static_cast<Eigen::Index>(n_s_);
@@ -339,8 +369,12 @@ class AeroCoupling {
   std::vector<alula_index> nodes_;
   std::vector<Vec3> x0_;
   std::vector<Mat3> R0_;
-  double length_ = 0.0;
-  std::vector<Vec3> offsets_;  // per node: 0 (the node), then the body offsets
+  bool triad_ = true;
+  // Per node: 0 (the node), then the body offsets. Set at create, or, for one node with
+  // the automatic length, at the lazy set-up (the aerodynamic points are not known
+  // before it).
+  mutable double length_ = 0.0;
+  mutable std::vector<Vec3> offsets_;
 
   // Lazily initialised (ensure) and per-evaluation scratch, sized once.
   mutable bool ready_ = false;

@@ -122,6 +122,17 @@ class MapperPeer {
                "mapper_apply_transpose");
   }
   bool has_weights() const { return vt().mapper_weights != nullptr; }
+  // The degrees of mapper_order (ABI 1.2): declared, built; false without the hook.
+  bool order(int& declared, int& built) const {
+    if (vt().mapper_order == nullptr) return false;
+    alula_message m{};
+    int32_t d = 0, b = -1;
+    check_peer(vt().mapper_order(r_.self(), &d, &b, &m), m, label_, "mapper_order");
+    declared = d;
+    built = b;
+    return true;
+  }
+  const std::string& label() const { return label_; }
   void weights(DenseSink& sink) const {
     alula_message m{};
     const alula_jacobian_writer w = sink.writer();

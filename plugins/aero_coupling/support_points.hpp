@@ -15,7 +15,9 @@
 //                    - ([w x d] + [w][d]) delta w
 #pragma once
 
+#include <algorithm>
 #include <alula/sdk.hpp>
+#include <cmath>
 #include <vector>
 
 namespace aero_coupling {
@@ -40,6 +42,22 @@ inline std::vector<Vec3> body_offsets(bool triad, double l) {
     o.push_back(-l * Vec3::UnitZ());
   }
   return o;
+}
+
+// The structure's spacing: the median over the nodes of the distance to the nearest
+// other node (O(N^2), once at create). Coincident nodes count as distance 0; the median
+// ignores a few of them. Needs two nodes or more.
+inline double median_spacing(const std::vector<Vec3>& x) {
+  std::vector<double> nearest(x.size(), HUGE_VAL);
+  for (std::size_t a = 0; a < x.size(); ++a)
+    for (std::size_t b = a + 1; b < x.size(); ++b) {
+      const double d = (x[a] - x[b]).norm();
+      nearest[a] = std::min(nearest[a], d);
+      nearest[b] = std::min(nearest[b], d);
+    }
+  const auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+  std::nth_element(nearest.begin(), mid, nearest.end());
+  return *mid;
 }
 
 // One support point's kinematics at a node state.

@@ -22,6 +22,10 @@ class Nearest {
   Nearest(const alula::Params&, const alula::Host&) {}
 
   void build(std::span<const double> x_s, std::span<const double> x_a) {
+    // A refused build leaves the mapper unbuilt, not stale.
+    choice_.clear();
+    ns_ = 0;
+    built_ = false;
     choice_ = alula::nearest::nearest_support(x_s, x_a);
     ns_ = x_s.size() / 3;
     built_ = true;

@@ -50,6 +50,7 @@ class RbfGlobal {
   }
 
   void build(std::span<const double> x_s, std::span<const double> x_a) {
+    op_ = rbf::Operator{};  // a refused build leaves the mapper unbuilt, not stale
     op_ = rbf::build_operator(x_s, x_a, opt_);
     for (const auto& w : op_.warnings) host_.warn(w);
   }

@@ -187,7 +187,9 @@ TEST(Nearest, DegenerateCloudsGiveAFiniteH) {
 TEST(Nearest, Refusals) {
   Mapper m;
   const VectorXd xa = random_cloud(3, 6);
+  ASSERT_EQ(m.build(random_cloud(5, 7), xa), ALULA_OK);
   EXPECT_EQ(m.build(VectorXd(0), xa), ALULA_FATAL);
+  EXPECT_EQ(m.order(), std::make_pair(0, -1));  // unbuilt again, not the stale H
   EXPECT_NE(std::string(m.msg.text).find("support cloud is empty"), std::string::npos)
       << m.msg.text;
   VectorXd xs = random_cloud(5, 7);

@@ -363,7 +363,9 @@ TEST(RbfGlobal, Refusals) {
     EXPECT_EQ(m.build(xs, xa), ALULA_FATAL);
     EXPECT_NE(std::string(m.msg.text).find(what), std::string::npos) << m.msg.text;
   };
+  ASSERT_EQ(m.build(s.xs, s.xa), ALULA_OK);
   refused(VectorXd(0), s.xa, "support cloud is empty");
+  EXPECT_EQ(m.order(), std::make_pair(1, -1));  // unbuilt again, not the stale H
   VectorXd bad = s.xs;
   bad[3 * 4 + 1] = NAN;
   refused(bad, s.xa, "support point 4 has a non-finite coordinate");

@@ -23,8 +23,9 @@ class RbfGlobal {
   static void declare(alula::ParamSpec& p) {
     p.choice("kernel", "thin_plate|wendland",
              "radial function: thin_plate r^2 log r, or wendland C2 (1 - r/rho)^4 (4 "
-             "r/rho + 1)")
-        .defaults("thin_plate");
+             "r/rho + 1) (the default: it converges at rate 2 in the max norm on shell "
+             "clouds, thin_plate at 1.6, held back by the cloud's edges)")
+        .defaults("wendland");
     p.real("radius", "m",
            "wendland support radius rho; 0: the support cloud's size (largest distance "
            "from its centroid). Must be 0 for thin_plate")

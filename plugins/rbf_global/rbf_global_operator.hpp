@@ -26,7 +26,7 @@ namespace alula::rbf_global {
 enum class Kernel { thin_plate, wendland };
 
 struct Options {
-  Kernel kernel = Kernel::thin_plate;
+  Kernel kernel = Kernel::wendland;  // the plugin's default (README.md, Kernels)
   double radius = 0.0;  // wendland support radius, m; 0: the cloud size L (README.md)
   std::size_t max_support_points = 3000;
 };
@@ -119,7 +119,7 @@ inline Operator build_operator(std::span<const double> x_s, std::span<const doub
   double size = 0.0;
   for (std::size_t j = 0; j < op.n_s; ++j)
     size = std::max(size, (detail::point(x_s, j) - xc).norm());
-  const double L = size > 0.0 ? size : 1.0;
+  double L = size > 0.0 ? size : 1.0;
 
   // Merge duplicates: support j maps to unique point rep[j]; the lowest index of a
   // group of coincident points is its representative.
@@ -151,6 +151,19 @@ inline Operator build_operator(std::span<const double> x_s, std::span<const doub
         std::to_string(j) + " on support point " + std::to_string(first[rep[j]]) +
         " at " + detail::format_point(detail::point(x_s, j)) +
         ") merged for the solve, each copy taking an equal share of the weight");
+  }
+
+  // The centroid and size again, over the unique points: copies must not move them (the
+  // Wendland radius and the basis scaling depend on them, and a duplicated point must
+  // leave H's other columns as they were).
+  if (nu < op.n_s) {
+    xc.setZero();
+    for (std::size_t u = 0; u < nu; ++u) xc += detail::point(x_s, first[u]);
+    xc /= static_cast<double>(nu);
+    size = 0.0;
+    for (std::size_t u = 0; u < nu; ++u)
+      size = std::max(size, (detail::point(x_s, first[u]) - xc).norm());
+    L = size > 0.0 ? size : 1.0;
   }
 
   // Scaled centred coordinates of the unique supports and their singular values.

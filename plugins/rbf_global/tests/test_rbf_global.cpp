@@ -383,7 +383,7 @@ TEST(RbfGlobal, Refusals) {
   EXPECT_NE(text.find("use mls_rbf"), std::string::npos) << text;
   // A radius with the thin-plate spline (which has none).
   try {
-    Mapper r(R"(, "radius": 0.5)");
+    Mapper r(R"(, "kernel": "thin_plate", "radius": 0.5)");
     ADD_FAILURE() << "radius with thin_plate accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("thin-plate spline has no support radius"),

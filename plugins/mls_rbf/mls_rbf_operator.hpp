@@ -3,9 +3,9 @@
 // a benchmark can include it alone (it needs Eigen, nanoflann and alula/errors.hpp).
 // README.md has the derivation; in short, for aero point p:
 //
-//   neighbourhood: d_k the distance to the k-th nearest support point, d_next the first
-//     distance above d_k (1 + 1e-9), rho = radius_factor (d_k + d_next) / 2 (fewer than
-//     k + 1 distinct distances: rho = radius_factor 2 d_max); the points with d < rho;
+//   neighbourhood: d_k the distance to the k-th nearest support point, rho =
+//     radius_factor 1.5 d_k (fewer than k points, or d_k = 0: rho = radius_factor
+//     2 d_max); the support points with d < rho;
 //   weights: w_j = phi(|x_j - x_p| / rho), phi(r) = (1 - r)^4 (4 r + 1) on [0, 1);
 //   basis: b(x) = [1, u, (quadratic) u_i u_k], u = (x - x_p) / rho;
 //   row: H_pj = e_1^T A^-1 b_j w_j with A = sum_j w_j b_j b_j^T, computed from the
@@ -103,9 +103,11 @@ inline constexpr double kMinRcond = 1e-5;
 // A-posteriori check of the same contract: the row must reproduce its basis at the
 // evaluation point, sum_j H_pj b_j = e_1, to this (scaled coordinates, |b| <= 1).
 inline constexpr double kMomentTolerance = 1e-11;
-// Distances equal to this relative tolerance are ties (round-off in a rigidly moved
-// copy of the clouds must not change a neighbourhood).
-inline constexpr double kTie = 1e-9;
+// rho = kSpread d_k (times radius_factor): the k nearest points keep a weight of at
+// least phi(1 / kSpread) = phi(2/3) = 0.045 (the k-th one would have none at rho = d_k,
+// and only ~0 midway to a (k+1)-th distance just above it), and rho is continuous in
+// the evaluation point (README.md: why not "midway to the next distinct distance").
+inline constexpr double kSpread = 1.5;
 
 namespace detail {
 
@@ -184,7 +186,7 @@ class MlsOperator {
     for (std::size_t p = 0; p < na; ++p) {
       const double* xp = &x_a[3 * p];
       const double rho = o.radius_factor * radius(tree, ns, xp, k, s);
-      neighbourhood(tree, x_s, xp, rho, s);
+      neighbourhood(tree, xp, rho, s);
       const RowResult r = row(x_s, xp, rho, o.order, s);
       report_.rows_at_order[static_cast<std::size_t>(r.order)] += 1;
       if (r.order < o.order && p < report_.first_fallback) {
@@ -257,7 +259,8 @@ class MlsOperator {
     std::vector<std::pair<std::uint32_t, double>> found;
     std::vector<std::size_t> idx;  // neighbourhood, ascending index
     Eigen::VectorXd h;             // the row's weights on idx
-    Eigen::VectorXd sw;            // sqrt of the Wendland weights on idx
+    Eigen::VectorXd w;             // the Wendland weights on idx
+    Eigen::VectorXd sw;            // their square roots
     Eigen::MatrixXd B;             // basis rows at the neighbours (unweighted)
   };
   struct RowResult {
@@ -272,47 +275,34 @@ class MlsOperator {
                     " has a non-finite coordinate (" + std::to_string(x[i]) + ")");
   }
 
-  // rho / radius_factor: midway between the k-th distance and the next distinct one, so
-  // every point tied with the k-th is inside and the next distinct one outside.
+  // rho / radius_factor = kSpread d_k: a continuous function of x_p (the k-th
+  // distance is), whatever ties or crossings the distances have.
   static double radius(const detail::Tree& tree, std::size_t ns, const double* xp,
                        std::size_t k, Scratch& s) {
-    std::size_t q = std::min(ns, 2 * k + 2);
-    for (;;) {
-      s.knn_idx.resize(q);
-      s.knn_d2.resize(q);
-      const std::size_t got = tree.knnSearch(xp, q, s.knn_idx.data(), s.knn_d2.data());
-      s.knn_idx.resize(got);
-      s.knn_d2.resize(got);
-      if (got >= k) {
-        const double dk2 = s.knn_d2[k - 1];
-        const double tie2 = dk2 * (1.0 + kTie) * (1.0 + kTie);
-        for (std::size_t i = k; i < got; ++i)
-          if (s.knn_d2[i] > tie2) return 0.5 * (std::sqrt(dk2) + std::sqrt(s.knn_d2[i]));
-      }
-      if (q >= ns) break;
-      q = std::min(ns, 2 * q);
+    if (ns >= k) {
+      s.knn_idx.resize(k);
+      s.knn_d2.resize(k);
+      const std::size_t got = tree.knnSearch(xp, k, s.knn_idx.data(), s.knn_d2.data());
+      if (got == k && s.knn_d2[k - 1] > 0.0) return kSpread * std::sqrt(s.knn_d2[k - 1]);
     }
-    // Fewer than k + 1 distinct distances: the whole cloud, with room to spare.
-    const double dmax = s.knn_d2.empty() ? 0.0 : std::sqrt(s.knn_d2.back());
-    return dmax > 0.0 ? 2.0 * dmax : 1.0;  // all points at x_p: any radius (Shepard)
+    // Fewer than k points, or k of them on x_p: the whole cloud, with room to spare.
+    double dmax2 = 0.0;
+    for (std::size_t j = 0; j < ns; ++j) {
+      const double* x = &tree.dataset.p[3 * j];
+      const double d[3] = {x[0] - xp[0], x[1] - xp[1], x[2] - xp[2]};
+      dmax2 = std::max(dmax2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+    return dmax2 > 0.0 ? 2.0 * std::sqrt(dmax2) : 1.0;  // all points on x_p: Shepard
   }
 
   // The support points with d < rho, ascending index (a deterministic summation order,
   // whatever the tree's layout).
-  static void neighbourhood(const detail::Tree& tree, std::span<const double> x_s,
-                            const double* xp, double rho, Scratch& s) {
+  static void neighbourhood(const detail::Tree& tree, const double* xp, double rho,
+                            Scratch& s) {
+    s.found.clear();
+    tree.radiusSearch(xp, rho * rho, s.found, nanoflann::SearchParams(32, 0.0f, false));
     s.idx.clear();
-    const double rho2 = rho * rho;
-    const bool list_covers = s.knn_d2.size() == x_s.size() / 3 ||
-                             (!s.knn_d2.empty() && s.knn_d2.back() >= rho2);
-    if (list_covers) {
-      for (std::size_t i = 0; i < s.knn_idx.size(); ++i)
-        if (s.knn_d2[i] < rho2) s.idx.push_back(s.knn_idx[i]);
-    } else {
-      s.found.clear();
-      tree.radiusSearch(xp, rho2, s.found, nanoflann::SearchParams(32, 0.0f, false));
-      for (const auto& f : s.found) s.idx.push_back(f.first);
-    }
+    for (const auto& f : s.found) s.idx.push_back(f.first);
     std::sort(s.idx.begin(), s.idx.end());
   }
 
@@ -321,6 +311,7 @@ class MlsOperator {
   static RowResult row(std::span<const double> x_s, const double* xp, double rho,
                        int order, Scratch& s) {
     const auto n = static_cast<Eigen::Index>(s.idx.size());
+    s.w.resize(n);
     s.sw.resize(n);
     s.B.resize(n, basis_size(order));
     double wsum = 0.0;
@@ -330,6 +321,7 @@ class MlsOperator {
                            (x[2] - xp[2]) / rho};
       const double w = wendland_c2(std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
       wsum += w;
+      s.w[j] = w;
       s.sw[j] = std::sqrt(w);
       double b[10];
       detail::basis(order, u, b);
@@ -348,7 +340,7 @@ class MlsOperator {
     }
     // Shepard: the nearest point is always inside (d_1 <= d_k < rho), so wsum > 0.
     s.h.resize(n);
-    for (Eigen::Index j = 0; j < n; ++j) s.h[j] = s.sw[j] * s.sw[j] / wsum;
+    for (Eigen::Index j = 0; j < n; ++j) s.h[j] = s.w[j] / wsum;
     res.order = 0;
     return res;
   }

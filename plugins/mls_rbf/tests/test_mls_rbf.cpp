@@ -295,26 +295,27 @@ TEST(MlsRbf, FrameInvariance) {
 
 // ----------------------------------------------------------- the radius rule
 
-// Support points at exact distances 1 (x4), 2 (x2), 3 from the origin. rho = 1.5 d_k:
-// k = 4 gives rho = 1.5, the four at 1 inside; k = 5 and k = 6 (the 5th is tied with
-// the 6th) give the same rho = 3 and the same H: six inside, the one at 3 on the edge
-// with weight 0; k = 7: rho = 4.5, all seven.
+// Support points in general position (no weight vanishes by symmetry) at distances 1
+// (x4), 1.2, 2 (x2), 3.5 from the origin; rho = 1.5 d_k. k = 4: rho = 1.5, the four at
+// 1 and the one at 1.2 inside (not just the k nearest); k = 5: rho = 1.8, the same
+// five; k = 6 and k = 7 (the 6th tied with the 7th): the same rho = 3, the same H, seven
+// inside; k = 8: rho = 5.25, all eight.
 TEST(MlsRbf, RadiusFromTheKthDistanceIndependentOfTies) {
-  const std::vector<Vector3d> s = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1}, {-1, 0, 0},
-                                   {0, 2, 0}, {0, 0, -2}, {3, 0, 0}};
+  const std::vector<Vector3d> s = {{1, 0, 0},       {0, 1, 0},        {0, 0.6, 0.8},
+                                   {-0.6, 0, -0.8}, {0, -0.72, 0.96}, {1.2, 1.6, 0},
+                                   {0, -1.2, -1.6}, {2.1, 0, 2.8}};
   const VectorXd xs = flatten(s), xa = Vector3d::Zero();
-  const MatrixXd H4 = dense(built(xs, xa, 1, 4));
-  EXPECT_EQ((H4.row(0).array() != 0.0).count(), 4);
-  EXPECT_EQ(H4.row(0).tail(3).norm(), 0.0);
-  const MatrixXd H5 = dense(built(xs, xa, 1, 5)), H6 = dense(built(xs, xa, 1, 6));
-  EXPECT_EQ((H5.row(0).array() != 0.0).count(), 6);
-  EXPECT_EQ(H5(0, 6), 0.0);
-  EXPECT_EQ(H5, H6);
-  const MatrixXd H7 = dense(built(xs, xa, 1, 7));
-  EXPECT_EQ((H7.row(0).array() != 0.0).count(), 7);
+  auto nonzeros = [&](std::size_t k) {
+    return (dense(built(xs, xa, 1, k)).row(0).array() != 0.0).count();
+  };
+  EXPECT_EQ(nonzeros(4), 5);
+  EXPECT_EQ(nonzeros(5), 5);
+  EXPECT_EQ(nonzeros(6), 7);
+  EXPECT_LT((dense(built(xs, xa, 1, 6)) - dense(built(xs, xa, 1, 7))).norm(), 1e-14);
+  EXPECT_EQ(nonzeros(8), 8);
   // Each row reproduces the (linear) position of the aero point.
-  for (const MatrixXd* H : {&H4, &H5, &H7})
-    EXPECT_LT(reproduction_error(*H, xs, xa, 1), 1e-14);
+  for (std::size_t k : {4, 5, 6, 8})
+    EXPECT_LT(reproduction_error(dense(built(xs, xa, 1, k)), xs, xa, 1), 1e-14) << k;
   // A tiny cloud: one node and its three triad offsets, k = 10 > 4 points: rho = 2 d_max,
   // all four inside, and the affine map through four points is exact.
   const std::vector<Vector3d> triad = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}};

@@ -358,6 +358,26 @@ TEST(MlsRbf, ContinuousAsNeighboursChange) {
   }
 }
 
+// The offset length against the node spacing h (aero_coupling's offset_length): no
+// fallback for 0.1 h <= l <= 2 h at either order. Outside it, printed: a much shorter
+// offset leaves the quadratic's u_n^2 column at (l / rho)^2 (rows to linear), a much
+// longer one leaves the k nearest all in the mid-plane (rows to constant).
+TEST(MlsRbf, OffsetLengthWindowWithoutFallback) {
+  const double h = 0.02;
+  const VectorXd xa = flatten(shell_aero(8, 24, 0.1, 0.3));
+  for (int order : {1, 2})
+    for (double f : {0.01, 0.1, 0.3, 1.0, 2.0, 4.0}) {
+      const MlsOperator op =
+          built(flatten(shell_support(5, 15, 0.1, 0.3, f * h)), xa, order);
+      std::printf(
+          "offsets l = %.2f h, order %d: built order %d, %zu of %zu rows fell back\n", f,
+          order, op.report().built_order, op.report().fallbacks(order), op.n_target());
+      if (f >= 0.1 && f <= 2.0) {
+        EXPECT_EQ(op.report().fallbacks(order), 0u) << f;
+      }
+    }
+}
+
 // ------------------------------------------------------------- degenerate clouds
 
 TEST(MlsRbf, DuplicatedSupportPointsAddWeight) {

@@ -23,8 +23,8 @@ class MlsRbf {
              "(order 2)")
         .defaults("linear");
     p.integer("neighbours",
-              "k: the support radius is set midway between the k-th and the next "
-              "distinct neighbour distance; 0 = automatic (10 linear, 20 quadratic); "
+              "k: the support radius is 1.5 times the distance to the k-th nearest "
+              "support point; 0 = automatic (10 linear, 20 quadratic); "
               "otherwise at least the basis size (4 linear, 10 quadratic)")
         .defaults(0.0)
         .min(0.0);

@@ -266,7 +266,8 @@ TEST(MlsRbf, TransposeIsTheTransposeAndOverwrites) {
 }
 
 // H from rigidly moved copies of both clouds equals H: the basis is centred and scaled
-// at the evaluation point and distance ties are ties to 1e-9 relative.
+// at the evaluation point and the radius is a continuous function of the distances
+// (no comparison of distances decides anything).
 TEST(MlsRbf, FrameInvariance) {
   const Matrix3d Q =
       Eigen::AngleAxisd(2.1, Vector3d(-0.4, 0.9, 0.2).normalized()).toRotationMatrix();

@@ -20,3 +20,7 @@ alula_add_bench(shell4 shell4)
 alula_add_bench(biot_savart uvlm)
 target_sources(bench_biot_savart PRIVATE ${CMAKE_SOURCE_DIR}/plugins/uvlm/biot_savart.cpp)
 target_link_libraries(bench_biot_savart PRIVATE OpenMP::OpenMP_CXX)
+# The mappers' operators compiled in from their plugin headers (nanoflann, Eigen).
+find_package(nanoflann REQUIRED)
+alula_add_bench(mappers mls_rbf nearest rbf_global)
+target_link_libraries(bench_mappers PRIVATE nanoflann::nanoflann)

@@ -62,7 +62,7 @@ const std::vector<std::string> kEquationChecks = {
 TEST(Conformance, ExamplePassesEveryCheck) {
   const Result r = run_cli("conformance example_spring");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_TRUE(has(r.out, "PASS  example  manifest  ABI 1.1")) << r.out;
+  EXPECT_TRUE(has(r.out, "PASS  example  manifest  ABI 1.2")) << r.out;
   for (const auto& c : kEquationChecks) {
     const std::string l = r.line("example_spring", c);
     EXPECT_EQ(l.rfind("PASS", 0), 0u) << c << ": " << l << "\n" << r.out;

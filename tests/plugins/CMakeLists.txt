@@ -25,6 +25,8 @@ alula_add_plugin(test_host_iterate SOURCES host_iterate.cpp OUTPUT_DIR ${TEST_PL
 alula_add_plugin(test_event_counter SOURCES event_counter.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # A plugin of ABI 1.0 (minor 0) with poison after its function table (test_abi_minors.cpp).
 alula_add_plugin(test_abi_minor0 SOURCES abi_minor0.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# A mapper of ABI 1.1 (minor 1, no mapper_order) with poison after its table.
+alula_add_plugin(test_abi_minor1 SOURCES abi_minor1.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # An analytic aerodynamic model (aero_coupling tests, aero-model conformance checks) and
 # its deliberately broken variants (one type each in the same plugin).
 alula_add_plugin(test_linear_aero SOURCES linear_aero.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

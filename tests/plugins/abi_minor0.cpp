@@ -1,4 +1,4 @@
-// Test plugin `test_abi_minor0`: a plugin built for ABI 1.0 under a 1.1 kernel. Its
+// Test plugin `test_abi_minor0`: a plugin built for ABI 1.0 under a later kernel. Its
 // manifest declares minor 0 with minor 0's struct sizes, and its function table is
 // 1.0's length followed in memory by poison bytes where 1.1 appended its hooks: a
 // kernel that read a 1.0 table as a 1.1 one would call garbage. The type is a linear
@@ -9,6 +9,8 @@
 #include <cstring>
 
 #include "axial_spring.hpp"
+
+#include "truncated_manifest.hpp"
 
 namespace {
 
@@ -52,18 +54,7 @@ ALULA_REGISTER_CONTRIBUTION(Minor0Spring, "test_minor0_spring")
 
 extern "C" __attribute__((visibility("default"))) const alula_manifest*
 alula_plugin_manifest(void) {
-  static unsigned char table[sizeof(alula_type_vtable) + 64];
-  static alula_type_decl decl{};
-  static const alula_manifest m = [] {
-    alula_manifest x = *alula::detail::make_manifest("test_abi_minor0", "1.0.0");
-    x.abi_minor = 0;
-    x.sizes.vtable = static_cast<uint32_t>(offsetof(alula_type_vtable, aero_loads_rates));
-    decl = x.types[0];
-    std::memset(table, 0xAB, sizeof table);
-    std::memcpy(table, decl.vtable, x.sizes.vtable);
-    decl.vtable = reinterpret_cast<const alula_type_vtable*>(table);
-    x.types = &decl;
-    return x;
-  }();
-  return &m;
+  return alula_test::truncated_manifest(
+      "test_abi_minor0", 0,
+      static_cast<uint32_t>(offsetof(alula_type_vtable, aero_loads_rates)));
 }

@@ -42,6 +42,26 @@ TEST(AbiMinors, AMinorZeroPluginLoadsWithTheNewHooksNull) {
   EXPECT_EQ(s.vt().aero_jacobian, nullptr);
   EXPECT_EQ(s.vt().next_event, nullptr);
   EXPECT_EQ(s.vt().event, nullptr);
+  EXPECT_EQ(s.vt().mapper_order, nullptr);
+}
+
+// A mapper of minor 1 (before mapper_order): it loads, its missing hook is NULL (not the
+// poison after its table), and it builds and applies.
+TEST(AbiMinors, AMinorOneMapperLoadsWithoutMapperOrder) {
+  alula::test::ModelFixture f({"test_abi_minor1"}, R"({"alula": 1,
+    "nodes": [{"label": "a", "position": [0, 0, 0]}],
+    "mappers": [{"type": "test_minor1_nearest", "label": "map"}],
+    "analysis": {"type": "check"}})");
+  alula::kernel::Instance& m = f.instance("map");
+  EXPECT_EQ(m.type->plugin->manifest->abi_minor, 1u);
+  EXPECT_EQ(m.vt().mapper_order, nullptr);
+  EXPECT_NE(m.vt().mapper_apply, nullptr);
+  const double xs[6] = {0, 0, 0, 1, 0, 0}, xa[3] = {0.9, 0.1, 0};
+  double out[3] = {0, 0, 0};
+  alula_message msg{};
+  ASSERT_EQ(m.vt().mapper_build(m.self, 2, xs, 1, xa, &msg), ALULA_OK) << msg.text;
+  ASSERT_EQ(m.vt().mapper_apply(m.self, xs, out, &msg), ALULA_OK) << msg.text;
+  EXPECT_EQ(out[0], 1.0);  // the nearest support point, (1, 0, 0)
 }
 
 TEST(AbiMinors, AMinorZeroPluginRunsAnOscillatorToItsAnalyticHalfPeriod) {

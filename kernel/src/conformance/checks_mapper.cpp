@@ -179,7 +179,7 @@ Outcome check_mapper_polynomials(const TypeEntry& e, std::uint64_t) {
   return over_standard_clouds(
       e, "max error of the declared polynomials (scaled coordinates)", kFieldLimit,
       [&](BuiltMapper& b) -> std::optional<Figure> {
-        const int order = declared_order(b);
+        const int order = tested_order(b);
         if (order < 1) return std::nullopt;  // degree 0 is mapper_partition_of_unity
         Instance& m = b.mapper();
         const MapperCloud& c = b.cloud;
@@ -205,7 +205,8 @@ Outcome check_mapper_polynomials(const TypeEntry& e, std::uint64_t) {
                                 " at aero point " + std::to_string(at / 3)};
           }
         }
-        worst.where += " (declared degree " + std::to_string(order) + ")";
+        worst.where += " (tested degree " + std::to_string(order) + ", declared " +
+                       std::to_string(declared_order(b)) + ")";
         return worst;
       },
       "declared degree 0: its only polynomial, the constant, is "
@@ -220,7 +221,7 @@ Outcome check_mapper_rigid_motion(const TypeEntry& e, std::uint64_t) {
       e, "max error of a finite rigid motion (30 deg, oblique axis) / cloud size",
       kFieldLimit,
       [&](BuiltMapper& b) -> std::optional<Figure> {
-        if (declared_order(b) < 1) return std::nullopt;
+        if (tested_order(b) < 1) return std::nullopt;
         const MapperCloud moved = moved_cloud(b.cloud, Q, t);
         const Eigen::VectorXd xa = mapper_apply(b.mapper(), moved.x_s, b.cloud.n_a());
         Eigen::Index at = 0;
@@ -237,7 +238,7 @@ Outcome check_mapper_moment(const TypeEntry& e, std::uint64_t seed) {
       e, "rel. error of the total moment about an arbitrary point through H^T",
       kFieldLimit,
       [&](BuiltMapper& b) -> std::optional<Figure> {
-        if (declared_order(b) < 1) return std::nullopt;
+        if (tested_order(b) < 1) return std::nullopt;
         const MapperCloud& c = b.cloud;
         const Eigen::Vector3d r = c.centre + c.size * Eigen::Vector3d(0.7, -0.4, 0.5);
         const Eigen::VectorXd fa = random_vector(c.x_a.size(), seed ^ 0x303Eull);
@@ -282,9 +283,10 @@ Outcome check_mapper_frame_invariance(const TypeEntry& e, std::uint64_t) {
 }
 
 Outcome check_mapper_order(const TypeEntry& e, std::uint64_t) {
-  // Declared before the build, constant, and reached by every row on the standard
-  // clouds (aerodynamic points on the mid-surface, offsets of half the node spacing):
-  // a fallback there means the mapper is not fit for the clouds it is made for.
+  // Declared before the build, constant, and reached by every row of the shell cloud
+  // (aerodynamic points on the film's mid-surface, offsets of half the node spacing): a
+  // fallback there means the mapper is not fit for the clouds it is made for. On the
+  // beam's one-sided triads quadratics are degenerate, so there degree 1 is enough.
   Fixture f = make_fixture(e);
   const MapperOrder before = mapper_order(*f.inst);
   if (!before.has)
@@ -295,23 +297,27 @@ Outcome check_mapper_order(const TypeEntry& e, std::uint64_t) {
   if (before.built != -1)
     return Outcome::fail("before any build the built degree must be -1, not " +
                          std::to_string(before.built));
-  std::string fell;
   const Outcome o = over_standard_clouds(
-      e, "rows below the declared degree", 0.0,
+      e, "declared minus built degree", 2.0,
       [&](BuiltMapper& b) -> std::optional<Figure> {
         if (b.order.declared != before.declared)
-          return Figure{1.0, "the declared degree changed from " +
-                                 std::to_string(before.declared) + " to " +
-                                 std::to_string(b.order.declared) + " at build"};
-        if (b.order.built != b.order.declared)
-          return Figure{1.0, "a row fell back to degree " +
-                                 std::to_string(b.order.built) + " (declared " +
-                                 std::to_string(b.order.declared) + ")"};
-        return Figure{0.0, ""};
+          return Figure{HUGE_VAL, "the declared degree changed from " +
+                                      std::to_string(before.declared) + " to " +
+                                      std::to_string(b.order.declared) + " at build"};
+        // The shell cloud (aerodynamic points on the film's mid-surface) must reach the
+        // declared degree; the beam's triads at least min(declared, 1) (tested_order).
+        const int want = b.cloud.tag == "beam" ? tested_order(b) : b.order.declared;
+        if (b.order.built < want)
+          return Figure{HUGE_VAL, "a row fell back to degree " +
+                                      std::to_string(b.order.built) + " (declared " +
+                                      std::to_string(b.order.declared) + ")"};
+        return Figure{static_cast<double>(b.order.declared - b.order.built), ""};
       });
   if (o.status != Status::Pass) return o;
   return Outcome::pass("declared degree " + std::to_string(before.declared) +
-                       ", reached by every row on the standard clouds; " + o.detail);
+                       ", reached by every row of the shell cloud (the beam's triads: at "
+                       "least 1); " +
+                       o.detail);
 }
 
 }  // namespace alula::kernel::conformance

@@ -1,5 +1,6 @@
 #include "mapper_built.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -51,6 +52,12 @@ Eigen::MatrixXd matrix_of_apply(Instance& m, const MapperCloud& c) {
 
 int declared_order(const BuiltMapper& b) {
   return b.order.has ? b.order.declared : 0;
+}
+
+int tested_order(const BuiltMapper& b) {
+  const int d = declared_order(b);
+  if (b.cloud.tag != "beam" || !b.order.has) return d;
+  return std::min(d, std::max(b.order.built, std::min(d, 1)));
 }
 
 }  // namespace alula::kernel::conformance

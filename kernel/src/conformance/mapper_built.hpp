@@ -27,5 +27,10 @@ Eigen::MatrixXd matrix_of_apply(Instance& m, const MapperCloud& c);
 
 // The degree the checks test against: mapper_order's declared degree, 0 without it.
 int declared_order(const BuiltMapper& b);
+// The degree a cloud is tested at: the declared one, except on the beam cloud, whose
+// one-sided triads make quadratics degenerate (u_2^2 = (l / rho) u_2 at every support
+// point): there a mapper may fall back from 2, but never below 1 if it declares 1 or
+// more (a rigid rotation must still be carried).
+int tested_order(const BuiltMapper& b);
 
 }  // namespace alula::kernel::conformance

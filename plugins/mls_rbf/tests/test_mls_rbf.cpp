@@ -20,7 +20,7 @@
 
 #include "../mls_rbf_operator.hpp"
 #include "alula/kernel/log.hpp"
-#include "model_fixture.hpp"
+#include "mapper_fixture.hpp"
 
 namespace {
 
@@ -541,26 +541,12 @@ TEST(MlsRbf, CostAtTenThousandPoints) {
 
 // ---------------------------------------------------------------- the plugin
 
-std::string config(const std::string& params) {
-  return R"({"alula": 1, "nodes": [{"label": "n0", "position": [0, 0, 0]}],
-             "mappers": [{"type": "mls_rbf", "label": "map")" +
-         params + R"(}], "analysis": {"type": "check"}})";
-}
-
-struct Captured {
-  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink =
-      std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
-  Captured() {
-    sink->set_pattern("%l %v");
-    alula::kernel::log().sinks().push_back(sink);
-  }
-  ~Captured() { alula::kernel::log().sinks().pop_back(); }
-  std::vector<std::string> lines() const { return sink->last_formatted(); }
-};
+using Captured = alula::test::CapturedLog;
 
 TEST(MlsRbf, PluginHooksOrderAndOneWarningPerBuild) {
   using alula::test::ModelFixture;
-  ModelFixture f({"mls_rbf"}, config(R"(, "basis": "quadratic")"));
+  ModelFixture f({"mls_rbf"},
+                 alula::test::mapper_config("mls_rbf", R"(, "basis": "quadratic")"));
   auto& inst = f.instance("map");
   alula_message msg{};
   int32_t declared = 0, got = 0;
@@ -605,7 +591,7 @@ TEST(MlsRbf, PluginHooksOrderAndOneWarningPerBuild) {
               ALULA_OK);
     const auto lines = cap.lines();
     ASSERT_EQ(lines.size(), 1u);
-    EXPECT_EQ(lines[0].rfind("warning map: 225 of 225 rows fell back from quadratic: 225 "
+    EXPECT_EQ(lines[0].rfind("warning|map: 225 of 225 rows fell back from quadratic: 225 "
                              "to constant (Shepard) (order 0); first: aero point 0 at (",
                              0),
               0u)
@@ -621,7 +607,8 @@ TEST(MlsRbf, PluginHooksOrderAndOneWarningPerBuild) {
 
 TEST(MlsRbf, PluginRefusesTooFewNeighbours) {
   try {
-    alula::test::ModelFixture f({"mls_rbf"}, config(R"(, "neighbours": 3)"));
+    alula::test::ModelFixture f(
+        {"mls_rbf"}, alula::test::mapper_config("mls_rbf", R"(, "neighbours": 3)"));
     ADD_FAILURE() << "neighbours 3 accepted for the linear basis";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("below the 4 terms of the linear basis"),
@@ -629,14 +616,16 @@ TEST(MlsRbf, PluginRefusesTooFewNeighbours) {
         << e.what();
   }
   try {
-    alula::test::ModelFixture f({"mls_rbf"},
-                                config(R"(, "basis": "quadratic", "neighbours": 9)"));
+    alula::test::ModelFixture f(
+        {"mls_rbf"}, alula::test::mapper_config(
+                         "mls_rbf", R"(, "basis": "quadratic", "neighbours": 9)"));
     ADD_FAILURE() << "neighbours 9 accepted for the quadratic basis";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("below the 10 terms"), std::string::npos)
         << e.what();
   }
-  EXPECT_NO_THROW(alula::test::ModelFixture({"mls_rbf"}, config(R"(, "neighbours": 4)")));
+  EXPECT_NO_THROW(alula::test::ModelFixture(
+      {"mls_rbf"}, alula::test::mapper_config("mls_rbf", R"(, "neighbours": 4)")));
 }
 
 }  // namespace

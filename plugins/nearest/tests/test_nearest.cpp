@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "model_fixture.hpp"
+#include "mapper_fixture.hpp"
 
 namespace {
 
@@ -23,39 +23,8 @@ using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-const char* kConfig = R"({"alula": 1, "nodes": [{"label": "n0", "position": [0, 0, 0]}],
-  "mappers": [{"type": "nearest", "label": "map"}], "analysis": {"type": "check"}})";
-
-struct Mapper {
-  ModelFixture f{{"nearest"}, kConfig};
-  alula::kernel::Instance& inst = f.instance("map");
-  alula_message msg{};
-
-  alula_status build(const VectorXd& xs, const VectorXd& xa) {
-    return inst.vt().mapper_build(inst.self, xs.size() / 3, xs.data(), xa.size() / 3,
-                                  xa.data(), &msg);
-  }
-  VectorXd apply(const VectorXd& xs, Eigen::Index na) {
-    VectorXd xa = VectorXd::Constant(3 * na, NAN);  // every entry must be written
-    EXPECT_EQ(inst.vt().mapper_apply(inst.self, xs.data(), xa.data(), &msg), ALULA_OK);
-    return xa;
-  }
-  VectorXd transpose(const VectorXd& fa, Eigen::Index ns) {
-    VectorXd fs = VectorXd::Constant(3 * ns, 99.0);  // must be overwritten, not added
-    EXPECT_EQ(inst.vt().mapper_apply_transpose(inst.self, fa.data(), fs.data(), &msg),
-              ALULA_OK);
-    return fs;
-  }
-  MatrixXd weights(Eigen::Index na, Eigen::Index ns) {
-    MatrixXd H = MatrixXd::Zero(na, ns);
-    alula_jacobian_writer w{&H,
-                            [](void* c, alula_index r, alula_index col, alula_real v) {
-                              (*static_cast<MatrixXd*>(c))(r, col) += v;
-                            },
-                            nullptr};
-    EXPECT_EQ(inst.vt().mapper_weights(inst.self, &w, &msg), ALULA_OK);
-    return H;
-  }
+struct Mapper : alula::test::MapperFixture {
+  Mapper() : MapperFixture("nearest") {}
   // The support point each aero point took (its row's only non-zero).
   std::vector<Eigen::Index> chosen(Eigen::Index na, Eigen::Index ns) {
     const MatrixXd H = weights(na, ns);
@@ -66,11 +35,6 @@ struct Mapper {
       H.row(p).maxCoeff(&c[p]);
     }
     return c;
-  }
-  std::pair<int, int> order() {
-    int32_t declared = -2, built = -2;
-    EXPECT_EQ(inst.vt().mapper_order(inst.self, &declared, &built, &msg), ALULA_OK);
-    return {declared, built};
   }
 };
 

@@ -14,7 +14,7 @@
 
 #include "../rbf_global_operator.hpp"
 #include "alula/kernel/log.hpp"
-#include "model_fixture.hpp"
+#include "mapper_fixture.hpp"
 
 namespace {
 
@@ -24,66 +24,11 @@ using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-std::string config(const std::string& mapper_params) {
-  return R"({"alula": 1, "nodes": [{"label": "n0", "position": [0, 0, 0]}],
-             "mappers": [{"type": "rbf_global", "label": "map")" +
-         mapper_params + R"(}], "analysis": {"type": "check"}})";
-}
+using alula::test::CapturedLog;
 
-// The kernel logger's messages, "level|text" each, while it lives.
-struct Captured {
-  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink =
-      std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
-  Captured() {
-    sink->set_pattern("%l|%v");
-    alula::kernel::log().sinks().push_back(sink);
-  }
-  ~Captured() { alula::kernel::log().sinks().pop_back(); }
-  std::vector<std::string> warnings() const {
-    std::vector<std::string> w;
-    for (const auto& l : sink->last_formatted())
-      if (l.rfind("warning|", 0) == 0) w.push_back(l);
-    return w;
-  }
-};
-
-struct Mapper {
-  ModelFixture f;
-  alula::kernel::Instance& inst;
-  alula_message msg{};
-  explicit Mapper(const std::string& params = "")
-      : f({"rbf_global"}, config(params)), inst(f.instance("map")) {}
-
-  alula_status build(const VectorXd& xs, const VectorXd& xa) {
-    return inst.vt().mapper_build(inst.self, xs.size() / 3, xs.data(), xa.size() / 3,
-                                  xa.data(), &msg);
-  }
-  VectorXd apply(const VectorXd& xs, Eigen::Index na) {
-    VectorXd xa = VectorXd::Constant(3 * na, NAN);  // every entry must be written
-    EXPECT_EQ(inst.vt().mapper_apply(inst.self, xs.data(), xa.data(), &msg), ALULA_OK);
-    return xa;
-  }
-  VectorXd transpose(const VectorXd& fa, Eigen::Index ns) {
-    VectorXd fs = VectorXd::Constant(3 * ns, 99.0);  // must be overwritten, not added
-    EXPECT_EQ(inst.vt().mapper_apply_transpose(inst.self, fa.data(), fs.data(), &msg),
-              ALULA_OK);
-    return fs;
-  }
-  MatrixXd weights(Eigen::Index na, Eigen::Index ns) {
-    MatrixXd H = MatrixXd::Zero(na, ns);
-    alula_jacobian_writer w{&H,
-                            [](void* c, alula_index r, alula_index col, alula_real v) {
-                              (*static_cast<MatrixXd*>(c))(r, col) += v;
-                            },
-                            nullptr};
-    EXPECT_EQ(inst.vt().mapper_weights(inst.self, &w, &msg), ALULA_OK);
-    return H;
-  }
-  std::pair<int, int> order() {
-    int32_t declared = -2, built = -2;
-    EXPECT_EQ(inst.vt().mapper_order(inst.self, &declared, &built, &msg), ALULA_OK);
-    return {declared, built};
-  }
+// An rbf_global instance with extra parameters (e.g. R"(, "kernel": "wendland")").
+struct Mapper : alula::test::MapperFixture {
+  explicit Mapper(const std::string& extra = "") : MapperFixture("rbf_global", extra) {}
 };
 
 // A curved shell (z = 0.3 u^2 over [0, a] x [0, b], shifted off the origin) of nx x ny
@@ -166,7 +111,7 @@ TEST(RbfGlobal, ReproducesLinearFieldsAndAFiniteRigidMotion) {
   const Shell s(6, 16, 9, 25);
   for (const char* kernel : {"thin_plate", "wendland"}) {
     SCOPED_TRACE(kernel);
-    Captured log;
+    CapturedLog log;
     Mapper m(std::string(R"(, "kernel": ")") + kernel + "\"");
     EXPECT_EQ(m.order(), std::make_pair(1, -1));  // nothing built yet
     ASSERT_EQ(m.build(s.xs, s.xa), ALULA_OK) << m.msg.text;
@@ -260,7 +205,7 @@ TEST(RbfGlobal, DuplicatedSupportsShareTheirWeightEqually) {
   VectorXd xs(s.xs.size() + 9);
   xs << s.xs, s.xs.segment<3>(21), s.xs.segment<3>(21) + Vector3d(1e-14, 0, 0),
       s.xs.segment<3>(300);
-  Captured log;
+  CapturedLog log;
   ASSERT_EQ(m.build(xs, s.xa), ALULA_OK) << m.msg.text;
   EXPECT_EQ(m.order(), std::make_pair(1, 1));
   const auto w = log.warnings();
@@ -295,7 +240,7 @@ TEST(RbfGlobal, FlatAndCollinearSupportsFallBackToConstants) {
     for (Eigen::Index i = 0; i < xa.size() / 3; ++i) xa[3 * i + 2] = 0.1;
     xs = moved(xs, kQ, kT);
     xa = moved(xa, kQ, kT);
-    Captured log;
+    CapturedLog log;
     Mapper m(std::string(R"(, "kernel": ")") + kernel + "\"");
     ASSERT_EQ(m.build(xs, xa), ALULA_OK) << m.msg.text;
     EXPECT_EQ(m.order(), std::make_pair(1, 0));
@@ -341,7 +286,7 @@ TEST(RbfGlobal, FarAerodynamicPointStaysFiniteAndLinear) {
   xa << s.xa, Vector3d(17.0, -9.0, 8.0);
   for (const char* kernel : {"thin_plate", "wendland"}) {
     SCOPED_TRACE(kernel);
-    Captured log;
+    CapturedLog log;
     Mapper m(std::string(R"(, "kernel": ")") + kernel + "\"");
     ASSERT_EQ(m.build(s.xs, xa), ALULA_OK) << m.msg.text;
     EXPECT_EQ(m.order(), std::make_pair(1, 1));

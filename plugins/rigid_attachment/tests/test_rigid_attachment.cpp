@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "model_fixture.hpp"
+#include "mapper_fixture.hpp"
 
 namespace {
 
@@ -19,42 +19,8 @@ using Eigen::MatrixXd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-std::string config(const std::string& mapper_params) {
-  return R"({"alula": 1, "nodes": [{"label": "n0", "position": [0, 0, 0]}],
-             "mappers": [{"type": "rigid_attachment", "label": "map")" +
-         mapper_params + R"(}], "analysis": {"type": "check"}})";
-}
-
-struct Mapper {
-  ModelFixture f{{"rigid_attachment"}, config("")};
-  alula::kernel::Instance& inst = f.instance("map");
-  alula_message msg{};
-
-  alula_status build(const VectorXd& xs, const VectorXd& xa) {
-    return inst.vt().mapper_build(inst.self, xs.size() / 3, xs.data(), xa.size() / 3,
-                                  xa.data(), &msg);
-  }
-  VectorXd apply(const VectorXd& xs, Eigen::Index na) {
-    VectorXd xa = VectorXd::Zero(3 * na);
-    EXPECT_EQ(inst.vt().mapper_apply(inst.self, xs.data(), xa.data(), &msg), ALULA_OK);
-    return xa;
-  }
-  VectorXd transpose(const VectorXd& fa, Eigen::Index ns) {
-    VectorXd fs = VectorXd::Constant(3 * ns, 99.0);  // must be overwritten, not added
-    EXPECT_EQ(inst.vt().mapper_apply_transpose(inst.self, fa.data(), fs.data(), &msg),
-              ALULA_OK);
-    return fs;
-  }
-  MatrixXd weights(Eigen::Index na, Eigen::Index ns) {
-    MatrixXd H = MatrixXd::Zero(na, ns);
-    alula_jacobian_writer w{&H,
-                            [](void* c, alula_index r, alula_index col, alula_real v) {
-                              (*static_cast<MatrixXd*>(c))(r, col) += v;
-                            },
-                            nullptr};
-    EXPECT_EQ(inst.vt().mapper_weights(inst.self, &w, &msg), ALULA_OK);
-    return H;
-  }
+struct Mapper : alula::test::MapperFixture {
+  Mapper() : MapperFixture("rigid_attachment") {}
 };
 
 // Two nodes, each with a triad of offsets of different lengths and orientations (so
@@ -165,7 +131,9 @@ TEST(RigidAttachment, RefusesDegenerateGroupsAndTheNormalLayout) {
   EXPECT_NE(std::string(m.msg.text).find("whole groups"), std::string::npos);
   // points_per_node 3 (aero_coupling's "normal" layout) is refused at create.
   try {
-    ModelFixture f({"rigid_attachment"}, config(R"(, "points_per_node": 3)"));
+    ModelFixture f(
+        {"rigid_attachment"},
+        alula::test::mapper_config("rigid_attachment", R"(, "points_per_node": 3)"));
     ADD_FAILURE() << "points_per_node 3 accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("three non-coplanar offsets"), std::string::npos)

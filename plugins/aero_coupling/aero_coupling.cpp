@@ -7,11 +7,19 @@
 // The wake advances only in `event` (at the model's event times, after commit, and
 // once at t0), never in the residual.
 //
+// Two schemes (README.md, "Schemes"): `strong` evaluates the model's loads inside the
+// residual at the current Newton iterate (wake frozen within the aerodynamic step);
+// `loose` evaluates them once per aerodynamic step, in `event` (the accepted state at
+// t_n, after the wake advance), and applies those node forces and moments unchanged over
+// (t_n, t_n+1]: lagged and explicit, a residual independent of the node state and a zero
+// Jacobian. The lagged loads are the instance's saved state (checkpoints).
+//
 // Lazy state: find_instance is not valid inside create, so the peers are found, the
 // mapper built and every buffer sized at the first hook call after create (`ensure`,
 // mutable members). After that no hook allocates.
 #include <alula/sdk.hpp>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -62,13 +70,20 @@ class AeroCoupling {
         .min(0.0);
     p.drive("load_scale", "factor on the aerodynamic loads (ramps them in)")
         .defaults("1");
+    p.choice(
+         "scheme", "strong|loose",
+         "strong: the loads inside the residual at the current iterate (wake frozen "
+         "within an aerodynamic step); loose: the loads of the accepted state at each "
+         "event, held constant until the next (lagged, explicit, zero Jacobian)")
+        .defaults("strong");
   }
 
   AeroCoupling(const alula::Params& p, const alula::Host& host)
       : host_(host),
         model_label_(p.instance("model")),
         mapper_label_(p.instance("mapper")),
-        scale_(p.drive("load_scale")) {
+        scale_(p.drive("load_scale")),
+        loose_(p.choice("scheme") == "loose") {
     for (alula_index n : p.nodes("nodes")) nodes_.push_back(n);
     if (nodes_.empty()) throw alula::Error("'nodes' must list at least one node");
     for (std::size_t a = 0; a < nodes_.size(); ++a)
@@ -88,6 +103,9 @@ class AeroCoupling {
     if (l == 0.0 && nodes_.size() > 1) l = 0.5 * aero_coupling::median_spacing(x0_);
     length_ = l;  // 0 left for one node: set from the aerodynamic points in ensure()
     offsets_ = aero_coupling::body_offsets(triad_, l);
+    // Zero until the first event (t0): the consistent initial state is computed without
+    // aerodynamic loads in the loose scheme.
+    if (loose_) lagged_.assign(6 * nodes_.size(), 0.0);
   }
 
   alula::InstanceInfo info() const {
@@ -102,6 +120,12 @@ class AeroCoupling {
   }
 
   void residual(const alula::Eval& e, std::span<double> f) const {
+    if (loose_) {
+      // The loads of the last event, whatever the state: an applied load enters with a
+      // minus sign.
+      for (std::size_t i = 0; i < lagged_.size(); ++i) f[i] -= lagged_[i];
+      return;
+    }
     loads_at(e);
     for (std::size_t n = 0; n < nodes_.size(); ++n) {
       const auto [F, M] = node_load(n);
@@ -114,6 +138,9 @@ class AeroCoupling {
 
   void jacobian(const alula::Eval& e, double alpha, double beta,
                 const alula::JacobianWriter& jw) const {
+    // Loose: the residual does not depend on the unknowns (constant node loads, their
+    // moments already about the node), so its Jacobian is exactly zero.
+    if (loose_) return;
     loads_at(e);  // f_s for the moment term, s and its rates for the model's Jacobian
     if (!model_.has_jacobian()) {
       // Only the dependence of the moment arms on the rotations remains.
@@ -177,14 +204,15 @@ class AeroCoupling {
   }
 
   void output(const alula::Eval& e, std::span<double> out) const {
-    loads_at(e);
+    if (!loose_) loads_at(e);
     Vec3 F = Vec3::Zero(), M = Vec3::Zero();
     double P = 0.0;
     for (std::size_t n = 0; n < nodes_.size(); ++n) {
-      const auto [Fn, Mn] = node_load(n);
+      const auto [Fn, Mn] = loose_ ? lagged_load(n) : node_load(n);
+      const alula::Node& s = e.nodes[n];
       F += Fn;
-      M += Mn + node_[n].x.cross(Fn);
-      P += Fn.dot(node_[n].v) + Mn.dot(node_[n].w);
+      M += Mn + s.x.cross(Fn);
+      P += Fn.dot(s.v) + Mn.dot(s.w);
     }
     for (int c = 0; c < 3; ++c) {
       out[static_cast<std::size_t>(c)] = F[c];
@@ -201,6 +229,26 @@ class AeroCoupling {
   void event(const alula::Eval& e) {
     kinematics_at(e);
     model_.advance(e.t, xa_.data(), va_.data());
+    if (!loose_) return;
+    // Loose: the loads of the accepted state with the advanced wake (the shed row at the
+    // trailing edge), held until the next event.
+    loads_at(e);
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      const auto [F, M] = node_load(n);
+      for (int c = 0; c < 3; ++c) {
+        lagged_[6 * n + static_cast<std::size_t>(c)] = F[c];
+        lagged_[6 * n + 3 + static_cast<std::size_t>(c)] = M[c];
+      }
+    }
+  }
+
+  // Checkpoints: the loose scheme's lagged loads (the strong scheme has no state).
+  std::size_t state_size() const { return lagged_.size() * sizeof(double); }
+  void save(std::span<std::byte> b) const {
+    if (!lagged_.empty()) std::memcpy(b.data(), lagged_.data(), b.size());
+  }
+  void load(std::span<const std::byte> b) {
+    if (!lagged_.empty()) std::memcpy(lagged_.data(), b.data(), b.size());
   }
 
  private:
@@ -345,6 +393,12 @@ class AeroCoupling {
     return {F, M};
   }
 
+  // The loose scheme's held force and moment on node n.
+  std::pair<Vec3, Vec3> lagged_load(std::size_t n) const {
+    const double* l = lagged_.data() + 6 * n;
+    return {Vec3(l[0], l[1], l[2]), Vec3(l[3], l[4], l[5])};
+  }
+
   // The moment rows' dependence on their own arms: delta(-d x f) = -[f][d] theta.
   void moment_arm_terms(double alpha) const {
     const std::size_t m = offsets_.size();
@@ -366,6 +420,9 @@ class AeroCoupling {
   alula::Host host_;
   std::string model_label_, mapper_label_;
   alula_index scale_;
+  bool loose_ = false;
+  // Loose: node forces and moments (6 per node, node rows' order) of the last event.
+  std::vector<double> lagged_;
   std::vector<alula_index> nodes_;
   std::vector<Vec3> x0_;
   std::vector<Mat3> R0_;

@@ -284,6 +284,114 @@ TEST(AeroCoupling, RefusesWrongPeersAndLayouts) {
       << msg.text;
 }
 
+// Two identical linear_aero models (with a history term, so the order of advance and
+// load evaluation shows) on node A, one carried by a strong coupling, one by a loose one.
+const char* kSchemes = R"({"alula": 1,
+  "nodes": [
+    {"label": "A", "position": [0.3, -0.2, 0.1],
+     "orientation": {"axis": [1, 1, 0], "angle": 0.6}}],
+  "aerodynamics": [
+    {"type": "linear_aero", "label": "as", "damping": 0.8, "added_mass": 0.3,
+     "history": 0.9, "free_stream": [1.5, -0.4, 0.2],
+     "points": [0.45, -0.15, 0.08, 0.2, 0.0, 0.17, 0.1, -0.3, 0.05]},
+    {"type": "linear_aero", "label": "al", "damping": 0.8, "added_mass": 0.3,
+     "history": 0.9, "free_stream": [1.5, -0.4, 0.2],
+     "points": [0.45, -0.15, 0.08, 0.2, 0.0, 0.17, 0.1, -0.3, 0.05]}],
+  "mappers": [
+    {"type": "rigid_attachment", "label": "ms"},
+    {"type": "rigid_attachment", "label": "ml"}],
+  "contributions": [
+    {"type": "aero_coupling", "label": "strong", "model": "as", "mapper": "ms",
+     "nodes": ["A"], "offset_length": 0.2, "load_scale": "2*t"},
+    {"type": "aero_coupling", "label": "loose", "model": "al", "mapper": "ml",
+     "nodes": ["A"], "offset_length": 0.2, "load_scale": "2*t", "scheme": "loose"}],
+  "analysis": {"type": "check"}})";
+
+void fire_event(alula::kernel::Instance& inst, const InstanceEvalInput& in, double t) {
+  const alula_eval ev = in.eval(t, 1.0, ALULA_ANALYSIS_DYNAMIC, 0);
+  alula_message msg{};
+  ASSERT_EQ(inst.vt().event(inst.self, &ev, &msg), ALULA_OK) << msg.text;
+}
+
+// Another generic state of A (different x, R, v, w, a, w_dot from `moving`).
+InstanceEvalInput moved_again(ModelFixture& f, const std::string& label) {
+  InstanceEvalInput in = moving(f, label);
+  alula_node_state& s = in.nodes[0];
+  x_of(s) += Vector3d(-0.4, 0.3, 0.25);
+  R_of(s) = rot(Vector3d(-0.3, 0.8, 0.2)) * R_of(s);
+  v_of(s) = Vector3d(-1.1, 0.2, 0.9);
+  w_of(s) = Vector3d(0.4, -1.5, 0.3);
+  a_of(s) = Vector3d(2.0, -0.6, 0.1);
+  wd_of(s) = Vector3d(-0.8, 0.3, 1.7);
+  return in;
+}
+
+// scheme loose: after an event at the state e (t = 0.75), the residual at e equals the
+// strong scheme's at e with the same model history (the loads are those of the accepted
+// state after the advance), and it does not change when the node state (and t) changes
+// within the step. Before any event the lagged loads are zero.
+TEST(AeroCoupling, LooseResidualIsTheStrongOneAtTheEventAndHeld) {
+  ModelFixture f = make(kSchemes);
+  const InstanceEvalInput at = moving(f, "loose"), other = moved_again(f, "loose");
+  EXPECT_EQ(f.residual("loose", at, 0.75).cwiseAbs().maxCoeff(), 0.0) << "before t0";
+  fire_event(f.instance("strong"), at, 0.75);
+  fire_event(f.instance("loose"), at, 0.75);
+  const VectorXd rs = f.residual("strong", at, 0.75);
+  const VectorXd rl = f.residual("loose", at, 0.75);
+  // The same arithmetic in another order (stored, then subtracted): round-off of O(1)
+  // loads, 1e-13.
+  EXPECT_LT((rl - rs).cwiseAbs().maxCoeff(), 1e-13) << rl.transpose() << "\n"
+                                                    << rs.transpose();
+  EXPECT_GT(rs.head<3>().norm(), 0.5);  // not a vacuous comparison
+  // Within the step: another state and time give the same residual, bit for bit, while
+  // the strong one moves by O(1).
+  const VectorXd rl2 = f.residual("loose", other, 0.8);
+  EXPECT_EQ((rl2 - rl).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT((f.residual("strong", other, 0.8) - rs).cwiseAbs().maxCoeff(), 0.1);
+  // Its Jacobian is exactly zero (central differences of a constant residual).
+  const MatrixXd J = f.jacobian("loose", other, 1.0, 3.0, 0.8);
+  EXPECT_EQ(J.cwiseAbs().maxCoeff(), 0.0);
+  // Outputs: the held loads, their resultant about the origin and power at the row's
+  // state.
+  std::vector<double> out(7, 0.0);
+  alula::kernel::Instance& li = f.instance("loose");
+  const alula_eval ev = other.eval(0.8, 1.0, ALULA_ANALYSIS_DYNAMIC, 0);
+  alula_message msg{};
+  ASSERT_EQ(li.vt().output(li.self, &ev, out.data(), &msg), ALULA_OK) << msg.text;
+  alula_node_state s = other.nodes[0];
+  const Vector3d F = -rl.head<3>(), M = -rl.tail<3>();
+  EXPECT_LT((Vector3d(out[0], out[1], out[2]) - F).cwiseAbs().maxCoeff(), 1e-13);
+  EXPECT_LT(
+      (Vector3d(out[3], out[4], out[5]) - (M + x_of(s).cross(F))).cwiseAbs().maxCoeff(),
+      1e-13);
+  EXPECT_NEAR(out[6], F.dot(v_of(s)) + M.dot(w_of(s)), 1e-13);
+}
+
+// The lagged loads are the loose coupling's saved state: a checkpoint taken after one
+// event and loaded after another restores the first event's residual exactly.
+TEST(AeroCoupling, LooseLoadsAreRestoredFromACheckpoint) {
+  ModelFixture f = make(kSchemes);
+  alula::kernel::Instance& li = f.instance("loose");
+  const InstanceEvalInput at = moving(f, "loose"), other = moved_again(f, "loose");
+  fire_event(li, at, 0.75);
+  const VectorXd r1 = f.residual("loose", at, 0.75);
+  alula_message msg{};
+  alula_index n = 0;
+  ASSERT_EQ(li.vt().state_size(li.self, &n, &msg), ALULA_OK) << msg.text;
+  EXPECT_EQ(n, static_cast<alula_index>(6 * sizeof(double)));
+  std::vector<unsigned char> buf(static_cast<std::size_t>(n));
+  ASSERT_EQ(li.vt().save_state(li.self, buf.data(), n, &msg), ALULA_OK) << msg.text;
+  fire_event(li, other, 0.8);
+  const VectorXd r2 = f.residual("loose", at, 0.8);
+  EXPECT_GT((r2 - r1).cwiseAbs().maxCoeff(), 0.1);  // the second event changed them
+  ASSERT_EQ(li.vt().load_state(li.self, buf.data(), n, &msg), ALULA_OK) << msg.text;
+  EXPECT_EQ((f.residual("loose", other, 0.8) - r1).cwiseAbs().maxCoeff(), 0.0);
+  // The strong scheme keeps no state.
+  alula::kernel::Instance& si = f.instance("strong");
+  ASSERT_EQ(si.vt().state_size(si.self, &n, &msg), ALULA_OK) << msg.text;
+  EXPECT_EQ(n, 0);
+}
+
 std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;

@@ -6,6 +6,7 @@
 // spacing of the extrema.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -51,10 +52,36 @@ inline Decay log_decrement(const std::vector<double>& t, const std::vector<doubl
   return r;
 }
 
+// The explicit (loose) coupling's failure is a saw-tooth of period two aerodynamic steps
+// in the loads: the growth factor per aerodynamic step of the alternating part of a
+// signal sampled once per step, d_n = y_n - (y_(n-1) + y_(n+1)) / 2 (a smooth response
+// leaves only its curvature there), from a least-squares line through ln|d_n| over the
+// last two thirds of the samples. Below 1 it dies out, above 1 it grows.
+inline double alternating_growth(const std::vector<double>& y) {
+  std::vector<double> l;
+  for (std::size_t i = 1; i + 1 < y.size(); ++i)
+    l.push_back(std::log(std::abs(y[i] - 0.5 * (y[i - 1] + y[i + 1])) + 1e-300));
+  const std::size_t from = l.size() / 3;
+  if (l.size() - from < 3) return 0.0;
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = from; i < l.size(); ++i) {
+    const double x = static_cast<double>(i);
+    n += 1;
+    sx += x;
+    sy += l[i];
+    sxx += x * x;
+    sxy += x * l[i];
+  }
+  return std::exp((n * sxy - sx * sy) / (n * sxx - sx * sx));
+}
+
 struct FlutterRun {
-  bool ok = false;
+  bool ran = false;  // alula run ended with status ok
+  bool ok = false;   // and the pitch has at least 3 extrema to fit
   std::string why;
   Decay decay;
+  double cl_alternating_growth = 0.0;  // per aerodynamic step (output every step)
+  double max_pitch = 0.0;              // rad
   long steps = 0;
   double wall_s = 0.0;
 };
@@ -69,14 +96,18 @@ inline FlutterRun run_flutter(const std::string& config, const std::string& name
       run_alula("run " + config_path(config) + " -o " + dir.string() + " " + sets,
                 "OMP_NUM_THREADS=1");
   if (r.exit_code != 0) {
-    f.why = "alula run failed: " + r.err;
+    f.why = "alula run failed: " +
+            r.err.substr(r.err.size() > 2000 ? r.err.size() - 2000 : 0);
     return f;
   }
+  f.ran = true;
   const auto summary = read_summary(dir);
   f.steps = summary["statistics"]["steps"].get<long>();
   f.wall_s = summary["wall_time_s"].get<double>();
   const auto p = read_probes(dir);
   f.decay = log_decrement(p.at("t"), p.at("pitch"), t_skip);
+  f.cl_alternating_growth = alternating_growth(p.at("CL"));
+  for (double a : p.at("pitch")) f.max_pitch = std::max(f.max_pitch, std::abs(a));
   f.ok = f.decay.extrema >= 3;
   if (!f.ok) f.why = "fewer than 3 extrema of the pitch after the settling time";
   std::filesystem::remove_all(dir);

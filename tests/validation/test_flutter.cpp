@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <string>
 
 #include "flutter_runs.hpp"
@@ -111,6 +112,100 @@ TEST(FlutterReference, TheodorsenFlutterSpeedsOfTheCase) {
     EXPECT_NEAR(f.k, r.k, 1e-5);
     EXPECT_NEAR(f.frequency, r.frequency, 1e-5);
   }
+}
+
+// configs/uvlm/flutter_mu20.json, strong scheme, 4 cycles of the flutter period at
+// U / U_F,Theodorsen = 0.97 and 1.05: the pitch decays at the first and grows at the
+// second, and the speed of the sign change (linear interpolation of the growth rate) is
+// within 5% of Theodorsen's (the limit; measured +2.7%: the lattice's 3-D lift
+// slope at A = 100 is ~2% below 2 pi, which acts as a larger mass ratio, and 4 chordwise
+// panels with U dt / c = 1/4 shift C(k) by ~1%, docs/validation/uvlm.md). The flutter
+// frequency likewise within 5% (measured -0.9%). The growth rates at rtol 1e-6 are
+// converged to 0.3% (rtol 1e-7 gives the same 0.153 1/s at 1.05; rtol 1e-4 +10%, which
+// is why the CI variant keeps the default tolerances). About 1.5 min per run on one
+// core.
+TEST(Flutter, StrongSchemeFluttersAtTheodorsenSpeedMu20) {
+  TypicalSection p;
+  const auto ref = alula::test::theodorsen_flutter(p);
+  const double omega_alpha = 9.0;  // the config's constant
+  const double r0 = 0.97, r1 = 1.05;
+  auto run = [&](double ratio) {
+    return alula::test::run_flutter(
+        "uvlm/flutter_mu20.json", "mu20_" + std::to_string(ratio),
+        "--set /constants/cycles=4 --set /constants/U_ratio=" + std::to_string(ratio),
+        1.5);
+  };
+  const auto lo = run(r0), hi = run(r1);
+  ASSERT_TRUE(lo.ok) << lo.why;
+  ASSERT_TRUE(hi.ok) << hi.why;
+  std::printf(
+      "U/U_T %.2f: sigma %.4f 1/s, omega %.4f rad/s (%d extrema, %ld steps, %.0f s)\n",
+      r0, lo.decay.sigma, lo.decay.omega, lo.decay.extrema, lo.steps, lo.wall_s);
+  std::printf(
+      "U/U_T %.2f: sigma %.4f 1/s, omega %.4f rad/s (%d extrema, %ld steps, %.0f s)\n",
+      r1, hi.decay.sigma, hi.decay.omega, hi.decay.extrema, hi.steps, hi.wall_s);
+  EXPECT_LT(lo.decay.sigma, 0.0);
+  EXPECT_GT(hi.decay.sigma, 0.0);
+  const double UF = alula::test::zero_crossing(r0, lo.decay.sigma, r1, hi.decay.sigma);
+  const double wF = alula::test::zero_crossing(lo.decay.omega, lo.decay.sigma,
+                                               hi.decay.omega, hi.decay.sigma) /
+                    omega_alpha;
+  std::printf(
+      "U_F / U_F,Theodorsen = %.4f, omega_F / omega_alpha = %.4f (Theodorsen "
+      "%.4f)\n",
+      UF, wF, ref.frequency);
+  EXPECT_NEAR(UF, 1.0, 0.05);
+  EXPECT_NEAR(wF / ref.frequency, 1.0, 0.05);
+}
+
+// The loose scheme (the same configs with /contributions/0/scheme=loose; each run takes
+// seconds, no loads per Newton iteration). Its failure is the explicit added-mass
+// instability: a saw-tooth in the loads of period two aerodynamic steps, whose growth per
+// step does not depend on the speed (1.095 at 0.9 U_F, 1.100 at 0.8 U_D for mu = 2.25),
+// so it is measured below both the flutter and the divergence speed, U = 0.8 U_D
+// (U_D = sqrt(mu r2 / (1 + 2 a)) b omega_alpha; below mu ~ 4 the section diverges before
+// it flutters). Measured growth per step, U dt / c = 1/4: mu = 2: 1.276, 2.25: 1.100,
+// 2.5: 0.966, 3: 0.882 (the last third of 3 cycles): the loose scheme fails between
+// mu = 2.25 and 2.5. Limits: > 1.05 and < 1 (the measured values are 0.05 and 0.034
+// beyond them; a larger lag or a missing added-mass term moves them by more). At mu = 20
+// and U = 0.97 U_F it is stable (its lag damps: sigma -0.84 1/s against the strong
+// scheme's -0.37, and the frequency is 15% low: docs/coupling.md).
+TEST(Flutter, LooseSchemeFailsBetweenMassRatios2p25And2p5) {
+  auto loose = [](const std::string& name, double mu, double U) {
+    TypicalSection p;
+    p.mu = mu;
+    const double UD = alula::test::divergence_speed(p);
+    return alula::test::run_flutter(
+        "uvlm/flutter_mu5.json", name,
+        "--set /contributions/0/scheme=loose --set /constants/cycles=3 "
+        "--set /analysis/max_steps=200000 --set /constants/U_F_theodorsen=1 "
+        "--set /constants/mu=" +
+            std::to_string(mu) + " --set /constants/U_ratio=" + std::to_string(U * UD),
+        1.5);
+  };
+  const auto fails = loose("loose_225", 2.25, 0.8), holds = loose("loose_25", 2.5, 0.8);
+  ASSERT_TRUE(fails.ran) << fails.why;
+  ASSERT_TRUE(holds.ran) << holds.why;
+  std::printf(
+      "loose, 0.8 U_D: mu 2.25 growth per step %.4f (max pitch %.3g rad), mu 2.5 "
+      "%.4f (max pitch %.3g rad)\n",
+      fails.cl_alternating_growth, fails.max_pitch, holds.cl_alternating_growth,
+      holds.max_pitch);
+  EXPECT_GT(fails.cl_alternating_growth, 1.05);
+  EXPECT_LT(holds.cl_alternating_growth, 1.0);
+  // mu = 20 at 0.97 U_F: stable, decaying.
+  const auto high = alula::test::run_flutter(
+      "uvlm/flutter_mu20.json", "loose_20",
+      "--set /contributions/0/scheme=loose --set /constants/cycles=4 "
+      "--set /constants/U_ratio=0.97",
+      1.5);
+  ASSERT_TRUE(high.ok) << high.why;
+  std::printf(
+      "loose, mu 20, 0.97 U_F: sigma %.4f 1/s, omega %.4f rad/s, growth per step "
+      "%.4f\n",
+      high.decay.sigma, high.decay.omega, high.cl_alternating_growth);
+  EXPECT_LT(high.decay.sigma, 0.0);
+  EXPECT_LT(high.cl_alternating_growth, 1.0);
 }
 
 }  // namespace

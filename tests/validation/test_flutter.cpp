@@ -170,7 +170,7 @@ TEST(Flutter, StrongSchemeFluttersAtTheodorsenSpeedMu20) {
 // beyond them; a larger lag or a missing added-mass term moves them by more). At mu = 20
 // and U = 0.97 U_F it is stable (its lag damps: sigma -0.84 1/s against the strong
 // scheme's -0.37, and the frequency is 15% low: docs/coupling.md).
-TEST(Flutter, LooseSchemeFailsBetweenMassRatios2p25And2p5) {
+TEST(Flutter, LooseSchemeFailsBetweenMassRatios2p25And2p5WhereStrongHolds) {
   auto loose = [](const std::string& name, double mu, double U) {
     TypicalSection p;
     p.mu = mu;
@@ -193,6 +193,24 @@ TEST(Flutter, LooseSchemeFailsBetweenMassRatios2p25And2p5) {
       holds.max_pitch);
   EXPECT_GT(fails.cl_alternating_growth, 1.05);
   EXPECT_LT(holds.cl_alternating_growth, 1.0);
+  // The strong scheme at the failing mass ratio and speed: the response decays (measured
+  // sigma -0.81 1/s, saw-tooth factor 0.941; 16 s).
+  {
+    TypicalSection p;
+    p.mu = 2.25;
+    const double UD = alula::test::divergence_speed(p);
+    const auto strong = alula::test::run_flutter(
+        "uvlm/flutter_mu5.json", "strong_225",
+        "--set /constants/cycles=3 --set /constants/U_F_theodorsen=1 "
+        "--set /constants/mu=2.25 --set /constants/U_ratio=" +
+            std::to_string(0.8 * UD),
+        1.5);
+    ASSERT_TRUE(strong.ok) << strong.why;
+    std::printf("strong, mu 2.25, 0.8 U_D: sigma %.4f 1/s, growth per step %.4f\n",
+                strong.decay.sigma, strong.cl_alternating_growth);
+    EXPECT_LT(strong.decay.sigma, 0.0);
+    EXPECT_LT(strong.cl_alternating_growth, 1.0);
+  }
   // mu = 20 at 0.97 U_F: stable, decaying.
   const auto high = alula::test::run_flutter(
       "uvlm/flutter_mu20.json", "loose_20",

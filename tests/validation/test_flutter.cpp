@@ -123,7 +123,9 @@ TEST(FlutterReference, TheodorsenFlutterSpeedsOfTheCase) {
 // frequency likewise within 5% (measured -0.9%). The growth rates at rtol 1e-6 are
 // converged to 0.3% (rtol 1e-7 gives the same 0.153 1/s at 1.05; rtol 1e-4 +10%, which
 // is why the CI variant keeps the default tolerances). About 1.5 min per run on one
-// core.
+// core. Planted: the aerodynamic point velocities halved in aero_coupling (half the
+// circulatory damping): U_F 0.993 (inside 5%: a speed alone does not catch it), the
+// flutter frequency 0.873 of Theodorsen's (caught).
 TEST(Flutter, StrongSchemeFluttersAtTheodorsenSpeedMu20) {
   TypicalSection p;
   const auto ref = alula::test::theodorsen_flutter(p);

@@ -99,6 +99,8 @@ set(ALULA_CONFIGS_RUN_BY_TESTS
   flap_plate.case4_30hz_16x6
   # test_mav_wing.cpp
   mav_wing.structure_drag mav_wing.structure_eigen
+  # test_hover.cpp (coarse variants; the default runs are minutes per cycle)
+  mav_wing.hover_uvlm mav_wing.hover_rigid
   # test_mechanisms.cpp, test_mechanisms_spatial.cpp, test_energy_probes.cpp,
   # test_path_following.cpp
   mechanisms.double_pendulum mechanisms.driven_spin_up mechanisms.flipping_body

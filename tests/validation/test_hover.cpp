@@ -147,9 +147,9 @@ TEST(Hover, RigidCycleThrustShapeAndHingeWork) {
 }
 
 // The flexible wing, strongly coupled (the loads at the Newton iterate, uvlm's added-
-// mass Jacobian), at the real mass ratio, over the down-stroke (t f from 0 to 1/2: about
-// 1,400 IDA steps, 2 minutes of one core; the whole cycle takes 4,300 steps, because the
-// film snaps through at the stroke's end). The energy balance of the whole wing as for
+// mass Jacobian), at the real mass ratio, over the down-stroke (t f from 0 to 1/2: 1027
+// IDA steps, 87 s of one core; the whole cycle takes 4,319 steps and 365 s, because the
+// film snaps through after the stroke's end). The energy balance of the whole wing as for
 // the drag cycle: hinge work + aerodynamic work + pitch-spring work = kinetic + strain
 // energy. The thrust is reported, not asserted: a first cycle from rest is not the
 // converged cycle the seed's Fig. 10 shows (docs/validation/hover.md).
@@ -174,8 +174,8 @@ TEST(Hover, FlexibleDownStrokeRunsAndBalances) {
             << " of it; passive pitch " << pitch_lo * 180 / kPi << " .. "
             << pitch_hi * 180 / kPi << " deg\n";
   RecordProperty("energy_imbalance", std::to_string(imbalance / largest_work));
-  // The drag cycle's 1.1% is BDF2's damping of the film's fast modes; measured 2.0%
-  // over this coarse cycle (the film snapping through), 3% as for the drag cycle.
+  // The drag cycle's 1.1% is BDF2's damping of the film's fast modes; measured 2.2%
+  // over this down-stroke (2.0% over the whole cycle), 3% as for the drag cycle.
   EXPECT_LT(imbalance, 0.03 * largest_work);
   // The air takes energy from the wing over the stroke.
   EXPECT_LT(p.at("aero_work").back(), 0.0);

@@ -89,6 +89,8 @@ set(ALULA_CONFIGS_RUN_BY_TESTS
   uvlm.sudden_start_ar4 uvlm.sudden_start_ar8 uvlm.sudden_start_ar12
   uvlm.sudden_start_ar20 uvlm.galilean_still uvlm.galilean_flying uvlm.plunge_k01
   uvlm.plunge_k02 uvlm.plunge_k05 uvlm.steady_ar100 uvlm.sudden_start_ar100
+  # test_flutter.cpp, test_flutter_full.cpp (speed and scheme by --set)
+  uvlm.flutter_mu20 uvlm.flutter_mu5
   # test_beams.cpp
   beams.cantilever_eigen beams.cantilever_linear beams.cantilever_torsion beams.rigid_spin
   # test_eigen.cpp

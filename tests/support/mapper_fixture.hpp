@@ -18,6 +18,15 @@
 
 namespace alula::test {
 
+// A point cloud (3 per point) moved rigidly: x -> Q x + t.
+inline Eigen::VectorXd moved(const Eigen::VectorXd& x, const Eigen::Matrix3d& Q,
+                             const Eigen::Vector3d& t) {
+  Eigen::VectorXd y(x.size());
+  for (Eigen::Index i = 0; i < x.size() / 3; ++i)
+    y.segment<3>(3 * i) = Q * x.segment<3>(3 * i) + t;
+  return y;
+}
+
 // extra: text appended inside the mapper's object, e.g. R"(, "basis": "quadratic")".
 inline std::string mapper_config(const std::string& type, const std::string& extra) {
   return R"({"alula": 1, "nodes": [{"label": "n0", "position": [0, 0, 0]}],

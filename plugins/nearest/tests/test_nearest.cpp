@@ -46,12 +46,7 @@ VectorXd random_cloud(Eigen::Index n, unsigned seed, double scale = 1.0) {
   return x;
 }
 
-VectorXd moved(const VectorXd& x, const Matrix3d& Q, const Vector3d& t) {
-  VectorXd y(x.size());
-  for (Eigen::Index i = 0; i < x.size() / 3; ++i)
-    y.segment<3>(3 * i) = Q * x.segment<3>(3 * i) + t;
-  return y;
-}
+using alula::test::moved;
 
 const Matrix3d kQ =
     Eigen::AngleAxisd(M_PI / 6, Vector3d(1, -2, 0.7).normalized()).toRotationMatrix();

@@ -70,12 +70,7 @@ struct Shell {
   }
 };
 
-VectorXd moved(const VectorXd& x, const Matrix3d& Q, const Vector3d& t) {
-  VectorXd y(x.size());
-  for (Eigen::Index i = 0; i < x.size() / 3; ++i)
-    y.segment<3>(3 * i) = Q * x.segment<3>(3 * i) + t;
-  return y;
-}
+using alula::test::moved;
 
 // 30 deg about an oblique axis, and a translation: the contract's finite rigid motion.
 const Matrix3d kQ =

@@ -17,6 +17,7 @@
 // Lazy state: find_instance is not valid inside create, so the peers are found, the
 // mapper built and every buffer sized at the first hook call after create (`ensure`,
 // mutable members). After that no hook allocates.
+#include <Eigen/SparseCore>
 #include <alula/sdk.hpp>
 #include <cmath>
 #include <cstring>
@@ -151,7 +152,6 @@ class AeroCoupling {
     }
     const std::size_t na = n_a_, ns = n_s_, N = nodes_.size(), m = offsets_.size();
     const auto ena = static_cast<Eigen::Index>(3 * na);
-    const auto ens = static_cast<Eigen::Index>(3 * ns);
     // [A_x | A_v | A_a] of the model at (x_a, v_a, a_a): one call with (1, 0) for the
     // first two, one with (0, 1) shifted by 3 n_a columns for the third (its zero
     // position entries land on A_v and add nothing).
@@ -161,41 +161,56 @@ class AeroCoupling {
     sink.col0 = ena;
     model_.jacobian(e.t, xa_.data(), va_.data(), aa_.data(), 0.0, 1.0, sink);
     M_ *= lambda_;
-    // Onto the support points: T = M (H x I3), G = (H x I3)^T T, for each part.
-    T_.setZero();
-    for (const auto& h : H_nz_)
-      for (Eigen::Index part = 0; part < 3; ++part)
-        for (Eigen::Index c = 0; c < 3; ++c)
-          T_.col(part * ens + 3 * h.s + c) += h.w * M_.col(part * ena + 3 * h.a + c);
-    G_.setZero();
-    for (const auto& h : H_nz_)
-      for (Eigen::Index c = 0; c < 3; ++c)
-        G_.row(3 * h.s + c) += h.w * T_.row(3 * h.a + c);
+    // Onto the support points, G_p = (H x I3)^T A_p (H x I3) for each part p (x, v, a)
+    // the model wrote: H is sparse (a meshless mapper has tens of weights per row), so
+    // both products go through the sparse H3 = H x I3; a part left zero (an added-mass
+    // Jacobian writes A_a only) costs nothing below.
+    for (Eigen::Index part = 0; part < 3; ++part) {
+      const auto Mp = M_.middleCols(part * ena, ena);
+      part_nz_[part] = (Mp.array() != 0.0).any();
+      if (!part_nz_[part]) continue;
+      T_.noalias() = Mp * H3_;
+      G_[part].noalias() = H3_.transpose() * T_;
+    }
+    // The node kinematics of every support point once (they do not depend on the row).
+    for (std::size_t j = 0; j < ns; ++j) sv_[j] = support_variation(node_[j / m], d_[j]);
     // Through the offset kinematics: C(k, node q) per column kind (x, theta, v, w).
     Jn_.setZero();
+    const bool px = part_nz_[0], pv = part_nz_[1], pa = part_nz_[2];
     for (std::size_t k = 0; k < ns; ++k) {
       const std::size_t rn = k / m;
       const Mat3 Dk = skew(d_[k]);
+      const bool arm = !d_[k].isZero(0.0);  // the node itself has no moment arm
+      const auto bk = static_cast<Eigen::Index>(3 * k);
       for (std::size_t q = 0; q < N; ++q) {
         Mat3 Cx = Mat3::Zero(), Ct = Mat3::Zero(), Cv = Mat3::Zero(), Cw = Mat3::Zero();
         for (std::size_t j = q * m; j < (q + 1) * m; ++j) {
-          const auto bk = static_cast<Eigen::Index>(3 * k);
           const auto bj = static_cast<Eigen::Index>(3 * j);
-          const Mat3 Gx = G_.block<3, 3>(bk, bj);
-          const Mat3 Gv = G_.block<3, 3>(bk, ens + bj);
-          const Mat3 Ga = G_.block<3, 3>(bk, 2 * ens + bj);
-          const auto sv = support_variation(node_[q], d_[j]);
-          Cx += alpha * Gx;
-          Ct += alpha * (Gx * sv.s_theta + Gv * sv.sdot_theta + Ga * sv.sddot_theta);
-          Cv += alpha * Gv + beta * Ga;
-          Cw += alpha * (Gv * sv.sdot_w + Ga * sv.sddot_w) + beta * Ga * sv.sddot_wdot;
+          const auto& sv = sv_[j];
+          if (px) {
+            const Mat3 Gx = G_[0].block<3, 3>(bk, bj);
+            Cx.noalias() += alpha * Gx;
+            Ct.noalias() += alpha * Gx * sv.s_theta;
+          }
+          if (pv) {
+            const Mat3 Gv = G_[1].block<3, 3>(bk, bj);
+            Ct.noalias() += alpha * Gv * sv.sdot_theta;
+            Cv.noalias() += alpha * Gv;
+            Cw.noalias() += alpha * Gv * sv.sdot_w;
+          }
+          if (pa) {
+            const Mat3 Ga = G_[2].block<3, 3>(bk, bj);
+            Ct.noalias() += alpha * Ga * sv.sddot_theta;
+            Cv.noalias() += beta * Ga;
+            Cw.noalias() += Ga * (alpha * sv.sddot_w + beta * sv.sddot_wdot);
+          }
         }
         const auto r = static_cast<Eigen::Index>(6 * rn);
         const auto col = static_cast<Eigen::Index>(12 * q);
         const Mat3* C[4] = {&Cx, &Ct, &Cv, &Cw};
         for (Eigen::Index kind = 0; kind < 4; ++kind) {
           Jn_.block<3, 3>(r, col + 3 * kind) -= *C[kind];
-          Jn_.block<3, 3>(r + 3, col + 3 * kind) -= Dk * *C[kind];
+          if (arm) Jn_.block<3, 3>(r + 3, col + 3 * kind).noalias() -= Dk * *C[kind];
         }
       }
     }
@@ -252,11 +267,6 @@ class AeroCoupling {
   }
 
  private:
-  struct Weight {
-    Eigen::Index a, s;  // aero point, support point
-    double w;
-  };
-
   // What the built H reproduces, in the log: a degree below 1 does not carry rotations
   // exactly (the lattice moves with its support points, not rigidly with the nodes).
   void report_mapper_order() const {
@@ -325,10 +335,16 @@ class AeroCoupling {
           H(p, j) = col[static_cast<std::size_t>(3 * p)];
       }
     }
-    H_nz_.clear();
+    // H x I3 as a sparse matrix (3 n_a x 3 n_s), for the Jacobian's products.
+    std::vector<Eigen::Triplet<double>> h3;
     for (Eigen::Index j = 0; j < ns; ++j)
       for (Eigen::Index p = 0; p < na; ++p)
-        if (H(p, j) != 0.0) H_nz_.push_back({p, j, H(p, j)});
+        if (H(p, j) != 0.0)
+          for (Eigen::Index c = 0; c < 3; ++c)
+            h3.emplace_back(3 * p + c, 3 * j + c, H(p, j));
+    H3_.resize(3 * na, 3 * ns);
+    H3_.setFromTriplets(h3.begin(), h3.end());
+    H3_.makeCompressed();
     s_.assign(3 * n_s_, 0.0);
     sdot_.assign(3 * n_s_, 0.0);
     sddot_.assign(3 * n_s_, 0.0);
@@ -342,8 +358,9 @@ class AeroCoupling {
     const auto ena = 3 * na, ens = 3 * ns;
     if (model_.has_jacobian()) {
       M_.resize(ena, 3 * ena);
-      T_.resize(ena, 3 * ens);
-      G_.resize(ens, 3 * ens);
+      T_.resize(ena, ens);
+      for (auto& g : G_) g.resize(ens, ens);
+      sv_.resize(n_s_);
     }
     Jn_.resize(static_cast<Eigen::Index>(6 * N), static_cast<Eigen::Index>(12 * N));
     ready_ = true;
@@ -438,12 +455,15 @@ class AeroCoupling {
   mutable AeroModelPeer model_;
   mutable MapperPeer mapper_;
   mutable std::size_t n_a_ = 0, n_s_ = 0;
-  mutable std::vector<Weight> H_nz_;
+  mutable Eigen::SparseMatrix<double> H3_;  // H x I3
   mutable std::vector<double> s_, sdot_, sddot_, fs_, xa_, va_, aa_, fa_;
   mutable std::vector<Vec3> d_;
   mutable std::vector<alula::Node> node_;
   mutable double lambda_ = 1.0;
-  mutable MatrixXd M_, T_, G_, Jn_;
+  mutable MatrixXd M_, T_, Jn_;
+  mutable MatrixXd G_[3];  // (H x I3)^T A_p (H x I3) for p = x, v, a
+  mutable bool part_nz_[3] = {false, false, false};
+  mutable std::vector<aero_coupling::SupportVariation> sv_;
 };
 
 }  // namespace

@@ -100,6 +100,54 @@ TEST(EnergyProbes, RefusesWhatCannotBeEvaluated) {
   expect_refused(
       R"({"name": "r", "node": "hub", "quantity": "position", "frame": "hub"})", dynamic,
       "\"frame\" gives the components of a reaction");
+  expect_refused(
+      R"({"name": "x", "node": "hub", "quantity": "position", "integral": true})",
+      R"({"type": "static"})", "a time integral needs a dynamic analysis");
+  expect_refused(R"({"name": "w", "quantity": "work", "integral": true})", dynamic,
+                 "a work probe is already the time integral of the power");
+}
+
+// Integral probes on the spin-up: of the time (t^2/2), of the kinetic energy
+// (I alpha^2 t^3 / 6), of the body's velocity (its displacement) and of the power (the
+// work probe), sampled every 1/100 of the run while the steps are finer.
+TEST(EnergyProbes, IntegralProbesIntegrateTheirColumnsOverTheSteps) {
+  const auto out = scratch_dir("energy_probes") / "integrals";
+  const std::string probes =
+      R"([{"name": "time", "quantity": "time"},
+          {"name": "half_t2", "quantity": "time", "integral": true},
+          {"name": "ke", "quantity": "kinetic_energy", "instances": "body"},
+          {"name": "ke_int", "quantity": "kinetic_energy", "instances": "body",
+           "integral": true, "scale": 2},
+          {"name": "v_int", "node": "hub", "quantity": "velocity", "integral": true},
+          {"name": "x", "node": "hub", "quantity": "displacement"},
+          {"name": "p_int", "quantity": "power", "instances": "drive", "integral": true},
+          {"name": "work", "quantity": "work", "instances": "drive"}])";
+  const RunResult r =
+      run_alula("run " + config_path("mechanisms/driven_spin_up.json") + " -o " +
+                out.string() + " --set '/output/probes=" + probes + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto p = read_probes(out);
+  const double alpha = 4.0, I = 1.31;
+  const auto& t = p.at("t");
+  ASSERT_EQ(t.size(), 101u);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double ti = t[i];
+    // The rule is exact for a linear integrand (t), up to the 12 printed digits.
+    EXPECT_NEAR(p.at("half_t2")[i], 0.5 * ti * ti, 1e-11 * (1 + ti * ti)) << ti;
+    // Kinetic energy I alpha^2 t^2 / 2: the trapezoids' error is sum h^3 f''/12 =
+    // I alpha^2 T h^2 / 12 at most, h the largest step (IDA at rtol 1e-9 here: measured
+    // below 1e-3 s, so below 2e-6 J s at T = 1); the energy itself is good to 1e-7.
+    const double ke_int = 2.0 * I * alpha * alpha * ti * ti * ti / 6.0;
+    EXPECT_NEAR(p.at("ke_int")[i], ke_int, 1e-5 * (1 + ke_int)) << ti;
+    // The integral of the velocity is the displacement: both from the same state,
+    // apart from the rule's error on a velocity turning at alpha t (h^2 / 12 of the
+    // acceleration's scale, 1e-6 m at h = 1e-3 s).
+    for (const char* c : {"_x", "_y", "_z"})
+      EXPECT_NEAR(p.at(std::string("v_int") + c)[i], p.at(std::string("x") + c)[i], 1e-5)
+          << c << " at t = " << ti;
+    // An integrated power probe is the work probe: the same rule on the same values.
+    EXPECT_NEAR(p.at("p_int")[i], p.at("work")[i], 1e-10 * (1 + p.at("work")[i])) << ti;
+  }
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ ProbeWriter::ProbeWriter(const fs::path& file, const std::string& abscissa,
 }
 
 const std::vector<double>& ProbeWriter::row(double abscissa, const Model& m,
-                                            const State& s, const WorkIntegrals* work) {
+                                            const State& s, const ProbeIntegrals* work) {
   last_ = probe_values(*probes_, m, s, work);
   out_ << abscissa;
   for (double v : last_) out_ << "," << v;

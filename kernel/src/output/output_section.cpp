@@ -126,6 +126,15 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
     pr.scale = value_named(q, "scale").real;
     pr.analysis =
         analysis_type == "dynamic" ? ALULA_ANALYSIS_DYNAMIC : ALULA_ANALYSIS_STATIC;
+    pr.integral = value_named(q, "integral").integer != 0;
+    if (pr.integral && analysis_type != "dynamic")
+      fail(m.file, ptr + "/integral",
+           "a time integral needs a dynamic analysis (this one is '" + analysis_type +
+               "')");
+    if (pr.integral && quantity == "work")
+      fail(m.file, ptr + "/integral",
+           "a work probe is already the time integral of the power: take \"integral\" "
+           "off, or integrate a \"power\" probe");
     if (kind.dynamic_only && analysis_type != "dynamic")
       fail(m.file, ptr + "/quantity",
            "a probe of " + quantity + " needs a dynamic analysis (this one is '" +

@@ -5,7 +5,7 @@
 
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/evaluate.hpp"
-#include "alula/kernel/work_integrals.hpp"
+#include "alula/kernel/probe_integrals.hpp"
 #include "alula/rotation.hpp"
 
 namespace alula::kernel {
@@ -127,7 +127,7 @@ double power(const Probe& p, const ProbeContext& c) {
   return probe_power(p, c.model, c.state);
 }
 double work(const Probe&, const ProbeContext& c) {
-  return c.work != nullptr ? c.work->value(c.index, c.model, c.state) : 0.0;
+  return c.work != nullptr ? c.work->value(c.index, c.model, c.state)[0] : 0.0;
 }
 
 // An instance's declared output field at the state (quantity "output"): the instance's
@@ -305,6 +305,12 @@ const ParamSpec& probe_spec() {
         .optional();
     p.real("scale", "", "factor applied to every column (e.g. 1/L, or f for t*f)")
         .defaults(1.0);
+    p.boolean("integral",
+              "dynamics: record the time integral since t = 0 of every column (after "
+              "the scale), by the trapezoidal rule over the accepted steps: a cycle mean "
+              "is the difference of two rows over the period, whatever the output "
+              "interval")
+        .defaults(false);
     return p;
   }();
   return spec;
@@ -331,38 +337,37 @@ double probe_power(const Probe& p, const Model& m, const State& s) {
   return sum;
 }
 
+std::vector<double> probe_columns_at(const Probe& p, const ProbeContext& c) {
+  if (p.kind->output_field) {
+    const std::vector<double> v = p.kind->values(p, c);
+    if (p.field_index >= 0) return {p.scale * v[static_cast<std::size_t>(p.field_index)]};
+    if (p.component == "all") {
+      std::vector<double> out;
+      for (double x : v) out.push_back(p.scale * x);
+      return out;
+    }
+    double n2 = 0.0;
+    for (double x : v) n2 += x * x;
+    return {p.scale * std::sqrt(n2)};
+  }
+  if (!p.kind->node) return {p.scale * p.kind->scalar(p, c)};
+  const Eigen::Vector3d v = p.scale * p.kind->vector(p, c);
+  if (p.component == "all") return {v[0], v[1], v[2]};
+  if (p.component == "norm") return {v.norm()};
+  return {v[p.component[0] - 'x']};
+}
+
 std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m,
-                                 const State& s, const WorkIntegrals* work) {
+                                 const State& s, const ProbeIntegrals* work) {
   const EvaluationScope scope(m, s);
   std::vector<double> out;
   for (std::size_t k = 0; k < probes.size(); ++k) {
     const Probe& p = probes[k];
     const ProbeContext c{m, s, work, k};
-    if (p.kind->output_field) {
-      const std::vector<double> v = p.kind->values(p, c);
-      if (p.field_index >= 0) {
-        out.push_back(p.scale * v[static_cast<std::size_t>(p.field_index)]);
-      } else if (p.component == "all") {
-        for (double x : v) out.push_back(p.scale * x);
-      } else {
-        double n2 = 0.0;
-        for (double x : v) n2 += x * x;
-        out.push_back(p.scale * std::sqrt(n2));
-      }
-      continue;
-    }
-    if (!p.kind->node) {
-      out.push_back(p.scale * p.kind->scalar(p, c));
-      continue;
-    }
-    const Eigen::Vector3d v = p.scale * p.kind->vector(p, c);
-    if (p.component == "all") {
-      out.insert(out.end(), {v[0], v[1], v[2]});
-    } else if (p.component == "norm") {
-      out.push_back(v.norm());
-    } else {
-      out.push_back(v[p.component[0] - 'x']);
-    }
+    const std::vector<double> v = !p.integral       ? probe_columns_at(p, c)
+                                  : work != nullptr ? work->value(k, m, s)
+                                                    : std::vector<double>(p.width(), 0.0);
+    out.insert(out.end(), v.begin(), v.end());
   }
   return out;
 }

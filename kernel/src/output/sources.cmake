@@ -3,4 +3,4 @@ target_sources(alula_kernel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/output/outpu
   ${CMAKE_CURRENT_SOURCE_DIR}/src/output/probes.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/output/vtu_series.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/output/progress.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/output/work_integrals.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/output/probe_integrals.cpp)

@@ -31,7 +31,7 @@ class ProbeWriter {
               const std::vector<Probe>& probes);
   // Writes the probes' values at state s as one row; returns them.
   const std::vector<double>& row(double abscissa, const Model& m, const State& s,
-                                 const WorkIntegrals* work = nullptr);
+                                 const ProbeIntegrals* work = nullptr);
   void flush() { out_.flush(); }
   std::size_t rows() const { return rows_; }
   // The values of the last row written (empty before the first).

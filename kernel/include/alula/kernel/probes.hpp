@@ -20,7 +20,7 @@
 
 namespace alula::kernel {
 
-class WorkIntegrals;
+class ProbeIntegrals;
 struct ProbeKind;
 
 struct Probe {
@@ -45,17 +45,20 @@ struct Probe {
   std::size_t field_offset = 0;
   int field_components = 0;
   int field_index = -1;
+  // Dynamics: the columns are the time integrals of the probe's values since t = 0
+  // (probe_integrals.hpp).
+  bool integral = false;
   // Columns this probe writes (1, 3 or field_components).
   std::size_t width() const;
   const std::string& quantity() const;
 };
 
-// What a probe's evaluation sees: the model, the state of the output point, the work
-// integrals (work probes; null: the initial state) and the probe's index.
+// What a probe's evaluation sees: the model, the state of the output point, the time
+// integrals (work and integral probes; null: the initial state) and the probe's index.
 struct ProbeContext {
   const Model& model;
   const State& state;
-  const WorkIntegrals* work;
+  const ProbeIntegrals* work;
   std::size_t index;
 };
 
@@ -85,10 +88,13 @@ const ParamSpec& probe_spec();
 
 // Column names of the probes: "<name>" for one component, "<name>_x" ... for "all".
 std::vector<std::string> probe_columns(const std::vector<Probe>& probes);
-// Values of the probes at state s, in column order (each times its scale); the host
-// services report s while hooks run.
+// The columns of one probe at the state (times its scale), its integral not taken:
+// what an integral probe integrates.
+std::vector<double> probe_columns_at(const Probe& p, const ProbeContext& c);
+// Values of the probes at state s, in column order (each times its scale; the integral
+// of that for an integral probe); the host services report s while hooks run.
 std::vector<double> probe_values(const std::vector<Probe>& probes, const Model& m,
-                                 const State& s, const WorkIntegrals* work = nullptr);
+                                 const State& s, const ProbeIntegrals* work = nullptr);
 
 // Power (W) of the instances a probe selects, at state s.
 double probe_power(const Probe& p, const Model& m, const State& s);

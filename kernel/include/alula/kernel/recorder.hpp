@@ -11,7 +11,7 @@
 #include "alula/kernel/output.hpp"
 #include "alula/kernel/progress.hpp"
 #include "alula/kernel/vtu_series.hpp"
-#include "alula/kernel/work_integrals.hpp"
+#include "alula/kernel/probe_integrals.hpp"
 
 namespace alula::kernel {
 
@@ -43,7 +43,7 @@ class Recorder {
  private:
   BuiltModel& b_;
   ProbeWriter probes_;
-  WorkIntegrals work_;
+  ProbeIntegrals work_;
   std::unique_ptr<VtuSeries> vtu_;  // when output.vtu
   Progress progress_;
   double interval_, next_, vtu_next_;

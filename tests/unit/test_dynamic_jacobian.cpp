@@ -3,7 +3,13 @@
 // constraint formulations: the plugins' blocks chained to the quaternion unknowns, the
 // kinematic rows, GGL's mu terms and the index-3 row scaling together. The model is a
 // small flapping plate: lumped-mass shells, a clamp patch carried by a driven rotation,
-// at a state off the constraint manifold with non-zero rates and multipliers.
+// at a state off the constraint manifold with non-zero rates and multipliers. Two
+// loads declare a sparsity pattern (the assembler keeps only those entries): gravity
+// on two distant nodes with offset masses (moment rows on the rotation columns, which
+// land on four quaternion columns) and a linear drag on the plate (velocity columns).
+// The gravity load is large (1 kg at 1000 m/s^2) so that its moment derivatives stand
+// well above the tolerance set by the shells' stiffness: with 0.01 kg at g, a mask that
+// dropped the fourth quaternion column passed unnoticed; with these it fails.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,7 +36,11 @@ const char* kConfig = R"json({"alula": 1,
   "node_sets": {"patch": {"where": "x <= 0.021 && y <= -0.004", "mesh": "plate"}},
   "contributions": [
     {"type": "shell4", "elements": "plate", "thickness": 0.0002, "young_modulus": 7e10,
-     "poisson_ratio": 0.3, "density": 2700, "mass": "lumped"}],
+     "poisson_ratio": 0.3, "density": 2700, "mass": "lumped"},
+    {"type": "gravity", "nodes": ["plate.4.3", "plate.0.0"], "mass": 1,
+     "offsets": [0.01, 0.02, 0.003, -0.01, 0.005, 0.002], "acceleration": [0, 300, -981],
+     "drive": "1"},
+    {"type": "drag_load", "elements": "plate", "law": "linear", "coefficient": 0.5}],
   "constraints": [{"type": "clamp", "for_each_node": "patch", "axis": [0, -1, 0],
                    "angle": "0.3*(1 - cos(2*pi*5*t))"}],
   "analysis": {"type": "check"}})json";
@@ -38,7 +48,7 @@ const char* kConfig = R"json({"alula": 1,
 class DynamicJacobian : public ::testing::TestWithParam<Layout> {};
 
 TEST_P(DynamicJacobian, MatchesCentralDifferencesOfTheResidual) {
-  alula::test::ModelFixture f({"shell4", "clamp"}, kConfig);
+  alula::test::ModelFixture f({"shell4", "clamp", "gravity", "drag_load"}, kConfig);
   alula::kernel::Model& m = f.model();
   const DofMap dofs = DofMap::build(m, GetParam());
   Assembler A(m, dofs);
@@ -139,6 +149,26 @@ TEST_P(DynamicJacobian, MatchesCentralDifferencesOfTheResidual) {
   }
   std::cout << "  largest difference / tolerance: " << worst << " (|F|_max " << fmax
             << ")\n";
+}
+
+// The declared patterns keep the global pattern: gravity's two distant nodes, dense,
+// would couple them; its pattern (each node's moment rows on its own rotation) and the
+// drag's (each node's force rows on its own velocity) add nothing to the shells' and
+// kinematic entries.
+TEST_P(DynamicJacobian, DeclaredPatternsAddOnlyTheirEntries) {
+  std::string without = kConfig;
+  const auto from = without.find(",\n    {\"type\": \"gravity\"");
+  const auto to = without.find("}],", without.find("\"drag_load\""));
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  without.erase(from, to + 1 - from);
+  alula::test::ModelFixture with_loads({"shell4", "clamp", "gravity", "drag_load"},
+                                       kConfig);
+  alula::test::ModelFixture shells_only({"shell4", "clamp"}, without);
+  const Assembler A(with_loads.model(), DofMap::build(with_loads.model(), GetParam()));
+  const Assembler B(shells_only.model(), DofMap::build(shells_only.model(), GetParam()));
+  ASSERT_EQ(A.n(), B.n());
+  EXPECT_EQ(A.nnz(), B.nnz());
 }
 
 INSTANTIATE_TEST_SUITE_P(Formulations, DynamicJacobian,

@@ -122,6 +122,7 @@ void Assembler::build_blocks(BlockFilter filter) {
       b.f.setZero(inst.n_rows());
       b.f_tr.setZero(static_cast<alula_index>(b.row_target.size()));
       b.J.setZero(inst.n_rows(), inst.n_cols());
+      build_mask(b);
       b.J_chain.setZero(inst.n_rows(), static_cast<alula_index>(b.col_target.size()));
       b.J_tr.setZero(static_cast<alula_index>(b.row_target.size()),
                      static_cast<alula_index>(b.col_target.size()));
@@ -130,11 +131,81 @@ void Assembler::build_blocks(BlockFilter filter) {
   }
 }
 
+// The declared pattern through the same maps as the Jacobian: a local row lands on its
+// transformed rows (level 1 spreads a moment row over the four quaternion rows), a local
+// column on its chained columns (a rotation column over the four quaternion columns).
+void Assembler::build_mask(Block& b) const {
+  const alula_instance_info& info = b.inst->info;
+  b.mask.clear();
+  if (info.n_pattern < 0) return;
+  const alula_index nn = info.n_nodes;
+  const bool dyn = dofs_.dynamic();
+  const auto nr = static_cast<alula_index>(b.row_target.size());
+  const auto nc = static_cast<alula_index>(b.col_target.size());
+  b.mask.assign(static_cast<std::size_t>(nr * nc), 0);
+  const auto rows_of = [&](alula_index r, alula_index out[4]) {
+    if (b.level == 0) {
+      out[0] = r;
+      return 1;
+    }
+    if (r >= 6 * nn) {
+      out[0] = 7 * nn + (r - 6 * nn);
+      return 1;
+    }
+    const alula_index k = r / 6, i = r % 6;
+    if (i < 3) {
+      out[0] = 7 * k + i;
+      return 1;
+    }
+    for (int q = 0; q < 4; ++q) out[q] = 7 * k + 3 + q;
+    return 4;
+  };
+  const auto cols_of = [&](alula_index c, alula_index out[4]) {
+    if (c >= 12 * nn) {
+      out[0] = (dyn ? 13 : 6) * nn + (c - 12 * nn);
+      return 1;
+    }
+    const alula_index k = c / 12, j = c % 12;
+    if (!dyn) {
+      out[0] = 6 * k + j % 6;  // the velocity columns share the static ones
+      return 1;
+    }
+    if (j < 3) {
+      out[0] = 13 * k + j;
+      return 1;
+    }
+    if (j < 6) {
+      for (int q = 0; q < 4; ++q) out[q] = 13 * k + 3 + q;
+      return 4;
+    }
+    out[0] = 13 * k + 7 + (j - 6);
+    return 1;
+  };
+  const auto set = [&](alula_index r, alula_index c) {
+    if (r >= 0 && r < nr && c >= 0 && c < nc)
+      b.mask[static_cast<std::size_t>(c * nr + r)] = 1;
+  };
+  for (alula_index k = 0; k < info.n_pattern; ++k) {
+    alula_index rs[4], cs[4];
+    const int n_r = rows_of(info.pattern_rows[k], rs);
+    const int n_c = cols_of(info.pattern_cols[k], cs);
+    for (int i = 0; i < n_r; ++i)
+      for (int j = 0; j < n_c; ++j) set(rs[i], cs[j]);
+  }
+  if (b.level == 1)  // block_jacobian's d(1/2 Xi(q) m)/dq on each node's quaternion
+    for (alula_index k = 0; k < nn; ++k)
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) set(7 * k + 3 + i, 13 * k + 3 + j);
+}
+
 void Assembler::build_pattern() {
   std::vector<std::pair<alula_index, alula_index>> entries;  // (col, row)
-  for (const Block& b : blocks_)
+  for (const Block& b : blocks_) {
+    std::size_t k = 0;
     for (alula_index c : b.col_target)
-      for (alula_index r : b.row_target) entries.emplace_back(c, r);
+      for (alula_index r : b.row_target)
+        if (b.mask.empty() || b.mask[k++] != 0) entries.emplace_back(c, r);
+  }
   if (dofs_.dynamic()) {
     for (const NodeDofs& nd : dofs_.nodes) {
       for (int i = 0; i < 3; ++i) {
@@ -175,7 +246,10 @@ void Assembler::build_pattern() {
     b.slot.resize(b.row_target.size() * b.col_target.size());
     std::size_t k = 0;
     for (alula_index c : b.col_target)
-      for (alula_index r : b.row_target) b.slot[k++] = slot(r, c);
+      for (alula_index r : b.row_target) {
+        b.slot[k] = b.mask.empty() || b.mask[k] != 0 ? slot(r, c) : -1;
+        ++k;
+      }
   }
   if (dofs_.dynamic()) {
     node_slots_.resize(dofs_.nodes.size());
@@ -378,7 +452,12 @@ void Assembler::call_jacobian(Block& b, const alula_eval& ev, double alpha, doub
 void Assembler::scatter(const Block& b, double* values) const {
   const std::size_t n = b.slot.size();
   const double* src = b.J_tr.data();
-  for (std::size_t k = 0; k < n; ++k) values[b.slot[k]] += src[k];
+  if (b.mask.empty()) {
+    for (std::size_t k = 0; k < n; ++k) values[b.slot[k]] += src[k];
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (b.slot[k] >= 0) values[b.slot[k]] += src[k];
 }
 
 void Assembler::acceleration_jacobian(const State& s, const EvalContext& ctx,

@@ -88,6 +88,10 @@ class Assembler {
     std::vector<alula_index> row_target;  // per transformed row
     std::vector<alula_index> col_target;  // per chained column
     std::vector<alula_index> slot;        // transformed rows x chained cols, col-major
+    // The instance's declared sparsity (alula_instance_info::n_pattern >= 0) carried to
+    // the transformed rows and chained columns, col-major like slot: entries outside it
+    // are neither in the global pattern nor scattered (slot -1). Empty: dense.
+    std::vector<char> mask;
     InstanceEvalInput in;
     Eigen::MatrixXd J2;  // second Jacobian call (acceleration_jacobian)
     Eigen::VectorXd f, f_tr;
@@ -102,6 +106,7 @@ class Assembler {
   void block_jacobian(Block& b, const State& s, const EvalContext& ctx, double alpha,
                       double beta);
   void build_pattern();
+  void build_mask(Block& b) const;
   void load_inputs(Block& b, const State& s, const EvalContext& ctx);
   void chain_columns(Block& b, bool velocity_columns = false);
   void call_jacobian(Block& b, const alula_eval& ev, double alpha, double beta,

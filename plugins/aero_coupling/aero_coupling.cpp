@@ -77,6 +77,12 @@ class AeroCoupling {
          "within an aerodynamic step); loose: the loads of the accepted state at each "
          "event, held constant until the next (lagged, explicit, zero Jacobian)")
         .defaults("strong");
+    p.real("jacobian_radius", "m",
+           "strong scheme: the Jacobian keeps the blocks of node pairs whose reference "
+           "positions lie within this distance (a reduced pattern: the near-field added "
+           "mass and damping); 0: every pair (dense)")
+        .defaults(0.0)
+        .min(0.0);
   }
 
   AeroCoupling(const alula::Params& p, const alula::Host& host)
@@ -99,6 +105,16 @@ class AeroCoupling {
       x0_.push_back(x0);
       R0_.push_back(R0);
     }
+    // The node pairs the Jacobian keeps (the declared pattern): all, or those within
+    // jacobian_radius on the reference.
+    const double radius = p.real("jacobian_radius");
+    const std::size_t N = nodes_.size();
+    coupled_.assign(N * N, radius == 0.0 ? 1 : 0);
+    if (radius > 0.0)
+      for (std::size_t a = 0; a < N; ++a)
+        for (std::size_t b = 0; b < N; ++b)
+          coupled_[a * N + b] = (x0_[a] - x0_[b]).norm() <= radius ? 1 : 0;
+    reduced_ = radius > 0.0;
     triad_ = p.choice("offsets") == "triad";
     double l = p.real("offset_length");
     if (l == 0.0 && nodes_.size() > 1) l = 0.5 * aero_coupling::median_spacing(x0_);
@@ -116,7 +132,21 @@ class AeroCoupling {
     i.outputs = {{"force", "N", ALULA_OUTPUT_INSTANCE, 3},
                  {"moment", "N m", ALULA_OUTPUT_INSTANCE, 3},
                  {"power", "W", ALULA_OUTPUT_INSTANCE, 1}};
-    i.dense = true;  // every node couples with every other through the model
+    // Every node couples with every other through the model: dense, or the reduced
+    // pattern of jacobian_radius (the loose scheme's Jacobian is zero: dense is free).
+    i.dense = !reduced_ || loose_;
+    if (!i.dense) {
+      const std::size_t N = nodes_.size();
+      for (std::size_t a = 0; a < N; ++a)
+        for (std::size_t b = 0; b < N; ++b) {
+          if (coupled_[a * N + b] == 0) continue;
+          for (alula_index r = 0; r < 6; ++r)
+            for (alula_index c = 0; c < 12; ++c) {
+              i.pattern_rows.push_back(alula::row_of(static_cast<alula_index>(a), r));
+              i.pattern_cols.push_back(alula::col_of(static_cast<alula_index>(b), c));
+            }
+        }
+    }
     return i;
   }
 
@@ -183,6 +213,7 @@ class AeroCoupling {
       const bool arm = !d_[k].isZero(0.0);  // the node itself has no moment arm
       const auto bk = static_cast<Eigen::Index>(3 * k);
       for (std::size_t q = 0; q < N; ++q) {
+        if (coupled_[rn * N + q] == 0) continue;  // outside the reduced pattern
         Mat3 Cx = Mat3::Zero(), Ct = Mat3::Zero(), Cv = Mat3::Zero(), Cw = Mat3::Zero();
         for (std::size_t j = q * m; j < (q + 1) * m; ++j) {
           const auto bj = static_cast<Eigen::Index>(3 * j);
@@ -438,6 +469,9 @@ class AeroCoupling {
   std::string model_label_, mapper_label_;
   alula_index scale_;
   bool loose_ = false;
+  // Node pairs (a, b) the Jacobian keeps, a * N + b; reduced_: not all of them.
+  std::vector<char> coupled_;
+  bool reduced_ = false;
   // Loose: node forces and moments (6 per node, node rows' order) of the last event.
   std::vector<double> lagged_;
   std::vector<alula_index> nodes_;

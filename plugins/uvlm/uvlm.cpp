@@ -154,6 +154,31 @@ class Uvlm {
     p.vec3("drag_axis", "",
            "direction of the drag output (default: free_stream, else [1, 0, 0])")
         .optional();
+    p.reals("inflow_radii", "m",
+            "inner and outer radius of the disc sector where the output 'inflow' "
+            "samples the induced velocity (README: Inflow); not given: no sector",
+            2)
+        .optional();
+    p.vec3("inflow_centre", "m", "centre of the inflow disc sector")
+        .defaults({0.0, 0.0, 0.0});
+    p.vec3("inflow_normal", "", "normal of the inflow disc sector's plane")
+        .defaults({0.0, 0.0, 1.0});
+    p.vec3("inflow_bisector", "",
+           "in-plane direction of the sector's bisector (its component along the "
+           "normal is dropped)")
+        .defaults({1.0, 0.0, 0.0});
+    p.real("inflow_angle", "rad", "included angle of the sector (2 pi: the whole disc)")
+        .defaults(2.0 * M_PI)
+        .min(0.0, true)
+        .max(2.0 * M_PI);
+    p.integer("inflow_radial", "cells of the sector's polar grid along the radius")
+        .defaults(16.0)
+        .min(1.0)
+        .max(1000.0);
+    p.integer("inflow_angular", "cells of the sector's polar grid along the angle")
+        .defaults(32.0)
+        .min(1.0)
+        .max(1000.0);
   }
 
   Uvlm(const alula::Params& p, const alula::Host& host) : host_(host) {
@@ -169,6 +194,7 @@ class Uvlm {
     read_params(p);
     layout(grids);
     allocate();
+    if (p.given("inflow_radii")) build_sector(p);
     reference_record();
   }
 
@@ -188,10 +214,14 @@ class Uvlm {
                  {"circulation", "m^2/s", ALULA_OUTPUT_INSTANCE, 1},
                  {"circulation_rate", "m^2/s^2", ALULA_OUTPUT_INSTANCE, 1},
                  {"wake_rows", "", ALULA_OUTPUT_INSTANCE, 1},
-                 {"wake_panels", "", ALULA_OUTPUT_INSTANCE, 1}};
+                 {"wake_panels", "", ALULA_OUTPUT_INSTANCE, 1},
+                 {"inflow", "m/s", ALULA_OUTPUT_INSTANCE, 3},
+                 {"inflow_area", "m^2", ALULA_OUTPUT_INSTANCE, 1}};
     i.visual_fields = {{"circulation", "m^2/s", ALULA_OUTPUT_INSTANCE, 1},
                        {"delta_p", "Pa", ALULA_OUTPUT_INSTANCE, 1},
-                       {"core_radius", "m", ALULA_OUTPUT_INSTANCE, 1}};
+                       {"core_radius", "m", ALULA_OUTPUT_INSTANCE, 1},
+                       {"delta_p_circulatory", "Pa", ALULA_OUTPUT_INSTANCE, 1},
+                       {"delta_p_added_mass", "Pa", ALULA_OUTPUT_INSTANCE, 1}};
     return i;
   }
 
@@ -327,6 +357,9 @@ class Uvlm {
     out[k++] = r.circulation_rate;
     out[k++] = static_cast<double>(m_);
     out[k++] = static_cast<double>(m_ * n_ter_);
+    const Vector3d u = inflow();
+    for (int c = 0; c < 3; ++c) out[k++] = u[c];
+    out[k++] = sector_area_;
   }
 
   alula::VisualSizes visual_size() const {
@@ -346,7 +379,7 @@ class Uvlm {
     const std::size_t cells = n_panels_ + rows * n_ter_;
     std::size_t c = 0;
     auto quad = [&](std::size_t p0, std::size_t p1, std::size_t p2, std::size_t p3,
-                    double gamma, double dp, double rc) {
+                    double gamma, double dp, double rc, double dp_c, double dp_a) {
       const std::size_t o = 4 * c;
       m.connectivity[o] = static_cast<alula_index>(p0);
       m.connectivity[o + 1] = static_cast<alula_index>(p1);
@@ -357,13 +390,16 @@ class Uvlm {
       m.cell_values[c] = gamma;
       m.cell_values[cells + c] = dp;
       m.cell_values[2 * cells + c] = rc;
+      m.cell_values[3 * cells + c] = dp_c;
+      m.cell_values[4 * cells + c] = dp_a;
       ++c;
     };
     for (const auto& s : blocks_)
       for (int i = 0; i < s.nc; ++i)
         for (int j = 0; j < s.ns; ++j)
           quad(s.point(i, j), s.point(i, j + 1), s.point(i + 1, j + 1), s.point(i + 1, j),
-               rec_gamma_[s.panel(i, j)], rec_dp_[s.panel(i, j)], 0.0);
+               rec_gamma_[s.panel(i, j)], rec_dp_[s.panel(i, j)], 0.0,
+               rec_dp_c_[s.panel(i, j)], rec_dp_a_[s.panel(i, j)]);
     for (std::size_t k = 0; k < rows; ++k)
       for (const auto& s : blocks_)
         for (int j = 0; j < s.ns; ++j) {
@@ -373,7 +409,7 @@ class Uvlm {
               k == 0 ? rec_gamma_[s.panel(s.nc - 1, j)]
                      : rec_g_[(k - 1) * n_ter_ + s.ter0 + static_cast<std::size_t>(j)];
           quad(b + k * n_te_ + q, b + k * n_te_ + q + 1, b + (k + 1) * n_te_ + q + 1,
-               b + (k + 1) * n_te_ + q, g, 0.0, std::sqrt(rec_core2_[k]));
+               b + (k + 1) * n_te_ + q, g, 0.0, std::sqrt(rec_core2_[k]), 0.0, 0.0);
         }
   }
 
@@ -577,7 +613,8 @@ class Uvlm {
     rhs_.resize(static_cast<Eigen::Index>(npan));
     gamma_.resize(static_cast<Eigen::Index>(npan));
     gamma_dot_.resize(static_cast<Eigen::Index>(npan));
-    panel_force_.assign(3 * npan, 0.0);
+    panel_circ_.assign(3 * npan, 0.0);
+    panel_am_.assign(3 * npan, 0.0);
     for (auto* v : {&jx_, &jv_, &ja_, &jf_plus_, &jf_minus_, &jcol_})
       v->assign(3 * np, 0.0);
     am_rhs_.resize(static_cast<Eigen::Index>(npan));
@@ -586,6 +623,8 @@ class Uvlm {
     rec_wt_.assign(3 * (cap + 1) * n_te_, 0.0);
     rec_gamma_.assign(npan, 0.0);
     rec_dp_.assign(npan, 0.0);
+    rec_dp_c_.assign(npan, 0.0);
+    rec_dp_a_.assign(npan, 0.0);
     rec_g_.assign(cap * n_ter_, 0.0);
     rec_core2_.assign(cap + 1, 0.0);
   }
@@ -974,7 +1013,8 @@ class Uvlm {
       std::fill(u->begin(), u->end(), 0.0);
     uvlm::induce(core_, flow_, mtargets_);
     std::fill(f, f + 3 * n_points_, 0.0);
-    std::fill(panel_force_.begin(), panel_force_.end(), 0.0);
+    std::fill(panel_circ_.begin(), panel_circ_.end(), 0.0);
+    std::fill(panel_am_.begin(), panel_am_.end(), 0.0);
     for (std::size_t k = 0; k < segments_.size(); ++k) {
       const BoundSegment& b = segments_[k];
       const Vector3d vs = 0.5 * (c3(&rvv_[3 * b.a]) + c3(&rvv_[3 * b.b]));
@@ -985,24 +1025,26 @@ class Uvlm {
       const double gp = b.plus >= 0 ? gamma_[b.plus] : 0.0;
       const double gm = b.minus >= 0 ? gamma_[b.minus] : 0.0;
       const Vector3d F = (gp - gm) * unit;
-      // The panel forces (delta p): a spanwise segment belongs to the panel behind it
-      // (its leading segment: net Gamma_ij - Gamma_(i-1)j, as Katz and Plotkin's
-      // pressure jump), a chordwise one half to each panel beside it; they add up to
-      // the total.
+      // The panels' circulatory forces (delta_p_circulatory): a spanwise segment
+      // belongs to the panel behind it (its leading segment: net Gamma_ij -
+      // Gamma_(i-1)j, as Katz and Plotkin's pressure jump), a chordwise one half to
+      // each panel beside it; they add up to the total of the segment loads.
       if (b.spanwise) {
-        m3(&panel_force_[3 * static_cast<std::size_t>(b.plus)]) += F;
+        m3(&panel_circ_[3 * static_cast<std::size_t>(b.plus)]) += F;
       } else {
         const double share = b.plus >= 0 && b.minus >= 0 ? 0.5 : 1.0;
         if (b.plus >= 0)
-          m3(&panel_force_[3 * static_cast<std::size_t>(b.plus)]) += share * F;
+          m3(&panel_circ_[3 * static_cast<std::size_t>(b.plus)]) += share * F;
         if (b.minus >= 0)
-          m3(&panel_force_[3 * static_cast<std::size_t>(b.minus)]) += share * F;
+          m3(&panel_circ_[3 * static_cast<std::size_t>(b.minus)]) += share * F;
       }
       const SurfaceBlock& s = block_of_point(b.a);
       scatter_vertex(s, b.a, 0.5 * F, f);
       scatter_vertex(s, b.b, 0.5 * F, f);
     }
-    add_unsteady_loads(gamma_dot_.data(), f, panel_force_.data());
+    // The panels' added-mass forces (delta_p_added_mass): the same unsteady term the
+    // point loads get, so the two parts of delta_p are the loads' own.
+    add_unsteady_loads(gamma_dot_.data(), f, panel_am_.data());
     if (keep) keep_record(t, x, v, f);
   }
 
@@ -1036,13 +1078,56 @@ class Uvlm {
     rec_rows_ = rows;
     std::copy(rv_.begin(), rv_.end(), rec_rv_.begin());
     std::copy_n(wt_.begin(), 3 * (rows + 1) * n_te_, rec_wt_.begin());
+    // Delta p = p_u - p_l = -F_panel . n / A of the panel's total force (circulatory
+    // plus added-mass), and each part by the same formula on its own force: the
+    // added-mass part is -rho A dGamma/dt n . n / A = -rho dGamma_ij/dt.
     for (std::size_t p = 0; p < n_panels_; ++p) {
+      const CV3 n(&nrm_[3 * p]), fc(&panel_circ_[3 * p]), fa(&panel_am_[3 * p]);
       rec_gamma_[p] = gamma_[static_cast<Eigen::Index>(p)];
-      rec_dp_[p] = -c3(&panel_force_[3 * p]).dot(c3(&nrm_[3 * p])) / area_[p];
+      rec_dp_[p] = -(fc + fa).dot(n) / area_[p];
+      rec_dp_c_[p] = -fc.dot(n) / area_[p];
+      rec_dp_a_[p] = -fa.dot(n) / area_[p];
     }
     std::copy(g_.begin(), g_.end(), rec_g_.begin());
     for (std::size_t k = 0; k <= rows && k < rec_core2_.size(); ++k)
       rec_core2_[k] = initialised_ ? core2_of_row(k, t) : r0_ * r0_;
+    // The segments of this evaluation (bound lattice with its circulation, the wake)
+    // for the inflow output, which `output` evaluates on demand (README: Inflow).
+    if (sector_.n > 0) {
+      copy_segments(flow_, rec_flow_);
+      ++rec_serial_;
+    }
+  }
+
+  static void copy_segments(const uvlm::Segments& from, uvlm::Segments& to) {
+    const std::size_t n = from.n;
+    std::copy_n(from.ax.begin(), n, to.ax.begin());
+    std::copy_n(from.ay.begin(), n, to.ay.begin());
+    std::copy_n(from.az.begin(), n, to.az.begin());
+    std::copy_n(from.bx.begin(), n, to.bx.begin());
+    std::copy_n(from.by.begin(), n, to.by.begin());
+    std::copy_n(from.bz.begin(), n, to.bz.begin());
+    std::copy_n(from.gamma.begin(), n, to.gamma.begin());
+    std::copy_n(from.core2.begin(), n, to.core2.begin());
+    to.n = n;
+  }
+
+  // The area-weighted mean over the sector's polar grid of the velocity the recorded
+  // segments (bound lattice and wake, no free stream) induce: computed once per loads
+  // record, however many probes ask for it.
+  Vector3d inflow() const {
+    if (sector_.n == 0 || !record_.valid) return Vector3d::Zero();
+    if (inflow_serial_ != rec_serial_) {
+      for (auto* u : {&sector_.ux, &sector_.uy, &sector_.uz})
+        std::fill(u->begin(), u->end(), 0.0);
+      uvlm::induce(core_, rec_flow_, sector_);
+      Vector3d sum = Vector3d::Zero();
+      for (std::size_t k = 0; k < sector_.n; ++k)
+        sum += sector_w_[k] * Vector3d(sector_.ux[k], sector_.uy[k], sector_.uz[k]);
+      inflow_ = sum / sector_area_;
+      inflow_serial_ = rec_serial_;
+    }
+    return inflow_;
   }
 
  public:
@@ -1051,6 +1136,60 @@ class Uvlm {
     return rec_dp_[panel];
   }
 
+ private:
+  // The inflow sector's polar grid (README: Inflow): nr x ntheta cells of the annular
+  // sector r_in <= r <= r_out, |theta| <= Theta / 2 from the bisector, in the plane
+  // normal to `inflow_normal` through `inflow_centre`. Each cell is sampled at its
+  // centroid (exact for a linear field) with its exact area as weight, so the weights
+  // add up to the sector's area Theta / 2 (r_out^2 - r_in^2) up to round-off.
+  void build_sector(const alula::Params& p) {
+    const auto radii = p.reals("inflow_radii");
+    const double r_in = radii[0], r_out = radii[1];
+    if (!(r_in >= 0.0 && r_out > r_in))
+      throw alula::Error("inflow_radii: need 0 <= inner < outer, got [" +
+                         std::to_string(r_in) + ", " + std::to_string(r_out) + "]");
+    const Vector3d centre = p.vec3("inflow_centre");
+    Vector3d n = p.vec3("inflow_normal");
+    if (!(n.norm() > 0.0)) throw alula::Error("inflow_normal: must not be zero");
+    n.normalize();
+    Vector3d e1 = p.vec3("inflow_bisector");
+    e1 -= n * n.dot(e1);
+    if (!(e1.norm() > 1e-9 * p.vec3("inflow_bisector").norm()) || !(e1.norm() > 0.0))
+      throw alula::Error("inflow_bisector: must not be zero or along inflow_normal");
+    e1.normalize();
+    const Vector3d e2 = n.cross(e1);
+    const double angle = p.real("inflow_angle");
+    const auto nr = static_cast<std::size_t>(p.integer("inflow_radial"));
+    const auto nt = static_cast<std::size_t>(p.integer("inflow_angular"));
+    const double dth = angle / static_cast<double>(nt);
+    // Centroid of an annular cell: (2/3) (r2^3 - r1^3) / (r2^2 - r1^2) along its
+    // mid-angle, times sin(dth / 2) / (dth / 2).
+    const double sinc = std::sin(0.5 * dth) / (0.5 * dth);
+    sector_.reserve(nr * nt);
+    sector_w_.assign(nr * nt, 0.0);
+    sector_area_ = 0.0;
+    for (std::size_t i = 0; i < nr; ++i) {
+      const double r1 = r_in +
+                        (r_out - r_in) * static_cast<double>(i) / static_cast<double>(nr),
+                   r2 = r_in + (r_out - r_in) * static_cast<double>(i + 1) /
+                                   static_cast<double>(nr);
+      const double rc =
+          2.0 / 3.0 * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1) * sinc;
+      const double w = 0.5 * dth * (r2 * r2 - r1 * r1);
+      for (std::size_t j = 0; j < nt; ++j) {
+        const double th = -0.5 * angle + dth * (static_cast<double>(j) + 0.5);
+        const Vector3d q = centre + rc * (std::cos(th) * e1 + std::sin(th) * e2);
+        sector_w_[sector_.n] = w;
+        sector_.push(q.data());
+        sector_area_ += w;
+      }
+    }
+    const std::size_t mirror = symmetry_ >= 0 ? 2 : 1;
+    rec_flow_.reserve(mirror * (4 * n_panels_ + 3 * n_ter_) +
+                      mirror * 4 * static_cast<std::size_t>(wake_rows_) * n_ter_);
+  }
+
+ public:
  private:
   alula::Host host_;
   // parameters
@@ -1087,13 +1226,22 @@ class Uvlm {
   mutable Eigen::MatrixXd aic_;
   mutable Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   mutable Eigen::VectorXd rhs_, gamma_, gamma_dot_;
-  mutable std::vector<double> panel_force_;
+  mutable std::vector<double> panel_circ_, panel_am_;  // per panel: the two parts
   mutable std::vector<double> jx_, jv_, ja_, jf_plus_, jf_minus_, jcol_;
   mutable Eigen::VectorXd am_rhs_, am_rate_;  // one added-mass column
   // the record of the most recent loads evaluation (outputs, drawing); not state
   mutable Record record_;
   mutable std::size_t rec_rows_ = 0;
-  mutable std::vector<double> rec_rv_, rec_wt_, rec_gamma_, rec_dp_, rec_g_, rec_core2_;
+  mutable std::vector<double> rec_rv_, rec_wt_, rec_gamma_, rec_dp_, rec_dp_c_, rec_dp_a_,
+      rec_g_, rec_core2_;
+  // the inflow sector (empty without `inflow_radii`): sample points, their weights and
+  // induced velocities, the recorded segments and the cached mean of that record
+  mutable uvlm::Targets sector_;
+  std::vector<double> sector_w_;
+  double sector_area_ = 0.0;
+  mutable uvlm::Segments rec_flow_;
+  mutable unsigned long long rec_serial_ = 0, inflow_serial_ = ~0ULL;
+  mutable Vector3d inflow_ = Vector3d::Zero();
 };
 
 }  // namespace

@@ -141,7 +141,7 @@ def main():
     vmax = [max(np.abs(d[3][j]).max() for d in data) for j in range(3)]
 
     fig, axes = plt.subplots(8, 3, figsize=(9.5, 17), sharex=True, sharey=True)
-    print("k  t (s)     offset (steps) beta (deg)   peaks of dp, dp_c, dp_am (Pa) at (span, chord) mm")
+    print("k  t (s)     offset (steps) beta (deg)   for dp, dp_c, dp_am (Pa): the peak at (span, chord) mm, the panels' mean |.|")
     for row, (k, t, polys, vals) in enumerate(data):
         tf = t * a.frequency
         beta = 40.0 * np.cos(2.0 * np.pi * tf)
@@ -169,8 +169,10 @@ def main():
             if row == 7:
                 fig.colorbar(pc, ax=axes[:, j], orientation="horizontal", fraction=0.02,
                              pad=0.03, label="Pa")
-        print(f"{k}  {t:.6f}  {offset:+.1e}  {beta:+6.1f} {half:4s}  " + "  ".join(
-            f"{p:+8.2f} at ({c[0] * 1e3:.0f}, {c[1] * 1e3:.0f}) mm" for p, c in peaks))
+        means = [np.abs(x).mean() for x in vals]
+        print(f"{k}  {t:.6f}  {offset:+.1e}  {beta:+6.1f} {half:6s} " + "  ".join(
+            f"{p:+8.2f} at ({c[0] * 1e3:.0f}, {c[1] * 1e3:.0f}) mm, mean |.| {m:6.2f}"
+            for (p, c), m in zip(peaks, means)))
     for ax in axes[7]:
         ax.set_xlabel("spanwise (m)")
     fig.suptitle(f"{os.path.basename(os.path.normpath(a.run_dir))}: Delta p = p_u - p_l "

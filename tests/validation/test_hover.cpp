@@ -201,6 +201,30 @@ double cycle_mean(const Probes& p, const std::string& column, int n) {
   return s;
 }
 
+// The sector's area against its closed form, then T / (2 rho A v_i^2) over the third
+// cycle with T the mean thrust and v_i the mean inflow along -y (asserted > 0: the
+// wake goes to -y).
+double momentum_ratio(const Probes& p, const char* what) {
+  EXPECT_FALSE(p.at("t").empty());
+  EXPECT_NEAR(p.at("cycles").back(), 3.0, 1e-12);
+  const double A = p.at("inflow_area").back();
+  const double R = 0.0381, S = 0.12344, angle = 80.0 * kPi / 180.0, rho = 1.225;
+  // The polar grid's cells add up to the sector's area up to round-off (probes.csv
+  // holds 12 significant digits).
+  EXPECT_NEAR(A, 0.5 * angle * ((R + S) * (R + S) - R * R), 1e-11 * A);
+  const double T = cycle_mean(p, "air_force_y", 2);
+  const double vi = -cycle_mean(p, "inflow_y", 2);
+  const double ratio = T / (2.0 * rho * A * vi * vi);
+  std::cout << "  " << what << ", third cycle: mean thrust " << T
+            << " N, mean inflow along -y " << vi << " m/s (in-plane x "
+            << cycle_mean(p, "inflow_x", 2) << ", z " << cycle_mean(p, "inflow_z", 2)
+            << "), sector area " << A << " m^2; T / (2 rho A v_i^2) = " << ratio
+            << " (actuator disc: v_i " << std::sqrt(T / (2.0 * rho * A)) << " m/s)\n";
+  EXPECT_GT(T, 0.0);
+  EXPECT_GT(vi, 0.0);
+  return ratio;
+}
+
 }  // namespace
 
 // Momentum (actuator disc): uvlm's `inflow` is the mean velocity induced by the lattice
@@ -223,26 +247,31 @@ double cycle_mean(const Probes& p, const std::string& column, int n) {
 TEST(Hover, RigidMomentumAgainstActuatorDisc) {
   const Probes p =
       run_coarse("mav_wing/hover_rigid.json", "momentum", " --set /constants/cycles=3");
-  ASSERT_FALSE(p.at("t").empty());
-  EXPECT_NEAR(p.at("cycles").back(), 3.0, 1e-12);
-  const double A = p.at("inflow_area").back();
-  const double R = 0.0381, S = 0.12344, angle = 80.0 * kPi / 180.0, rho = 1.225;
-  // The polar grid's cells add up to the sector's area up to round-off (probes.csv
-  // holds 12 significant digits).
-  EXPECT_NEAR(A, 0.5 * angle * ((R + S) * (R + S) - R * R), 1e-11 * A);
-  const double T = cycle_mean(p, "air_force_y", 2);
-  const double vi = -cycle_mean(p, "inflow_y", 2);
-  const double ratio = T / (2.0 * rho * A * vi * vi);
-  std::cout << "  third cycle: mean thrust " << T << " N, mean inflow along -y " << vi
-            << " m/s (in-plane x " << cycle_mean(p, "inflow_x", 2) << ", z "
-            << cycle_mean(p, "inflow_z", 2) << "), sector area " << A
-            << " m^2; T / (2 rho A v_i^2) = " << ratio << " (actuator disc: v_i "
-            << std::sqrt(T / (2.0 * rho * A)) << " m/s)\n";
+  const double ratio = momentum_ratio(p, "hinge plane");
   RecordProperty("momentum_ratio", std::to_string(ratio));
-  EXPECT_GT(T, 0.0);
-  EXPECT_GT(vi, 0.0);
   // Measured 12.52 on this coarse variant (13.7 on the 6 x 16 lattice with 2 kept
   // cycles); the band is the run's, not the (above).
   EXPECT_GT(ratio, 8.0);
   EXPECT_LT(ratio, 20.0);
+}
+
+// The same check on the plane where the wake starts, the trailing edge's (y = -c):
+// in the vortex theory of the actuator disc the wake is a vortex sheet leaving the
+// disc's rim, and the axial velocity it induces where it starts is half its far-wake
+// value, the v_i of T = 2 rho A v_i^2. This plane was tried after the hinge plane
+// failed (docs/validation/hover.md, Momentum), so the bound is asserted on a
+// choice made by looking; the lead decides which plane the check keeps. 40 steps per
+// cycle: with 20 the shed rows are twice as far apart where the plane samples them and
+// the ratio is 0.67 .. 0.72 (1 or 2 kept cycles); with 40 it is 1.072 (4 x 8, 1 kept
+// cycle, this test), 0.926 (2 kept cycles) and 0.949 (6 x 16, 2 kept cycles, the
+// default config). Planted: the wake dropped from `inflow`: the test fails.
+TEST(Hover, RigidMomentumAtTheTrailingEdgePlane) {
+  const Probes p = run_coarse("mav_wing/hover_rigid.json", "momentum_te",
+                              " --set /constants/cycles=3 --set /constants/steps=40"
+                              " --set /aerodynamics/0/inflow_centre=[0,-0.0762,0]");
+  const double ratio = momentum_ratio(p, "trailing-edge plane");
+  RecordProperty("momentum_ratio_trailing_edge", std::to_string(ratio));
+  // The bound.
+  EXPECT_GT(ratio, 0.7);
+  EXPECT_LT(ratio, 1.4);
 }

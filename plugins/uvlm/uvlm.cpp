@@ -629,6 +629,58 @@ class Uvlm {
     rec_core2_.assign(cap + 1, 0.0);
   }
 
+  // The inflow sector's polar grid (README: Inflow): nr x ntheta cells of the annular
+  // sector r_in <= r <= r_out, |theta| <= Theta / 2 from the bisector, in the plane
+  // normal to `inflow_normal` through `inflow_centre`. Each cell is sampled at its
+  // centroid (exact for a linear field) with its exact area as weight, so the weights
+  // add up to the sector's area Theta / 2 (r_out^2 - r_in^2) up to round-off.
+  void build_sector(const alula::Params& p) {
+    const auto radii = p.reals("inflow_radii");
+    const double r_in = radii[0], r_out = radii[1];
+    if (!(r_in >= 0.0 && r_out > r_in))
+      throw alula::Error("inflow_radii: need 0 <= inner < outer, got [" +
+                         std::to_string(r_in) + ", " + std::to_string(r_out) + "]");
+    const Vector3d centre = p.vec3("inflow_centre");
+    Vector3d n = p.vec3("inflow_normal");
+    if (!(n.norm() > 0.0)) throw alula::Error("inflow_normal: must not be zero");
+    n.normalize();
+    Vector3d e1 = p.vec3("inflow_bisector");
+    e1 -= n * n.dot(e1);
+    if (!(e1.norm() > 1e-9 * p.vec3("inflow_bisector").norm()) || !(e1.norm() > 0.0))
+      throw alula::Error("inflow_bisector: must not be zero or along inflow_normal");
+    e1.normalize();
+    const Vector3d e2 = n.cross(e1);
+    const double angle = p.real("inflow_angle");
+    const auto nr = static_cast<std::size_t>(p.integer("inflow_radial"));
+    const auto nt = static_cast<std::size_t>(p.integer("inflow_angular"));
+    const double dth = angle / static_cast<double>(nt);
+    // Centroid of an annular cell: (2/3) (r2^3 - r1^3) / (r2^2 - r1^2) along its
+    // mid-angle, times sin(dth / 2) / (dth / 2).
+    const double sinc = std::sin(0.5 * dth) / (0.5 * dth);
+    sector_.reserve(nr * nt);
+    sector_w_.assign(nr * nt, 0.0);
+    sector_area_ = 0.0;
+    for (std::size_t i = 0; i < nr; ++i) {
+      const double r1 = r_in +
+                        (r_out - r_in) * static_cast<double>(i) / static_cast<double>(nr),
+                   r2 = r_in + (r_out - r_in) * static_cast<double>(i + 1) /
+                                   static_cast<double>(nr);
+      const double rc =
+          2.0 / 3.0 * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1) * sinc;
+      const double w = 0.5 * dth * (r2 * r2 - r1 * r1);
+      for (std::size_t j = 0; j < nt; ++j) {
+        const double th = -0.5 * angle + dth * (static_cast<double>(j) + 0.5);
+        const Vector3d q = centre + rc * (std::cos(th) * e1 + std::sin(th) * e2);
+        sector_w_[sector_.n] = w;
+        sector_.push(q.data());
+        sector_area_ += w;
+      }
+    }
+    const std::size_t mirror = symmetry_ >= 0 ? 2 : 1;
+    rec_flow_.reserve(mirror * (4 * n_panels_ + 3 * n_ter_) +
+                      mirror * 4 * static_cast<std::size_t>(wake_rows_) * n_ter_);
+  }
+
   // The drawing before any evaluation: the lattice at the reference points.
   void reference_record() {
     ring_vertices(reference_.data(), rec_rv_.data());
@@ -1136,60 +1188,6 @@ class Uvlm {
     return rec_dp_[panel];
   }
 
- private:
-  // The inflow sector's polar grid (README: Inflow): nr x ntheta cells of the annular
-  // sector r_in <= r <= r_out, |theta| <= Theta / 2 from the bisector, in the plane
-  // normal to `inflow_normal` through `inflow_centre`. Each cell is sampled at its
-  // centroid (exact for a linear field) with its exact area as weight, so the weights
-  // add up to the sector's area Theta / 2 (r_out^2 - r_in^2) up to round-off.
-  void build_sector(const alula::Params& p) {
-    const auto radii = p.reals("inflow_radii");
-    const double r_in = radii[0], r_out = radii[1];
-    if (!(r_in >= 0.0 && r_out > r_in))
-      throw alula::Error("inflow_radii: need 0 <= inner < outer, got [" +
-                         std::to_string(r_in) + ", " + std::to_string(r_out) + "]");
-    const Vector3d centre = p.vec3("inflow_centre");
-    Vector3d n = p.vec3("inflow_normal");
-    if (!(n.norm() > 0.0)) throw alula::Error("inflow_normal: must not be zero");
-    n.normalize();
-    Vector3d e1 = p.vec3("inflow_bisector");
-    e1 -= n * n.dot(e1);
-    if (!(e1.norm() > 1e-9 * p.vec3("inflow_bisector").norm()) || !(e1.norm() > 0.0))
-      throw alula::Error("inflow_bisector: must not be zero or along inflow_normal");
-    e1.normalize();
-    const Vector3d e2 = n.cross(e1);
-    const double angle = p.real("inflow_angle");
-    const auto nr = static_cast<std::size_t>(p.integer("inflow_radial"));
-    const auto nt = static_cast<std::size_t>(p.integer("inflow_angular"));
-    const double dth = angle / static_cast<double>(nt);
-    // Centroid of an annular cell: (2/3) (r2^3 - r1^3) / (r2^2 - r1^2) along its
-    // mid-angle, times sin(dth / 2) / (dth / 2).
-    const double sinc = std::sin(0.5 * dth) / (0.5 * dth);
-    sector_.reserve(nr * nt);
-    sector_w_.assign(nr * nt, 0.0);
-    sector_area_ = 0.0;
-    for (std::size_t i = 0; i < nr; ++i) {
-      const double r1 = r_in +
-                        (r_out - r_in) * static_cast<double>(i) / static_cast<double>(nr),
-                   r2 = r_in + (r_out - r_in) * static_cast<double>(i + 1) /
-                                   static_cast<double>(nr);
-      const double rc =
-          2.0 / 3.0 * (r2 * r2 * r2 - r1 * r1 * r1) / (r2 * r2 - r1 * r1) * sinc;
-      const double w = 0.5 * dth * (r2 * r2 - r1 * r1);
-      for (std::size_t j = 0; j < nt; ++j) {
-        const double th = -0.5 * angle + dth * (static_cast<double>(j) + 0.5);
-        const Vector3d q = centre + rc * (std::cos(th) * e1 + std::sin(th) * e2);
-        sector_w_[sector_.n] = w;
-        sector_.push(q.data());
-        sector_area_ += w;
-      }
-    }
-    const std::size_t mirror = symmetry_ >= 0 ? 2 : 1;
-    rec_flow_.reserve(mirror * (4 * n_panels_ + 3 * n_ter_) +
-                      mirror * 4 * static_cast<std::size_t>(wake_rows_) * n_ter_);
-  }
-
- public:
  private:
   alula::Host host_;
   // parameters

@@ -34,4 +34,33 @@ inline double cycle_mean(const HoverProbes& p, const std::string& axis, double f
   return (I[static_cast<std::size_t>(b)] - I[static_cast<std::size_t>(a)]) * f;
 }
 
+// Harmonic n of probe column `col` over cycle k: the amplitude a_n and where in the
+// cycle (t f in [0, 1/n)) its maximum falls, from the cycle's rows by trapezoids
+//     c_n = 2 f int y cos(2 pi n f t) dt,  s_n = 2 f int y sin(2 pi n f t) dt.
+// The rows must resolve the cycle (1/200 of it: the film's oscillations at 26 to 38 Hz
+// are harmonics 3 or 4 at 10 Hz, far below the rows' Nyquist frequency).
+struct Harmonic {
+  double amplitude = 0.0, peak_tf = 0.0;
+};
+inline Harmonic harmonic(const HoverProbes& p, const std::string& col, double f, int k,
+                         int n) {
+  const auto& t = p.at("t");
+  const auto& y = p.at(col);
+  constexpr double pi = 3.14159265358979323846;
+  double c = 0.0, s = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i - 1] < (k - 1) / f - 1e-12 || t[i] > k / f + 1e-12) continue;
+    const double w = 2 * pi * n * f, h = t[i] - t[i - 1];
+    c += 0.5 * h * (y[i] * std::cos(w * t[i]) + y[i - 1] * std::cos(w * t[i - 1]));
+    s += 0.5 * h * (y[i] * std::sin(w * t[i]) + y[i - 1] * std::sin(w * t[i - 1]));
+  }
+  c *= 2 * f;
+  s *= 2 * f;
+  Harmonic h;
+  h.amplitude = std::hypot(c, s);
+  const double phase = std::atan2(s, c);  // y_n = a cos(2 pi n f t - phase)
+  h.peak_tf = std::fmod(phase / (2 * pi * n) + 1.0, 1.0 / n);
+  return h;
+}
+
 }  // namespace alula::test

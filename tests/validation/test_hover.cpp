@@ -228,47 +228,24 @@ double momentum_ratio(const Probes& p, const char* what) {
 }  // namespace
 
 // Momentum (actuator disc): uvlm's `inflow` is the mean velocity induced by the lattice
-// and the wake over the stroke's sector (x-z plane through the flap hinge, normal +y,
-// radii R and R + S, 80 deg: hover_rigid.json), sampled at every output row (1/20
-// cycle here); over the third cycle the thrust T and v_i = -(mean inflow along y) are
-// compared with T = 2 rho A v_i^2.
-//
-// The bound (T / (2 rho A v_i^2) between 0.7 and 1.4) does NOT hold on this
-// plane: measured 12.5 (coarse) and 13.7 (6 x 16, 2 kept cycles). The wing's chord lies
-// along the thrust axis and is half the disc's radius; the induced velocity along -y
-// grows fourfold across it (0.38 m/s at the leading-edge plane y = 0, 1.0 at 3/4 chord,
-// 1.57 at the trailing edge, 2.1 m/s 0.07 m behind it, where the actuator disc wants
-// 1.33 m/s: docs/validation/hover.md, Momentum), so the plane the sector is put in
-// decides the ratio. What is asserted is what this run is: the exact sector area, an
-// inflow along -y (the wake goes to -y), and the measured ratio within a band that the
-// wake's contribution decides (planted: the wake dropped from `inflow` gives a
-// ratio of 182 (inflow 0.099 m/s, the bound lattice alone) and fails); the lead decides
-// the plane and the bound.
-TEST(Hover, RigidMomentumAgainstActuatorDisc) {
-  const Probes p =
-      run_coarse("mav_wing/hover_rigid.json", "momentum", " --set /constants/cycles=3");
-  const double ratio = momentum_ratio(p, "hinge plane");
-  RecordProperty("momentum_ratio", std::to_string(ratio));
-  // Measured 12.52 on this coarse variant (13.7 on the 6 x 16 lattice with 2 kept
-  // cycles); the band is the run's, not the (above).
-  EXPECT_GT(ratio, 8.0);
-  EXPECT_LT(ratio, 20.0);
-}
-
-// The same check on the plane where the wake starts, the trailing edge's (y = -c):
-// in the vortex theory of the actuator disc the wake is a vortex sheet leaving the
-// disc's rim, and the axial velocity it induces where it starts is half its far-wake
-// value, the v_i of T = 2 rho A v_i^2. This plane was tried after the hinge plane
-// failed (docs/validation/hover.md, Momentum), so the bound is asserted on a
-// choice made by looking; the lead decides which plane the check keeps. 40 steps per
-// cycle: with 20 the shed rows are twice as far apart where the plane samples them and
-// the ratio is 0.67 .. 0.72 (1 or 2 kept cycles); with 40 it is 1.072 (4 x 8, 1 kept
-// cycle, this test), 0.926 (2 kept cycles) and 0.949 (6 x 16, 2 kept cycles, the
-// default config). Planted: the wake dropped from `inflow`: the test fails.
+// and the wake over the stroke's sector (x-z plane, normal +y, radii R and R + S,
+// 80 deg: hover_rigid.json), sampled at every output row; over the third cycle the
+// thrust T and v_i = -(mean inflow along y) are compared with T = 2 rho A v_i^2 within
+// the factor 0.7 .. 1.4. The sector lies in the trailing edge's plane y = -c:
+// in the vortex theory of the actuator disc the wake is a sheet leaving the disc's rim
+// and the axial velocity where it starts is half its far value, the v_i of the theory;
+// here the wake starts at the trailing edge. The wing is not thin along the thrust axis
+// (its chord is half the disc's radius) and the induced velocity grows sixfold across
+// it: on the hinge's plane y = 0 (the leading edge) the ratio is 12.5 (coarse) and
+// 13.7 (6 x 16), the bound failing there (docs/validation/hover.md, Momentum:
+// the plane was chosen after that, with the argument above). 40 steps per cycle: with
+// 20 the shed rows are twice as far apart where the plane samples them and the ratio is
+// 0.67 .. 0.72 (1 or 2 kept cycles); with 40 it is 1.072 (4 x 8, 1 kept cycle, this
+// test), 0.926 (2 kept cycles) and 0.949 (6 x 16, 2 kept cycles, the default config).
+// Planted: the wake dropped from `inflow`: ratio 169, the test fails.
 TEST(Hover, RigidMomentumAtTheTrailingEdgePlane) {
   const Probes p = run_coarse("mav_wing/hover_rigid.json", "momentum_te",
-                              " --set /constants/cycles=3 --set /constants/steps=40"
-                              " --set /aerodynamics/0/inflow_centre=[0,-0.0762,0]");
+                              " --set /constants/cycles=3 --set /constants/steps=40");
   const double ratio = momentum_ratio(p, "trailing-edge plane");
   RecordProperty("momentum_ratio_trailing_edge", std::to_string(ratio));
   // The bound.

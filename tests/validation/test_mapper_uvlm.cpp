@@ -11,9 +11,12 @@
 // velocity, which BDF reproduces exactly) the agreement is round-off: 1e-8 asserted.
 // Where IDA integrates an oscillation (pitch, plunge), round-off in the loads changes
 // IDA's step sequence (538 against 563 steps for pitch_k05), and the rows then differ by
-// the integration error of the node's accelerations, which the unsteady term sees:
-// 6.7e-4 of the largest C_T at the default tolerances, 2.3e-6 with rtol 1e-10, so that
-// comparison is bounded by the integration tolerance, not by the mapping.
+// the integration error of the node's accelerations, which the unsteady term sees. At
+// the config's default tolerance that error depends on the step sequence: 6.7e-4 of the
+// largest C_T once, then 9.5e-3 with rbf_global after a reordering of the coupling's
+// Jacobian products changed one Jacobian entry in its last digit (the same steps until
+// then). So the comparison runs at rtol 1e-8 (measured 2.4e-5 with mls_rbf, 2.9e-5 with
+// rbf_global; 2.3e-6 at 1e-10): bounded by the integration tolerance, not the mapping.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,9 +92,11 @@ TEST(MapperUvlm, FlyingWingAsWithRigidAttachment) {
 }
 
 // Pitching about the quarter chord (the finite rotation carried by the triad): the
-// integration tolerance bounds the difference (header comment); 2e-3 is three times the
-// 6.7e-4 measured. (With `nearest`, degree 0, the 70 lattice points collapse onto the 4
-// support points and the run ends at t = 0 with non-finite loads, named.)
+// integration tolerance bounds the difference (header comment); at rtol 1e-8, 2e-4 is
+// about seven times the 2.9e-5 measured. (With `nearest`, degree 0, the 70 lattice
+// points collapse onto the 4 support points and the run ends at t = 0 with non-finite
+// loads, named.)
 TEST(MapperUvlm, PitchingWingAsWithRigidAttachmentToTheIntegrationTolerance) {
-  expect_same_as_rigid_attachment("pitch_k05", kTotals, kLoads, 2e-3);
+  expect_same_as_rigid_attachment("pitch_k05", kTotals + " --set /analysis/rtol=1e-8",
+                                  kLoads, 2e-4);
 }

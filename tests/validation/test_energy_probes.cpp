@@ -13,17 +13,28 @@ namespace {
 
 using namespace alula::test;
 
-TEST(EnergyProbes, DrivenSpinUpWorkIsTheKineticEnergy) {
-  const auto out = scratch_dir("energy_probes") / "spin";
+// beta = alpha t^2 / 2 about z through the origin; the centre of mass at radius
+// 0.5 + 0.3 = 0.8: I = J_zz + m 0.8^2 = 0.03 + 1.28 = 1.31 kg m^2.
+constexpr double kAlpha = 4.0, kInertia = 1.31;
+
+// configs/mechanisms/driven_spin_up.json through `alula run` (101 rows), or empty.
+std::map<std::string, std::vector<double>> run_spin_up(const std::string& name,
+                                                       const std::string& extra = "") {
+  const auto out = scratch_dir("energy_probes") / name;
   const RunResult r = run_alula("run " + config_path("mechanisms/driven_spin_up.json") +
-                                " -o " + out.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto p = read_probes(out);
-  // beta = alpha t^2 / 2 about z through the origin; the centre of mass at radius
-  // 0.5 + 0.3 = 0.8: I = J_zz + m 0.8^2 = 0.03 + 1.28 = 1.31 kg m^2.
-  const double alpha = 4.0, I = 1.31;
+                                " -o " + out.string() + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code != 0) return {};
+  auto p = read_probes(out);
+  EXPECT_EQ(p.at("t").size(), 101u);
+  return p;
+}
+
+TEST(EnergyProbes, DrivenSpinUpWorkIsTheKineticEnergy) {
+  const auto p = run_spin_up("spin");
+  ASSERT_FALSE(p.empty());
+  const double alpha = kAlpha, I = kInertia;
   const auto& t = p.at("t");
-  ASSERT_EQ(t.size(), 101u);
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double w = alpha * t[i];
     const double kinetic = 0.5 * I * w * w, power = I * w * alpha;
@@ -111,7 +122,6 @@ TEST(EnergyProbes, RefusesWhatCannotBeEvaluated) {
 // (I alpha^2 t^3 / 6), of the body's velocity (its displacement) and of the power (the
 // work probe), sampled every 1/100 of the run while the steps are finer.
 TEST(EnergyProbes, IntegralProbesIntegrateTheirColumnsOverTheSteps) {
-  const auto out = scratch_dir("energy_probes") / "integrals";
   const std::string probes =
       R"([{"name": "time", "quantity": "time"},
           {"name": "half_t2", "quantity": "time", "integral": true},
@@ -122,14 +132,10 @@ TEST(EnergyProbes, IntegralProbesIntegrateTheirColumnsOverTheSteps) {
           {"name": "x", "node": "hub", "quantity": "displacement"},
           {"name": "p_int", "quantity": "power", "instances": "drive", "integral": true},
           {"name": "work", "quantity": "work", "instances": "drive"}])";
-  const RunResult r =
-      run_alula("run " + config_path("mechanisms/driven_spin_up.json") + " -o " +
-                out.string() + " --set '/output/probes=" + probes + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto p = read_probes(out);
-  const double alpha = 4.0, I = 1.31;
+  const auto p = run_spin_up("integrals", " --set '/output/probes=" + probes + "'");
+  ASSERT_FALSE(p.empty());
+  const double alpha = kAlpha, I = kInertia;
   const auto& t = p.at("t");
-  ASSERT_EQ(t.size(), 101u);
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double ti = t[i];
     // The rule is exact for a linear integrand (t), up to the 12 printed digits.

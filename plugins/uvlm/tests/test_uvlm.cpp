@@ -554,26 +554,8 @@ TEST(UvlmRates, CirculationRateMatchesDifferencesAlongTheMotion) {
   const std::size_t n = x0.size() / 3;
   const double om = 8.0;
   Vec X(3 * n), V(3 * n), A(3 * n);
-  auto motion = [&](double t) {
-    // pitch th(t) about y through x = 0.25, heave h(t)
-    const double th = 0.1 * std::sin(om * t), thd = 0.1 * om * std::cos(om * t),
-                 thdd = -0.1 * om * om * std::sin(om * t);
-    const double h = 0.05 * std::cos(om * t), hd = -0.05 * om * std::sin(om * t),
-                 hdd = -0.05 * om * om * std::cos(om * t);
-    for (std::size_t q = 0; q < n; ++q) {
-      const double rx = x0[3 * q] - 0.25, rz = x0[3 * q + 2];
-      const double c = std::cos(th), s = std::sin(th);
-      X[3 * q] = 0.25 + c * rx + s * rz;
-      X[3 * q + 1] = x0[3 * q + 1];
-      X[3 * q + 2] = -s * rx + c * rz + h;
-      V[3 * q] = thd * (-s * rx + c * rz);
-      V[3 * q + 1] = 0.0;
-      V[3 * q + 2] = thd * (-c * rx - s * rz) + hd;
-      A[3 * q] = thdd * (-s * rx + c * rz) + thd * thd * (-c * rx - s * rz);
-      A[3 * q + 1] = 0.0;
-      A[3 * q + 2] = thdd * (-c * rx - s * rz) + thd * thd * (s * rx - c * rz) + hdd;
-    }
-  };
+  // pitch th(t) about y through x = 0.25, heave h(t)
+  auto motion = [&](double t) { pitch_heave(x0, om, t, X, V, A); };
   for (int k = 0; k <= 6; ++k) {
     motion(0.05 * k);
     w.advance(0.05 * k, X, V);

@@ -117,26 +117,7 @@ TEST(UvlmPressure, PartsAddUpOnAPitchingHeavingPlate) {
   const double om = 20.0;
   Vec X(3 * n), V(3 * n), A(3 * n);
   double th = 0.0;
-  auto motion = [&](double t) {
-    th = 0.1 * std::sin(om * t);
-    const double thd = 0.1 * om * std::cos(om * t),
-                 thdd = -0.1 * om * om * std::sin(om * t);
-    const double hd = -0.05 * om * std::sin(om * t),
-                 hdd = -0.05 * om * om * std::cos(om * t);
-    for (std::size_t q = 0; q < n; ++q) {
-      const double rx = x0[3 * q] - 0.25, rz = x0[3 * q + 2];
-      const double c = std::cos(th), s = std::sin(th);
-      X[3 * q] = 0.25 + c * rx + s * rz;
-      X[3 * q + 1] = x0[3 * q + 1];
-      X[3 * q + 2] = -s * rx + c * rz + 0.05 * std::cos(om * t);
-      V[3 * q] = thd * (-s * rx + c * rz);
-      V[3 * q + 1] = 0.0;
-      V[3 * q + 2] = thd * (-c * rx - s * rz) + hd;
-      A[3 * q] = thdd * (-s * rx + c * rz) + thd * thd * (-c * rx - s * rz);
-      A[3 * q + 1] = 0.0;
-      A[3 * q + 2] = thdd * (-c * rx - s * rz) + thd * thd * (s * rx - c * rz) + hdd;
-    }
-  };
+  auto motion = [&](double t) { th = pitch_heave(x0, om, t, X, V, A); };
   for (int k = 0; k <= 6; ++k) {
     motion(0.05 * k);
     w.advance(0.05 * k, X, V);

@@ -184,4 +184,28 @@ Vector3d segment_closed_form(const Vector3d& a, const Vector3d& b, const Vector3
   return K * gamma / (4.0 * M_PI * h) * (c1 - c2) * e;
 }
 
+// A rigid pitch th = 0.1 sin(om t) about the spanwise axis through x = 0.25 and a heave
+// h = 0.05 cos(om t) of the reference points x0 (x chordwise, z normal): positions,
+// velocities and accelerations at t; returns th.
+inline double pitch_heave(const Vec& x0, double om, double t, Vec& X, Vec& V, Vec& A) {
+  const double th = 0.1 * std::sin(om * t), thd = 0.1 * om * std::cos(om * t),
+               thdd = -0.1 * om * om * std::sin(om * t);
+  const double h = 0.05 * std::cos(om * t), hd = -0.05 * om * std::sin(om * t),
+               hdd = -0.05 * om * om * std::cos(om * t);
+  const double c = std::cos(th), s = std::sin(th);
+  for (std::size_t q = 0; q < x0.size() / 3; ++q) {
+    const double rx = x0[3 * q] - 0.25, rz = x0[3 * q + 2];
+    X[3 * q] = 0.25 + c * rx + s * rz;
+    X[3 * q + 1] = x0[3 * q + 1];
+    X[3 * q + 2] = -s * rx + c * rz + h;
+    V[3 * q] = thd * (-s * rx + c * rz);
+    V[3 * q + 1] = 0.0;
+    V[3 * q + 2] = thd * (-c * rx - s * rz) + hd;
+    A[3 * q] = thdd * (-s * rx + c * rz) + thd * thd * (-c * rx - s * rz);
+    A[3 * q + 1] = 0.0;
+    A[3 * q + 2] = thdd * (-c * rx - s * rz) + thd * thd * (s * rx - c * rz) + hdd;
+  }
+  return th;
+}
+
 }  // namespace

@@ -240,8 +240,10 @@ double momentum_ratio(const Probes& p, const char* what) {
 // 13.7 (6 x 16), the bound failing there (docs/validation/hover.md, Momentum:
 // the plane was chosen after that, with the argument above). 40 steps per cycle: with
 // 20 the shed rows are twice as far apart where the plane samples them and the ratio is
-// 0.67 .. 0.72 (1 or 2 kept cycles); with 40 it is 1.072 (4 x 8, 1 kept cycle, this
-// test), 0.926 (2 kept cycles) and 0.949 (6 x 16, 2 kept cycles, the default config).
+// 0.67 .. 0.72 (1 or 2 kept cycles); with 40 it is 1.04 (4 x 8, 1 kept cycle, this
+// test; 1.072 before the coupling's Jacobian products were reordered: a last-digit
+// change moves the free wake's third cycle by 3%), 0.926 (2 kept cycles) and 0.949
+// (6 x 16, 2 kept cycles, the default config).
 // Planted: the wake dropped from `inflow`: ratio 169, the test fails.
 TEST(Hover, RigidMomentumAtTheTrailingEdgePlane) {
   const Probes p = run_coarse("mav_wing/hover_rigid.json", "momentum_te",

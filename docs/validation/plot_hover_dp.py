@@ -133,14 +133,21 @@ def main():
             )
         frames.append((k, times[i], read_vtu(series[i][1])))
 
+    # A run by an older uvlm draws delta_p alone: its columns are the fields it has.
+    fields = [f for f in FIELDS if f in frames[0][2]["cells"]]
+    if "delta_p" not in fields:
+        sys.exit("the VTU frames have no delta_p cell field")
+    titles = [TITLES[FIELDS.index(f)] for f in fields]
+    nf = len(fields)
     data = []
     for k, t, v in frames:
         lattice, polys = lattice_polygons(v)
-        vals = [np.asarray(v["cells"][f])[lattice] for f in FIELDS]
+        vals = [np.asarray(v["cells"][f])[lattice] for f in fields]
         data.append((k, t, polys, vals))
-    vmax = [max(np.abs(d[3][j]).max() for d in data) for j in range(3)]
+    vmax = [max(np.abs(d[3][j]).max() for d in data) for j in range(nf)]
 
-    fig, axes = plt.subplots(8, 3, figsize=(9.5, 17), sharex=True, sharey=True)
+    fig, axes = plt.subplots(8, nf, figsize=(3.3 * nf, 17), sharex=True, sharey=True,
+                             squeeze=False)
     print("k  t (s)     offset (steps) beta (deg)   for dp, dp_c, dp_am (Pa): the peak at (span, chord) mm, the panels' mean |.|")
     for row, (k, t, polys, vals) in enumerate(data):
         tf = t * a.frequency
@@ -151,7 +158,7 @@ def main():
                 else "down" if phase < 0.5 else "up")
         offset = (tf * a.steps) - round(tf * a.steps)
         peaks = []
-        for j in range(3):
+        for j in range(nf):
             ax = axes[row, j]
             pc = PolyCollection(polys, array=vals[j], cmap="RdBu_r", edgecolors="face",
                                 linewidths=0.2)
@@ -162,7 +169,7 @@ def main():
             i = int(np.argmax(np.abs(vals[j])))
             peaks.append((vals[j][i], polys[i].mean(axis=0)))
             if row == 0:
-                ax.set_title(TITLES[j])
+                ax.set_title(titles[j])
             if j == 0:
                 ax.set_ylabel(f"t f = {a.cycle - 1} + {k}/8\n"
                               f"beta {beta:+.1f} ({half})", fontsize=8)

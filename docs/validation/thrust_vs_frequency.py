@@ -5,7 +5,8 @@ frequency, by repeated `alula run --set /constants/f=F` (one run per frequency).
     /usr/bin/python3 docs/validation/thrust_vs_frequency.py OUT_DIR \
         [--config configs/mav_wing/hover_uvlm.json] [--frequencies 6 8 10 11 12 14] \
         [--cycles 3] [--jobs 1] [--set /ptr=value ...] [--plot PNG] [--label NAME]
-    /usr/bin/python3 docs/validation/thrust_vs_frequency.py --plot-only PNG DIR1 [DIR2 ...]
+    /usr/bin/python3 docs/validation/thrust_vs_frequency.py --plot-only PNG \
+        [--cycles=1,3] DIR1 [DIR2 ...]
 
 Each frequency runs into OUT_DIR/f_<F>/ (skipped when its summary.json says "ok": a
 re-run resumes a study), then OUT_DIR/thrust_vs_frequency.csv gets one row per
@@ -87,7 +88,7 @@ def table(out_dir, freqs, cycles):
     return rows
 
 
-def plot(png, dirs, labels):
+def plot(png, dirs, labels, cycles=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -96,11 +97,13 @@ def plot(png, dirs, labels):
         with open(os.path.join(d, "thrust_vs_frequency.csv")) as fh:
             rows = [r for r in csv.DictReader(fh) if r["status"] == "ok"]
         f = [float(r["f"]) for r in rows]
-        T = [1e3 * float(r["thrust_last"]) for r in rows]
-        ax.plot(f, T, "o-", label=label)
+        means = [[float(x) for x in r["cycle_means"].split()] for r in rows]
+        for c in cycles or [len(means[0])]:
+            T = [1e3 * m[c - 1] for m in means]
+            ax.plot(f, T, "o-", label=f"{label}, cycle {c}")
     ax.set_xlabel("flapping frequency f (Hz)")
     ax.set_ylabel("cycle-mean thrust (mN)")
-    ax.set_title("MAV wing in hover: mean thrust of the last cycle (Fig. 11)")
+    ax.set_title("MAV wing in hover: cycle-mean thrust against frequency (Fig. 11)")
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
@@ -110,13 +113,18 @@ def plot(png, dirs, labels):
 
 def main():
     if len(sys.argv) > 2 and sys.argv[1] == "--plot-only":
-        dirs = sys.argv[3:]
+        cycles = None
+        args = sys.argv[3:]
+        if args and args[0].startswith("--cycles="):
+            cycles = [int(c) for c in args[0].split("=", 1)[1].split(",")]
+            args = args[1:]
+        dirs = args
         labels = []
         for d in dirs:
             name = os.path.join(d, "label.txt")
             labels.append(open(name).read().strip() if os.path.exists(name)
                           else os.path.basename(d))
-        plot(sys.argv[2], dirs, labels)
+        plot(sys.argv[2], dirs, labels, cycles)
         return
     a = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -13,7 +13,8 @@
 //   it is the largest error (5.4% measured to 8 x 16, 47 s).
 // - Inviscid similarity: with the kinematics fixed in t f and every length fixed (the
 //   core radius too), the flow at frequency f is the flow at f0 with time scaled, so
-//   the rigid wing's loads scale exactly with f^2: T / f^2 is the same at 6 and 14 Hz.
+//   the rigid wing's loads scale exactly with f^2: the first cycle's T / f^2 is the
+//   same at 6 and 14 Hz.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,19 +75,25 @@ TEST(HoverConvergence, RigidCycleMeanThrustConvergesInStepAndWake) {
 }
 
 TEST(HoverConvergence, RigidThrustScalesWithTheSquareOfTheFrequency) {
-  const auto at = [&](double f) {
+  const auto first_cycle = [&](double f) {
     const std::string fs = std::to_string(f);
     const auto p =
-        run_rigid("f" + fs, " --set /constants/cycles=2 --set /constants/f=" + fs);
-    return cycle_mean(p, "y", f, 2);
+        run_rigid("f" + fs, " --set /constants/cycles=1 --set /constants/f=" + fs);
+    return cycle_mean(p, "y", f, 1);
   };
-  const double t6 = at(6.0), t14 = at(14.0);
-  std::cout << "  second-cycle mean thrust: " << t6 << " N at 6 Hz, " << t14
+  const double t6 = first_cycle(6.0), t14 = first_cycle(14.0);
+  std::cout << "  first-cycle mean thrust: " << t6 << " N at 6 Hz, " << t14
             << " N at 14 Hz; T / f^2: " << t6 / 36 << ", " << t14 / 196 << "\n";
+  RecordProperty("thrust_over_f2_6Hz", std::to_string(t6 / 36));
+  RecordProperty("thrust_over_f2_14Hz", std::to_string(t14 / 196));
   // The flow is the same in t f; what differs is IDA's step sequence (rtol 1e-4 on
-  // positions in metres, not self-similar), over which the impulse is integrated by
-  // trapezoids: measured 0.5% spread of T / f^2 over 6..14 Hz. Planted: the lattice's
-  // aerodynamic step fixed at 10 Hz ("frequency": 10 in the config, whatever f): 1.3%
-  // apart, the test fails.
-  EXPECT_NEAR(t14 / 196, t6 / 36, 0.01 * t6 / 36);
+  // positions in metres, not self-similar), over which the impulse is integrated:
+  // measured 3e-6 relative over the first cycle (7.71988e-4 and 7.71986e-4 at 6 and
+  // 14 Hz; 7.170e-4 at all six frequencies on the 6 x 16 lattice). The later cycles
+  // scatter by percents (0.5% coarse, 6% at 6 x 16 in the third cycle): the free wake
+  // under the wing is sensitive to the step sequence once it has rolled up
+  // (docs/validation/hover.md, Fig. 11), so the first cycle is the one compared.
+  // Planted: the lattice's aerodynamic step fixed at 10 Hz ("frequency": 10 in the
+  // config, whatever f): 5.1% apart, the test fails.
+  EXPECT_NEAR(t14 / 196, t6 / 36, 1e-4 * t6 / 36);
 }

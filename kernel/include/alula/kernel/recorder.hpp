@@ -9,9 +9,9 @@
 
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/output.hpp"
+#include "alula/kernel/probe_integrals.hpp"
 #include "alula/kernel/progress.hpp"
 #include "alula/kernel/vtu_series.hpp"
-#include "alula/kernel/probe_integrals.hpp"
 
 namespace alula::kernel {
 

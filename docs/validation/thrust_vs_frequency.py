@@ -99,6 +99,8 @@ def plot(png, dirs, labels, cycles=None):
         f = [float(r["f"]) for r in rows]
         means = [[float(x) for x in r["cycle_means"].split()] for r in rows]
         for c in cycles or [len(means[0])]:
+            if c > min(len(m) for m in means):
+                continue  # a study with fewer cycles
             T = [1e3 * m[c - 1] for m in means]
             ax.plot(f, T, "o-", label=f"{label}, cycle {c}")
     ax.set_xlabel("flapping frequency f (Hz)")

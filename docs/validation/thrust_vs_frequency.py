@@ -14,8 +14,9 @@ frequency: the mean thrust of every cycle (the difference of the `air_impulse` p
 y column over the cycle, times f: the integral over the accepted steps, not the output
 rows), the change of the last cycle from the one before, the mean lift of the last
 cycle, and the run's IDA steps and wall time. T / f^2 is printed beside it: for a rigid
-wing it is constant (inviscid similarity: with the kinematics fixed in t f, every
-velocity scales with f and the loads with f^2), so what a flexible wing does to it is
+wing it is constant (similarity: with the kinematics fixed in t f and the wake core's
+growth viscosity proportional to f, as the configs' nu_wake is, every velocity scales
+with f and the loads with f^2), so what a flexible wing does to it is
 the structure's (its natural frequencies are fixed in t, not in t f).
 The alula binary is build/bin/alula (or $ALULA).
 """

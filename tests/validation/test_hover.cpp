@@ -174,8 +174,9 @@ TEST(Hover, FlexibleDownStrokeRunsAndBalances) {
             << " of it; passive pitch " << pitch_lo * 180 / kPi << " .. "
             << pitch_hi * 180 / kPi << " deg\n";
   RecordProperty("energy_imbalance", std::to_string(imbalance / largest_work));
-  // The drag cycle's 1.1% is BDF2's damping of the film's fast modes; measured 2.2%
-  // over this down-stroke (2.0% over the whole cycle), 3% as for the drag cycle.
+  // The drag cycle's 1.1% is BDF2's damping of the film's fast modes; measured 2.9%
+  // over this down-stroke (2.2% with a fixed wake core: the growing core changes the
+  // loads the film's fast modes see), 3% as for the drag cycle.
   EXPECT_LT(imbalance, 0.03 * largest_work);
   // The air takes energy from the wing over the stroke.
   EXPECT_LT(p.at("aero_work").back(), 0.0);
@@ -240,10 +241,11 @@ double momentum_ratio(const Probes& p, const char* what) {
 // 13.7 (6 x 16), the bound failing there (docs/validation/hover.md, Momentum:
 // the plane was chosen after that, with the argument above). 40 steps per cycle: with
 // 20 the shed rows are twice as far apart where the plane samples them and the ratio is
-// 0.67 .. 0.72 (1 or 2 kept cycles); with 40 it is 1.04 (4 x 8, 1 kept cycle, this
-// test; 1.072 before the coupling's Jacobian products were reordered: a last-digit
-// change moves the free wake's third cycle by 3%), 0.926 (2 kept cycles) and 0.949
-// (6 x 16, 2 kept cycles, the default config).
+// 0.67 .. 0.72 (1 or 2 kept cycles, a fixed core); with 40 it is 0.940 (4 x 8, 1 kept
+// cycle, this test, the configs' core growing with age; 1.04 with a fixed core, 1.072
+// before the coupling's Jacobian products were reordered: a last-digit change moved the
+// fixed core's third cycle by 3%), and with a fixed core 0.926 (2 kept cycles) and 0.949
+// (6 x 16, 2 kept cycles).
 // Planted: the wake dropped from `inflow`: ratio 169, the test fails.
 TEST(Hover, RigidMomentumAtTheTrailingEdgePlane) {
   const Probes p = run_coarse("mav_wing/hover_rigid.json", "momentum_te",

@@ -8,13 +8,13 @@
 // - The periodic cycle: the third cycle's mean within 1% of the second's (the issue's
 //   criterion for a converged cycle).
 // - Halving the aerodynamic step and doubling the kept wake (in cycles; the core radius
-//   is a fixed length) each change the third cycle's mean by less than 3% (the issue's
-//   bound). Refining the lattice is reported here, asserted at 6 x 16 (full): at 4 x 8
-//   it is the largest error (5.4% measured to 8 x 16, 47 s).
-// - Inviscid similarity: with the kinematics fixed in t f and every length fixed (the
-//   core radius too), the flow at frequency f is the flow at f0 with time scaled, so
-//   the rigid wing's loads scale exactly with f^2: the first cycle's T / f^2 is the
-//   same at 6 and 14 Hz.
+//   is a fixed length growing with the vortex's age) each change the third cycle's mean
+//   by less than 3% (the bound). Refining the lattice is reported here,
+//   asserted at 6 x 16 (full): at 4 x 8 it is the largest error.
+// - Similarity: with the kinematics fixed in t f, every length fixed (the core radius
+//   too) and the core's growth viscosity proportional to f (the configs' nu_wake), the
+//   flow at frequency f is the flow at f0 with time scaled, so the rigid wing's loads
+//   scale exactly with f^2: T / f^2 is the same at 6 and 14 Hz.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,11 +58,12 @@ TEST(HoverConvergence, RigidCycleMeanThrustConvergesInStepAndWake) {
       run_rigid("wake2", " --set /constants/cycles=3 --set /constants/wake_cycles=2"), 3);
   std::cout << "  cycle means (N): base " << base[0] << " " << base[1] << " " << base[2]
             << "; half dt " << half_dt[2] << "; kept wake doubled " << wake2[2] << "\n";
-  // The periodic cycle (measured 0.76%: the kept wake of one cycle is complete after
-  // the first).
+  // The periodic cycle (measured +0.03%, 0.07615 -> 0.07618 N: the kept wake of one
+  // cycle is complete after the first; +0.76% before the core grew with age).
   EXPECT_LT(std::abs(base[2] - base[1]), 0.01 * base[1]);
-  // Measured -2.6% (the shed rows' spacing, first order in dt) and -1.4% (the wake
-  // beyond a cycle: the induced inflow grows as it is kept longer).
+  // Measured -2.3% (the shed rows' spacing, first order in dt) and -1.3% (the wake
+  // beyond a cycle: the induced inflow grows as it is kept longer; -1.4% with a fixed
+  // core).
   const double d_dt = (half_dt[2] - base[2]) / base[2],
                d_wake = (wake2[2] - base[2]) / base[2];
   std::cout << "  change: half dt " << 100 * d_dt << "%, kept wake doubled "
@@ -75,25 +76,29 @@ TEST(HoverConvergence, RigidCycleMeanThrustConvergesInStepAndWake) {
 }
 
 TEST(HoverConvergence, RigidThrustScalesWithTheSquareOfTheFrequency) {
-  const auto first_cycle = [&](double f) {
+  const auto cycles = [&](double f) {
     const std::string fs = std::to_string(f);
-    const auto p =
-        run_rigid("f" + fs, " --set /constants/cycles=1 --set /constants/f=" + fs);
-    return cycle_mean(p, "y", f, 1);
+    return thrust_means(
+        run_rigid("f" + fs, " --set /constants/cycles=3 --set /constants/f=" + fs), 3, f);
   };
-  const double t6 = first_cycle(6.0), t14 = first_cycle(14.0);
-  std::cout << "  first-cycle mean thrust: " << t6 << " N at 6 Hz, " << t14
-            << " N at 14 Hz; T / f^2: " << t6 / 36 << ", " << t14 / 196 << "\n";
-  RecordProperty("thrust_over_f2_6Hz", std::to_string(t6 / 36));
-  RecordProperty("thrust_over_f2_14Hz", std::to_string(t14 / 196));
+  const auto t6 = cycles(6.0), t14 = cycles(14.0);
+  for (int k : {0, 2})
+    std::cout << "  cycle " << k + 1 << " mean thrust: " << t6[k] << " N at 6 Hz, "
+              << t14[k] << " N at 14 Hz; T / f^2: " << t6[k] / 36 << ", " << t14[k] / 196
+              << "\n";
+  RecordProperty("thrust_over_f2_6Hz", std::to_string(t6[2] / 36));
+  RecordProperty("thrust_over_f2_14Hz", std::to_string(t14[2] / 196));
   // The flow is the same in t f; what differs is IDA's step sequence (rtol 1e-4 on
   // positions in metres, not self-similar), over which the impulse is integrated:
-  // measured 3e-6 relative over the first cycle (7.71988e-4 and 7.71986e-4 at 6 and
-  // 14 Hz; 7.170e-4 at all six frequencies on the 6 x 16 lattice). The later cycles
-  // scatter by percents (0.5% coarse, 6% at 6 x 16 in the third cycle): the free wake
-  // under the wing is sensitive to the step sequence once it has rolled up
-  // (docs/validation/hover.md, Fig. 11), so the first cycle is the one compared.
+  // measured 4e-6 relative over the first cycle (7.73890e-4 and 7.73887e-4 at 6 and
+  // 14 Hz) and 1e-5 over the third (7.61774e-4, 7.61781e-4), where the rolled-up wake
+  // under the wing carries the step sequence's differences forward (0.5% there with a
+  // fixed core, 6% at 6 x 16: docs/validation/hover.md, Fig. 11); the bound is 1e-3,
+  // a fifth of the fixed core's 0.5%, as other step sequences may move it more.
   // Planted: the lattice's aerodynamic step fixed at 10 Hz ("frequency": 10 in the
-  // config, whatever f): 5.1% apart, the test fails.
-  EXPECT_NEAR(t14 / 196, t6 / 36, 1e-4 * t6 / 36);
+  // config, whatever f): 5.1% apart; the growth viscosity fixed at 1e-3 m^2/s, not
+  // proportional to f: 4.7e-3 apart in the first cycle, 8.5e-3 in the third. The test
+  // fails on each.
+  EXPECT_NEAR(t14[0] / 196, t6[0] / 36, 1e-4 * t6[0] / 36);
+  EXPECT_NEAR(t14[2] / 196, t6[2] / 36, 1e-3 * t6[2] / 36);
 }

@@ -8,7 +8,9 @@
 //   power and the whole wing's energy balance.
 // - The rigid wing's cycle-mean thrust against the discretisation: halving the
 //   aerodynamic step, refining the lattice once, doubling the kept wake (cycles; the
-//   core radius a fixed length), each within 3% (the bound) on the third cycle.
+//   core radius a fixed length growing with the vortex's age by the configs' nu_wake),
+//   each within 3% (the bound) on the third cycle. Measured -2.0%, -2.15% and
+//   -0.36% (docs/validation/hover.md); with a fixed core +1.9%, +14.8% and +3.8%.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,7 +1,8 @@
 // The long typical-section flutter runs (label full; docs/coupling.md): the strong
 // scheme at mu = 20 over 6 cycles of the flutter period per speed (the CI variant in
 // test_flutter.cpp uses 4), and at the low mass ratio mu = 5 bracketing its flutter
-// speed. About 4 min per mu = 20 run and 1.5 min per mu = 5 run on one core.
+// speed on a finer lattice (16 chordwise panels, U dt / c = 1/16). About 4 min per
+// mu = 20 run and 16 min per mu = 5 run on one core.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -19,12 +20,12 @@ struct Bracket {
 };
 
 Bracket bracket(const std::string& config, double r0, double r1, int cycles,
-                double omega_alpha) {
+                double omega_alpha, const std::string& extra = "") {
   auto run = [&](double ratio) {
     return alula::test::run_flutter(
         config, "full_" + std::to_string(ratio),
         "--set /constants/cycles=" + std::to_string(cycles) +
-            " --set /constants/U_ratio=" + std::to_string(ratio),
+            " --set /constants/U_ratio=" + std::to_string(ratio) + extra,
         1.5);
   };
   const auto lo = run(r0), hi = run(r1);
@@ -58,22 +59,26 @@ TEST(FlutterFull, StrongSchemeMu20SixCycles) {
   EXPECT_NEAR(b.omega_F / ref.frequency, 1.0, 0.05);
 }
 
-// mu = 5 (k_F = 0.516), 4 cycles at 1.05 and 1.15: the lattice's flutter speed is
-// 6-11% above Theodorsen's (the fit window moves it: 1.064 after 1.5 s, 1.110 after
-// 2 s). At k = 0.5 four chordwise panels with U dt / c = 1/4 put the ring's quarter
-// panel past the edge a full step behind it, and the 2-D lattice is then +14% off
-// Theodorsen's lift (docs/validation/uvlm.md): this is the known discretisation error,
-// not the coupling (the loose and strong schemes share the lattice). Asserted within
-// 15% until a finer lattice is run (docs/coupling.md, "What is left").
+// mu = 5 (k_F = 0.516), 4 cycles at 0.97 and 1.05 on 16 chordwise panels with
+// U dt / c = 1/16 (256 wake rows: the same 16 chords of wake): within 5% of
+// Theodorsen. Measured: sigma -0.172 and +0.091 1/s, U_F +2.2%, omega_F -1.0% (fitted
+// after 1.5 s; after 1 s +3.7%, after 2 s +4.9%: four to six extrema per fit). On the
+// configs' 4 panels at U dt / c = 1/4 it is +6.4% (+11% fitted after 2 s): at k = 0.5
+// the ring's quarter panel past the edge is then a full step behind it and the 2-D
+// lattice +14% off Theodorsen's lift (docs/validation/uvlm.md), the discretisation
+// error, not the coupling's.
 TEST(FlutterFull, StrongSchemeMu5) {
   TypicalSection p;
   p.mu = 5.0;
   const auto ref = alula::test::theodorsen_flutter(p);
-  const Bracket b = bracket("uvlm/flutter_mu5.json", 1.05, 1.15, 4, 9.0);
+  const Bracket b = bracket("uvlm/flutter_mu5.json", 0.97, 1.05, 4, 9.0,
+                            " --set /aerodynamics/0/surfaces/0/nc=16"
+                            " --set /constants/steps_per_chord=16"
+                            " --set /aerodynamics/0/wake_rows=256");
   std::printf("mu 5: U_F / U_T = %.4f, omega_F / omega_alpha = %.4f (Theodorsen %.4f)\n",
               b.U_F, b.omega_F, ref.frequency);
-  EXPECT_NEAR(b.U_F, 1.0, 0.15);
-  EXPECT_NEAR(b.omega_F / ref.frequency, 1.0, 0.15);
+  EXPECT_NEAR(b.U_F, 1.0, 0.05);
+  EXPECT_NEAR(b.omega_F / ref.frequency, 1.0, 0.05);
 }
 
 }  // namespace

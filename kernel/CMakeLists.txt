@@ -5,7 +5,8 @@ add_library(alula_kernel STATIC
   src/log.cpp
   src/plugin/loader.cpp
   src/plugin/registry.cpp
-  src/run.cpp)
+  src/run.cpp
+  src/thread_count.cpp)
 # Each area lists its own sources (so parallel work on them touches separate files).
 include(src/model/sources.cmake)
 include(src/mesh/sources.cmake)

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
       ->take_all();
   run->add_option("--threads", ro.threads,
-                  "assembly threads (default: OMP_NUM_THREADS, else every core)")
+                  "assembly threads (default: OMP_NUM_THREADS, else automatic: docs/cli.md)")
       ->check(CLI::PositiveNumber);
 
   auto* validate = app.add_subcommand("validate", "validate a config without running it");

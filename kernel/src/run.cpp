@@ -1,7 +1,5 @@
 #include "alula/kernel/run.hpp"
 
-#include <omp.h>
-
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -17,6 +15,7 @@
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/output.hpp"
 #include "alula/kernel/schema_document.hpp"
+#include "alula/kernel/thread_count.hpp"
 #include "alula/version.hpp"
 
 namespace fs = std::filesystem;
@@ -66,8 +65,6 @@ int command_run(const RunOptions& o) {
     summary["config_hash"] = fnv1a_hex(src.root.dump());
     summary["overrides"] = applied;
     summary["status"] = "running";
-    if (o.threads > 0) omp_set_num_threads(o.threads);
-    summary["threads"] = omp_get_max_threads();
     auto finish = [&](const std::string& status) {
       summary["status"] = status;
       summary["wall_time_s"] =
@@ -85,6 +82,9 @@ int command_run(const RunOptions& o) {
                            {"path", p->path}});
       summary["plugins"] = plugins;
       BuiltModel b = build_model(src, registry);
+      const ThreadCount threads = choose_thread_count(o.threads, *b.model);
+      summary["threads"] = threads.threads;
+      summary["threads_source"] = threads.source;
       summary["analysis"] = b.analysis.type;
       summary["model"] = {{"nodes", b.model->nodes.size()},
                           {"instances", b.model->instances.size()}};

@@ -2,6 +2,7 @@
 // exit and one clear error line saying where and what was expected; never a crash.
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <sys/wait.h>
 #include "run_alula.hpp"
 
@@ -274,4 +275,61 @@ TEST(Cli, BadMeshNamesThePointer) {
   "analysis": {"type": "check"}})";
   expect_error(run_cli("validate " + write("bad_mesh.json", c).string()),
                {"bad_mesh.json:/meshes/plate/divisions/0: expected an integer >= 1"});
+}
+
+namespace {
+
+// summary.json's thread count and its source for `alula run cfg` in the environment
+// `env` (an `env` command line prefix).
+std::pair<int, std::string> threads_of_run(const fs::path& cfg, const std::string& name,
+                                           const std::string& env,
+                                           const std::string& args = "") {
+  const fs::path out = scratch() / name;
+  const auto r =
+      alula::test::run_alula("run " + cfg.string() + " -o " + out.string() + " " + args,
+                             env + " ALULA_PLUGIN_PATH=" + ALULA_TEST_PLUGIN_DIR);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto j = alula::test::read_summary(out);
+  return {j["threads"].get<int>(), j["threads_source"].get<std::string>()};
+}
+
+int cores_available() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return 1;
+  return CPU_COUNT(&set);
+}
+
+}  // namespace
+
+// A small model never gets a team by default: on a shared machine a team made a
+// pendulum 30 times slower than one thread (issue 18). OMP_NUM_THREADS, which CI sets,
+// is removed from the environment here so that the default itself is what runs.
+TEST(Cli, TheDefaultThreadCountIsOneForASmallModel) {
+  const fs::path cfg = write("threads_small.json", spring_config());
+  const auto [n, source] = threads_of_run(cfg, "threads_small", "env -u OMP_NUM_THREADS");
+  EXPECT_EQ(n, 1);
+  EXPECT_EQ(source, "automatic");
+}
+
+// Above the size where a team can pay (about ten shells), the default is every core,
+// the Assembler then choosing serial or parallel passes by their measured time; the
+// user's --threads and the environment's OMP_NUM_THREADS are taken as given.
+TEST(Cli, TheThreadCountOfALargeModelAndOfTheUsersChoice) {
+  const fs::path cfg = write("threads_large.json", R"({"alula": 1,
+    "meshes": {"plate": {"type": "rectangle", "origin": [0, 0, 0], "size": [1, 1],
+                         "divisions": [8, 8]}},
+    "contributions": [{"type": "shell4", "elements": "plate", "thickness": 0.01,
+                       "young_modulus": 7e10, "poisson_ratio": 0.3, "density": 2700}],
+    "analysis": {"type": "check"}})");
+  const auto dflt = threads_of_run(cfg, "threads_large", "env -u OMP_NUM_THREADS");
+  EXPECT_EQ(dflt.first, cores_available());
+  EXPECT_EQ(dflt.second, "automatic");
+  const auto user =
+      threads_of_run(cfg, "threads_user", "env -u OMP_NUM_THREADS", "--threads 3");
+  EXPECT_EQ(user.first, 3);
+  EXPECT_EQ(user.second, "--threads");
+  const auto envn = threads_of_run(cfg, "threads_env", "env OMP_NUM_THREADS=1");
+  EXPECT_EQ(envn.first, 1);
+  EXPECT_EQ(envn.second, "OMP_NUM_THREADS");
 }

@@ -43,6 +43,7 @@ Assembled assemble(alula::test::ModelFixture& f, int threads) {
   omp_set_num_threads(threads);
   const DofMap dofs = DofMap::build(f.model(), Layout::Static);
   Assembler a(f.model(), dofs);
+  a.set_parallel_mode(alula::kernel::ParallelChoice::Mode::Always);
   EvalContext ctx;
   alula::kernel::State s = f.state;
   s.lambda = 0.7;
@@ -106,6 +107,7 @@ TEST(ParallelAssembly, AFailureOnAWorkerThreadNamesTheInstance) {
   omp_set_num_threads(2);
   const DofMap dofs = DofMap::build(f.model(), Layout::Static);
   Assembler a(f.model(), dofs);
+  a.set_parallel_mode(alula::kernel::ParallelChoice::Mode::Always);
   std::vector<double> F(static_cast<std::size_t>(a.n()));
   try {
     a.residual(f.state, EvalContext{}, F.data());

@@ -162,6 +162,7 @@ class DynamicSolver {
     IDAGetLastStep(ida_, &h);
     return {{"steps", nst},
             {"residual_evaluations", A_.stats().residual_evaluations},
+            {"parallel_assembly_passes", A_.parallel_passes()},
             {"jacobian_evaluations", nje},
             {"newton_iterations", nni},
             {"error_test_failures", netf},

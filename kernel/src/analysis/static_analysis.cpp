@@ -368,6 +368,7 @@ class StaticSolver {
             {"newton_iterations", iterations_},
             {"cutbacks", cutbacks},
             {"residual_evaluations", A_.stats().residual_evaluations},
+            {"parallel_assembly_passes", A_.parallel_passes()},
             {"jacobian_evaluations", A_.stats().jacobian_evaluations},
             {"factorizations", lu_.factorisations()},
             // |F|_inf the convergence test accepted at the last converged step, and the

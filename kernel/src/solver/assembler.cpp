@@ -40,6 +40,17 @@ struct LocalWriter {
 
 }  // namespace
 
+long concurrent_assembly_work(const Model& m) {
+  long work = 0;
+  for (const auto& inst : m.instances) {
+    const int kind = inst->kind();
+    if (kind != ALULA_KIND_CONTRIBUTION && kind != ALULA_KIND_CONSTRAINT) continue;
+    if ((inst->type->decl->flags & ALULA_FLAG_CONCURRENT) == 0) continue;
+    work += static_cast<long>(inst->n_rows()) * static_cast<long>(inst->n_cols());
+  }
+  return work;
+}
+
 Assembler::Assembler(const Model& m, const DofMap& d, BlockFilter filter)
     : m_(m), dofs_(d) {
   build_blocks(filter);
@@ -56,9 +67,15 @@ Assembler::Assembler(const Model& m, const DofMap& d, BlockFilter filter)
 }
 
 template <class Work>
-void Assembler::for_each_block(Work&& work) {
+void Assembler::for_each_block(ParallelChoice& choice, Work&& work) {
   const auto n = static_cast<long>(parallel_.size());
   if (n < 2 || omp_get_max_threads() < 2) {
+    for (Block& b : blocks_) work(b);
+    return;
+  }
+  const bool parallel = choice.parallel_next();
+  const ParallelTimer timer(choice, parallel);
+  if (!parallel) {
     for (Block& b : blocks_) work(b);
     return;
   }
@@ -351,7 +368,7 @@ void Assembler::residual(const State& s, const EvalContext& ctx, double* F) {
       for (int c = 0; c < 4; ++c) F[nd.rot + c] = r[c];
     }
   }
-  for_each_block([&](Block& b) { block_residual(b, s, ctx); });
+  for_each_block(residual_choice_, [&](Block& b) { block_residual(b, s, ctx); });
   // Serial, in block order: the sums do not depend on the number of threads.
   for (const Block& b : blocks_)
     for (std::size_t r = 0; r < b.row_target.size(); ++r)
@@ -382,7 +399,8 @@ void Assembler::jacobian(const State& s, const EvalContext& ctx, double alpha,
   ++stats_.jacobian_evaluations;
   std::fill(values, values + nnz(), 0.0);
   const bool dyn = dofs_.dynamic();
-  for_each_block([&](Block& b) { block_jacobian(b, s, ctx, alpha, beta); });
+  for_each_block(jacobian_choice_,
+                 [&](Block& b) { block_jacobian(b, s, ctx, alpha, beta); });
   for (const Block& b : blocks_) scatter(b, values);
   if (dyn) {
     for (std::size_t n = 0; n < dofs_.nodes.size(); ++n) {

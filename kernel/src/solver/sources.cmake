@@ -2,6 +2,7 @@ target_sources(alula_kernel PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/quaternion.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/dof_map.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/assembler.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/parallel_choice.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/sparse_lu.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/state_io.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/initial_conditions.cpp

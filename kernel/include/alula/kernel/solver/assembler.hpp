@@ -12,10 +12,12 @@
 // and adds the result at precomputed CSC slots. The kernel's own kinematic rows are
 // added the same way.
 //
-// Threads: the blocks of types declaring ALULA_FLAG_CONCURRENT are evaluated in
+// Threads: the blocks of types declaring ALULA_FLAG_CONCURRENT may be evaluated in
 // parallel (OpenMP, omp_get_max_threads() threads), each into its own buffers; the
 // scatter that follows is serial and in block order, so F and J are bitwise the same
-// for any number of threads.
+// for any number of threads. Whether a pass runs in parallel is decided by its measured
+// wall time (ParallelChoice, separately for residual and Jacobian passes), so a team
+// never makes assembly much slower than one thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +28,7 @@
 #include "alula/kernel/evaluate.hpp"
 #include "alula/kernel/model.hpp"
 #include "alula/kernel/solver/dof_map.hpp"
+#include "alula/kernel/solver/parallel_choice.hpp"
 
 namespace alula::kernel {
 
@@ -46,6 +49,10 @@ struct AssemblyStats {
   long residual_evaluations = 0;
   long jacobian_evaluations = 0;
 };
+
+// Estimated work of one Jacobian pass over the blocks that may run in parallel (local
+// Jacobian entries, rows x columns, summed): what decides whether a team can pay at all.
+long concurrent_assembly_work(const Model& m);
 
 class Assembler {
  public:
@@ -77,6 +84,14 @@ class Assembler {
   // constraint 'c1'".
   std::string describe_dof(alula_index i) const;
   const AssemblyStats& stats() const { return stats_; }
+  void set_parallel_mode(ParallelChoice::Mode m) {
+    residual_choice_.set_mode(m);
+    jacobian_choice_.set_mode(m);
+  }
+  // Passes run in parallel, residual and Jacobian (summary.json statistics).
+  long parallel_passes() const {
+    return residual_choice_.parallel_passes() + jacobian_choice_.parallel_passes();
+  }
 
  private:
   struct Block {
@@ -101,7 +116,7 @@ class Assembler {
   // work(block) for every block: the concurrent ones in parallel, then the others.
   // The first exception (in block order among the parallel ones) is rethrown.
   template <class Work>
-  void for_each_block(Work&& work);
+  void for_each_block(ParallelChoice& choice, Work&& work);
   void block_residual(Block& b, const State& s, const EvalContext& ctx);
   void block_jacobian(Block& b, const State& s, const EvalContext& ctx, double alpha,
                       double beta);
@@ -127,6 +142,7 @@ class Assembler {
   };
   std::vector<NodeSlots> node_slots_;
   AssemblyStats stats_;
+  ParallelChoice residual_choice_, jacobian_choice_;
 };
 
 }  // namespace alula::kernel

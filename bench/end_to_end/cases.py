@@ -103,10 +103,20 @@ def sze31_accuracy(p, summary, root, quick):
 
 
 def _against_recorded(finals, recorded):
-    """Relative differences of final values from the figures docs/validation records."""
+    """Relative differences of final values from the figures docs/validation/README.md
+    records for the same mesh (rounded there to 4-5 digits: a difference below about
+    1e-4 is the rounding)."""
     if recorded is None:
         return {}
-    return {f"{k}_vs_recorded": (finals[k] - v) / abs(v) for k, v in recorded.items()}
+    d = {f"{k}_vs_recorded": (finals[k] - v) / abs(v) for k, v in recorded.items()}
+    d["largest_change_vs_recorded"] = max(abs(v) for v in d.values())
+    return d
+
+
+def _with_record(r):
+    if "largest_change_vs_recorded" in r:
+        r["summary"] += f"; finals within {r['largest_change_vs_recorded']:.1e} of the record"
+    return r
 
 
 def sze33_accuracy(p, summary, root, quick, recorded=None):
@@ -123,7 +133,7 @@ def sze33_accuracy(p, summary, root, quick, recorded=None):
     r = {"summary": f"W_A {A[-1]:.4f}, W_B {B[-1]:.4f} at P/Pmax = {L[-1]:g}", **finals,
          "checks": checks, "pass": all(checks.values())}
     r.update(_against_recorded(finals, recorded))
-    return r
+    return _with_record(r)
 
 
 def sze35_accuracy(p, summary, root, quick, recorded=None):
@@ -142,7 +152,7 @@ def sze35_accuracy(p, summary, root, quick, recorded=None):
          **finals, "u_C_back_out_fraction": back_out, "limit_u_C_back_out_fraction": 0.05,
          "checks": checks, "pass": all(checks.values())}
     r.update(_against_recorded(finals, recorded))
-    return r
+    return _with_record(r)
 
 
 def sze36_accuracy(p, summary, root, quick, recorded=None):
@@ -165,7 +175,7 @@ def sze36_accuracy(p, summary, root, quick, recorded=None):
          **finals, "snap_lambda": at, "limit_snap_lambda": [0.13, 0.22],
          "checks": checks, "pass": all(checks.values())}
     r.update(_against_recorded(finals, recorded))
-    return r
+    return _with_record(r)
 
 
 def energy_balance(W, K, U):

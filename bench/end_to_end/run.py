@@ -29,6 +29,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 import cases as cases_module  # noqa: E402
 
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -219,6 +220,9 @@ def counts_of(summary):
     c["threads"] = summary.get("threads")
     c["threads_source"] = summary.get("threads_source")
     c["status"] = summary.get("status")
+    if summary.get("status") != "ok":
+        c["reason"] = summary.get("reason")
+        c["where"] = summary.get("where")
     return c
 
 

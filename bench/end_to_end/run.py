@@ -324,6 +324,17 @@ def table(results):
         others = "; ".join(
             f"{t}: {_fmt(v['median_cpu_s'])} s ({_fmt(v['median_wall_s'])} s)"
             for t, v in th.items() if t != "1" and v["median_cpu_s"] is not None) or "-"
+        failed = []
+        for t, v in th.items():  # a failed run must show, not vanish into a median
+            if v["runs_ok"] < len(v["runs"]):
+                bad = [x for x in v["runs"]
+                       if x["exit_code"] != 0 or x["counts"].get("status") != "ok"][-1]
+                why = ("timed out" if bad.get("timed_out") else
+                       bad["counts"].get("reason") or f"exit {bad['exit_code']}")
+                failed.append(f"threads {t}: {len(v['runs']) - v['runs_ok']} of "
+                              f"{len(v['runs'])} runs FAILED ({why})")
+        if failed:
+            others = (others if others != "-" else "") + " " + "; ".join(failed)
         ref = one or next(iter(th.values()), None)
         c = ref["counts"] if ref else {}
         steps = c.get("load_steps", c.get("steps"))

@@ -31,27 +31,13 @@
 #include "shell_inertia.hpp"
 #include "shell_material.hpp"
 #include "shell_strain.hpp"
+#include "shell_variation.hpp"
 
 namespace shell4 {
 
 namespace {
 
 using alula::ad::Dual;
-// Outer dual width of the Jacobian, a divisor of the 12 rotation columns. Measured
-// (bench_shell4, one element, eas_ans, inner duals over 12 directions): 3: 0.50 ms,
-// 4: 0.40, 6: 0.40, 12: 0.76; wider nested duals lose more to memory traffic than they
-// save in passes.
-constexpr int kChunk = 4;
-
-// Dual seeds of a spatial virtual rotation: d R = [e_k x] R in direction `dir`.
-template <class D, class S>
-void seed_rotation(Eigen::Matrix<D, 3, 3>& Rd, const M3<S>& R, int k, int dir,
-                   const S& scale) {
-  for (int m = 0; m < 3; ++m) {
-    const V3<S> d = V3<S>::Unit(k).cross(R.col(m));
-    for (int i = 0; i < 3; ++i) Rd(i, m).grad[dir] = scale * d[i];
-  }
-}
 
 class Shell4 {
  public:
@@ -152,8 +138,11 @@ class Shell4 {
       throw alula::Error(e.what());
     }
     for (std::size_t n = 0; n < 4; ++n) A_[n] = R0_[n].transpose() * geo_.t;
-    for (const PointData& q : geo_.gauss)
-      for (std::size_t n = 0; n < 4; ++n) load_area_[n] += q.N[n] * q.det_J;
+    for (std::size_t q = 0; q < 4; ++q) {
+      const PointData& p = geo_.gauss[q];
+      for (std::size_t n = 0; n < 4; ++n) load_area_[n] += p.N[n] * p.det_J;
+      eas_[q] = eas_rows(geo_, p);
+    }
     // A flat facet with a constant frame represents a warped quad less well; say so.
     if (geo_.warp > 0.05)
       host.warn("element is strongly warped: a node lies " +
@@ -180,10 +169,7 @@ class Shell4 {
   void residual(const alula::Eval& e, std::span<double> f) const {
     const auto [x, R] = pose(e);
     const double* alpha = form_.eas ? e.q.data() : nullptr;
-    if (form_.eas)
-      internal_forces<24 + kEasParameters>(x, R, alpha, f.data());
-    else
-      internal_forces<24>(x, R, alpha, f.data());
+    internal_forces(x, R, alpha, f.data());
     if (has_mass_) inertia_forces<double>(e.nodes, f.data());
     if (load_.squaredNorm() > 0.0) {
       const double scale = host_.drive(load_drive_, e.t, e.lambda).value;
@@ -285,127 +271,82 @@ class Shell4 {
                                                  form_.eas ? e.q.data() : nullptr);
   }
 
-  // The strains at the Gauss points as duals over K inner directions: 6 per node
-  // (position, spatial virtual rotation), then the EAS parameters if K > 24. The
-  // positions and the rotations are seeded in duals over their own 12 directions, so
-  // everything that depends on one kind alone (the orientation field, the triads, the
-  // curvatures; y,a) carries 12 entries, widened to K where they meet
-  // (shell_strain.hpp). With alpha null the EAS strains are left out.
-  template <int K, class S>
-  std::array<Strain<Dual<K, S>>, 4> strain_duals(const std::array<V3<S>, 4>& x,
-                                                 const std::array<M3<S>, 4>& R,
-                                                 const S* alpha) const {
-    using SX = Dual<K, S>;
-    using SN = Dual<kNodalDirections, S>;  // positions or rotations alone
-    std::array<V3<SN>, 4> xd;
-    std::array<M3<SN>, 4> Rd;
-    for (std::size_t n = 0; n < 4; ++n) {
-      const int c = 3 * static_cast<int>(n);
-      for (int i = 0; i < 3; ++i) {
-        xd[n][i] = SN(x[n][i]);
-        xd[n][i].grad[c + i] = S(1.0);
-        for (int j = 0; j < 3; ++j) Rd[n](i, j) = SN(R[n](i, j));
-      }
-      for (int k = 0; k < 3; ++k) seed_rotation(Rd[n], R[n], k, c + k, S(1.0));
-    }
-    std::array<SX, kEasParameters> a{};
-    if constexpr (K > kNodeDirections)
-      if (alpha != nullptr)
-        for (int k = 0; k < kEasParameters; ++k) {
-          a[static_cast<std::size_t>(k)] = SX(alpha[k]);
-          a[static_cast<std::size_t>(k)].grad[kNodeDirections + k] = S(1.0);
-        }
-    const OrientationField<SN> field = orientation_field(Rd, A_);
-    return gauss_strains<SN, SN, SX>(
-        geo_, form_, xd, field,
-        K > kNodeDirections && alpha != nullptr ? a.data() : nullptr);
-  }
-
-  // ADDS the gradient of W (24 node rows, then the EAS rows) into out.
-  template <int K>
+  // ADDS the internal forces sum_gp det J B^T sigma (24 node rows, then the EAS rows
+  // if alpha is given) into out.
   void internal_forces(const std::array<V3<double>, 4>& x,
                        const std::array<M3<double>, 4>& R, const double* alpha,
                        double* out) const {
-    const auto e = strain_duals<K, double>(x, R, alpha);
-    for (std::size_t q = 0; q < 4; ++q) {
-      Strain<double> ev;
-      for (int i = 0; i < 12; ++i) ev[i] = e[q][i].val;
-      const Strain<double> sigma = law_->resultants(ev);
-      const double w = geo_.gauss[q].det_J;
-      for (int c = 0; c < K; ++c) {
-        double acc = 0.0;
-        for (int i = 0; i < 12; ++i) acc += e[q][i].grad[c] * sigma[i];
-        out[c] += w * acc;
-      }
+    ElementState<double> s;
+    element_state<double>(geo_, form_, x, R, A_, alpha, eas_, s);
+    std::array<Strain<double>, 4> sigma;
+    for (std::size_t q = 0; q < 4; ++q)
+      sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
+    add_node_forces<double>(geo_, form_, s, sigma, out);
+    if (alpha != nullptr) {
+      Eigen::Map<Eigen::Matrix<double, kEasParameters, 1>> fa(out + kNodeDirections);
+      for (std::size_t q = 0; q < 4; ++q) fa.noalias() += eas_[q].transpose() * sigma[q];
     }
   }
 
   // alpha dF/dy of the internal forces F = sum_gp w B^T sigma, B = de/dq:
   //   dF/dq = sum_gp w B^T D B  +  sum_gp w (dB/dq)^T sigma  (material + geometric).
-  // The material part takes one first-order pass. The strains are affine in the
-  // positions and the EAS parameters at fixed rotations, so the geometric part has no
-  // position-position or EAS entries, and its rotation-position block is the transpose
-  // of the position-rotation one (mixed partials of e(x, exp(theta) R) commute). Only
-  // its 12 rotation columns need the nested dual, kChunk at a time, over the 24 node
-  // directions with sigma held fixed (inside, the rotation-only quantities carry 12
-  // inner directions, Dual<12, Dual<kChunk>>); the rotation-rotation block keeps the
-  // non-symmetry of spatial increments away from equilibrium.
+  // The material part comes from B in double (shell_variation.hpp). The strains are
+  // affine in the positions and the EAS parameters at fixed rotations, so the geometric
+  // part has no position-position or EAS entries, and its rotation-position block is
+  // the transpose of the position-rotation one (mixed partials of e(x, exp(theta) R)
+  // commute). Its 12 rotation columns are the derivative of B^T sigma (sigma held
+  // fixed) along R -> exp(theta) R: the same hand-written B evaluated once in a dual
+  // over the 12 nodal rotations. The rotation-rotation block keeps the non-symmetry of
+  // spatial increments away from equilibrium.
   template <int K>
   void stiffness(const alula::Eval& e, double alpha,
                  const alula::JacobianWriter& jw) const {
     const auto [x, R] = pose(e);
-    const double* q_eas = K > 24 ? e.q.data() : nullptr;
+    const double* q_eas = K > kNodeDirections ? e.q.data() : nullptr;
     Eigen::Matrix<double, K, K> Kt = Eigen::Matrix<double, K, K>::Zero();
     std::array<Strain<double>, 4> sigma;
     {
-      const auto eg = strain_duals<K, double>(x, R, q_eas);
+      StrainVariations<double> s;
+      strain_variations<double>(geo_, form_, x, R, A_, q_eas, eas_, s);
       Eigen::Matrix<double, 12, K> B;
       for (std::size_t q = 0; q < 4; ++q) {
-        Strain<double> ev;
-        for (int i = 0; i < 12; ++i) {
-          ev[i] = eg[q][i].val;
-          B.row(i) = eg[q][i].grad.transpose();
-        }
-        sigma[q] = law_->resultants(ev);
-        const Mat12 D = law_->tangent(ev);
-        Kt.noalias() += geo_.gauss[q].det_J * (B.transpose() * (D * B));
+        B.template leftCols<kNodeDirections>() = s.B[q];
+        if constexpr (K > kNodeDirections) B.template rightCols<kEasParameters>() = eas_[q];
+        sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
+        const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
+        const Eigen::Matrix<double, 12, K> DB = D * B;
+        Kt.noalias() += B.transpose() * DB;
       }
     }
-    using S = Dual<kChunk>;
+    using S = Dual<kNodalDirections>;
     std::array<V3<S>, 4> xs;
     std::array<M3<S>, 4> Rs;
-    for (std::size_t n = 0; n < 4; ++n)
+    for (std::size_t n = 0; n < 4; ++n) {
+      const int c = 3 * static_cast<int>(n);
       for (int i = 0; i < 3; ++i) {
         xs[n][i] = S(x[n][i]);
-        for (int j = 0; j < 3; ++j) Rs[n](i, j) = S(R[n](i, j));
+        for (int m = 0; m < 3; ++m) Rs[n](i, m) = S(R[n](i, m));
       }
-    static_assert(12 % kChunk == 0, "rotation columns come in whole chunks");
-    for (int r0 = 0; r0 < 12; r0 += kChunk) {
-      for (int j = 0; j < kChunk; ++j) {
-        const auto n = static_cast<std::size_t>((r0 + j) / 3);
-        const int k = (r0 + j) % 3;
+      for (int k = 0; k < 3; ++k)
         for (int m = 0; m < 3; ++m) {
           const Vec3 d = Vec3::Unit(k).cross(R[n].col(m));
-          for (int i = 0; i < 3; ++i) Rs[n](i, m).grad[j] = d[i];
+          for (int i = 0; i < 3; ++i) Rs[n](i, m).grad[c + k] = d[i];
         }
+    }
+    ElementState<S> sd;
+    element_state<S>(geo_, form_, xs, Rs, A_, nullptr, eas_, sd);
+    std::array<S, kNodeDirections> Fd{};
+    add_node_forces<S>(geo_, form_, sd, sigma, Fd.data());
+    // G(c, j) = d F_c / d theta_j with sigma held fixed.
+    Eigen::Matrix<double, kNodeDirections, kNodalDirections> G;
+    for (int c = 0; c < kNodeDirections; ++c)
+      G.row(c) = Fd[static_cast<std::size_t>(c)].grad.transpose();
+    for (int j = 0; j < kNodalDirections; ++j) {
+      const int col = 6 * (j / 3) + kRotationOffset + j % 3;
+      for (int c = 0; c < kNodeDirections; ++c) {
+        Kt(c, col) += G(c, j);
+        if (c % 6 < 3) Kt(col, c) += G(c, j);  // rotation row, position column
       }
-      const auto eg = strain_duals<24, S>(xs, Rs, nullptr);
-      for (int j = 0; j < kChunk; ++j) {
-        const int col = 6 * ((r0 + j) / 3) + 3 + (r0 + j) % 3;
-        for (int c = 0; c < 24; ++c) {
-          double g = 0.0;
-          for (std::size_t q = 0; q < 4; ++q) {
-            double acc = 0.0;
-            for (int i = 0; i < 12; ++i) acc += eg[q][i].grad[c].grad[j] * sigma[q][i];
-            g += geo_.gauss[q].det_J * acc;
-          }
-          Kt(c, col) += g;
-          if (c % 6 < 3) Kt(col, c) += g;  // rotation row, position column
-        }
-      }
-      for (std::size_t n = 0; n < 4; ++n)
-        for (int i = 0; i < 3; ++i)
-          for (int m = 0; m < 3; ++m) Rs[n](i, m).grad.setZero();
     }
     // Rows: node rows (6 per node, same as the ABI) then the EAS rows at 24; columns:
     // 12 per node in the ABI (x, theta, v, w), the internal unknowns at 48.
@@ -459,6 +400,7 @@ class Shell4 {
   std::array<Mat3, 4> R0_{};
   std::array<Mat3, 4> A_{};  // R_0n^T t
   ElementGeometry geo_;
+  std::array<EasRows, 4> eas_{};  // de/d alpha at the Gauss points
   Formulation form_;
   std::shared_ptr<const ShellLaw> law_;  // shell_material.hpp
   double h_ = 0.0;

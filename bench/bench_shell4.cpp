@@ -1,5 +1,6 @@
-// Cost of one shell4 element through the C boundary: residual and Jacobian (nested
-// forward-mode AD), with and without the EAS internal unknowns, at a deformed state.
+// Cost of one shell4 element through the C boundary: residual (hand-written strain
+// variations, forces in reverse) and Jacobian (material part from B, geometric part from
+// one Dual<12> pass), with and without the EAS internal unknowns, at a deformed state.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -3,7 +3,10 @@
 // README.md derives what the seed leaves open; this file wires the pieces:
 //   shell_geometry   reference geometry, shape functions, element frame
 //   orientation_field  nodal triads, their polar mean, relative rotation vectors
-//   shell_strain     Biot-like strains, ANS transverse shear, EAS modes
+//   shell_strain     Biot-like strains, ANS transverse shear, EAS modes (as formulas
+//                    of the scalar: energy, outputs, and the tests' reference)
+//   shell_variation  the same strains with B = de/dq by hand, and the forces B^T sigma
+//                    in reverse
 //   shell_material   constitutive law interface (ShellLaw) and the linear laws
 //                    (seed eq. 16, general 12x12)
 //   shell_inertia    lumped (the seed's scheme) or consistent inertia
@@ -11,13 +14,10 @@
 // Residual. The internal forces are the gradient of the strain energy
 //   W = sum_gp det J_gp W_law(e_gp)        (1/2 e^T D e for the linear laws)
 // with respect to the nodal positions, the spatial virtual rotations of the nodes and
-// the EAS parameters, computed exactly by forward-mode AD: the strains are a Dual<K>
-// over the 24 + 8 virtual directions, but most of the work is in quantities of the
-// rotations alone (orientation field, triads, curvatures) or of the positions alone
-// (y,a), which carry duals over their own 12 directions (strain_duals(),
-// shell_strain.hpp). The Jacobian is its exact derivative: the material part from the
-// same first-order pass, the geometric part from an outer Dual<4> over the rotation
-// columns only (see stiffness()); consistent with the residual to rounding.
+// the EAS parameters: F = sum_gp det J B^T sigma, formed in reverse in double
+// (shell_variation.hpp). The Jacobian is its exact derivative: the material part from
+// B in double, the geometric part from one Dual<12> pass of the reverse forces over the
+// rotation columns (see stiffness()); consistent with the residual to rounding.
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
@@ -46,7 +46,7 @@ class Shell4 {
       "interpolated relative rotations about the polar mean of the nodal triads, EAS "
       "membrane/bending modes and ANS transverse shear, isotropic (seed eq. 16) or "
       "general 12x12 law, lumped (seed scheme) or consistent inertia; exact Jacobian "
-      "by nested forward-mode AD.";
+      "by hand-written strain variations and one forward-mode dual pass.";
   // Rigid invariance and objectivity hold without a surface load, balance also needs
   // no inertia; info() declares them per instance.
   static constexpr uint32_t flags = ALULA_FLAG_CONTINUUM;
@@ -311,11 +311,12 @@ class Shell4 {
       Eigen::Matrix<double, 12, K> B;
       for (std::size_t q = 0; q < 4; ++q) {
         B.template leftCols<kNodeDirections>() = s.B[q];
-        if constexpr (K > kNodeDirections) B.template rightCols<kEasParameters>() = eas_[q];
+        if constexpr (K > kNodeDirections)
+          B.template rightCols<kEasParameters>() = eas_[q];
         sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
         const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
-        const Eigen::Matrix<double, 12, K> DB = D * B;
-        Kt.noalias() += B.transpose() * DB;
+        const Eigen::Matrix<double, 12, K> DB = D.lazyProduct(B);
+        Kt.noalias() += B.transpose().lazyProduct(DB);
       }
     }
     using S = Dual<kNodalDirections>;

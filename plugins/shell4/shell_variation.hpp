@@ -7,7 +7,8 @@
 // apart (eas_rows()).
 //
 // Orientation field (orientation_field.hpp), T_n = R_n A_n, M = 1/4 sum T_n = U P:
-//   polar factor  dU = [omega x] U, omega = U (tr(P) I - P)^{-1} 1/4 sum_n C_n U^T theta_n
+//   polar factor  dU = [omega x] U, omega = U (tr(P) I - P)^{-1} 1/4 sum_n C_n U^T
+//   theta_n
 //                 with Q_n = U^T T_n and C_n = tr(Q_n) I - Q_n, from the symmetry of
 //                 P = U^T M (skew(U^T dM) = [((tr P) I - P) U^T omega x] for symmetric P,
 //                 and axial([a x] Q + Q^T [a x]) = (tr(Q) I - Q) a);
@@ -298,7 +299,8 @@ void element_state(const ElementGeometry& g, const Formulation& form,
     point_state<S>(p, x, s.field.f, true, k);
     Eigen::Matrix<S, 3, 2> e_nat;
     for (int a = 0; a < 2; ++a)
-      for (int j = 0; j < 3; ++j) e_nat(j, a) = k.T.col(j).dot(k.y.col(a)) - p.ref_nat(j, a);
+      for (int j = 0; j < 3; ++j)
+        e_nat(j, a) = k.T.col(j).dot(k.y.col(a)) - p.ref_nat(j, a);
     if (form.ans) {
       e_nat(2, 0) = 0.5 * (1.0 - p.eta) * gt[0] + 0.5 * (1.0 + p.eta) * gt[1];
       e_nat(2, 1) = 0.5 * (1.0 - p.xi) * gt[2] + 0.5 * (1.0 + p.xi) * gt[3];
@@ -349,8 +351,7 @@ void add_node_forces(const ElementGeometry& g, const Formulation& form,
         gphi.noalias() -=
             alula::so3::d_tangent(V3<S>(-k.phi), V3<S>(k.phi_s.col(c))).transpose() * lc;
         const V3<S> gs = k.Gamma * lc;
-        for (std::size_t n = 0; n < 4; ++n)
-          gn[n] += p.dN_ds(static_cast<int>(n), c) * gs;
+        for (std::size_t n = 0; n < 4; ++n) gn[n] += p.dN_ds(static_cast<int>(n), c) * gs;
       }
     for (std::size_t n = 0; n < 4; ++n) gn[n] += p.N[n] * gphi;
   };
@@ -359,9 +360,11 @@ void add_node_forces(const ElementGeometry& g, const Formulation& form,
   for (std::size_t q = 0; q < 4; ++q) {
     const PointData& p = g.gauss[q];
     const Strain<double>& sg = sigma[q];
-    Eigen::Matrix<double, 3, 2> lambda;  // lambda(j, a) = sum_k J_inv(a, k) sigma_eps(j, k)
+    Eigen::Matrix<double, 3, 2>
+        lambda;  // lambda(j, a) = sum_k J_inv(a, k) sigma_eps(j, k)
     for (int a = 0; a < 2; ++a)
-      for (int j = 0; j < 3; ++j) lambda(j, a) = p.J_inv(a, 0) * sg[j] + p.J_inv(a, 1) * sg[3 + j];
+      for (int j = 0; j < 3; ++j)
+        lambda(j, a) = p.J_inv(a, 0) * sg[j] + p.J_inv(a, 1) * sg[3 + j];
     if (form.ans) {
       lt[0] += 0.5 * (1.0 - p.eta) * lambda(2, 0);
       lt[1] += 0.5 * (1.0 + p.eta) * lambda(2, 0);

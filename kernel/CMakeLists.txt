@@ -20,6 +20,10 @@ target_link_libraries(alula_kernel
           SuiteSparse::KLU ${CMAKE_DL_LIBS} Threads::Threads
   PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(alula_kernel PRIVATE ${ALULA_WARNINGS})
+# Spectra (Debian libspectra-dev, header-only): the sparse eigen solver's shift-invert
+# Lanczos and Arnoldi iterations (src/analysis/sparse_eigen.cpp).
+find_package(Spectra 1.0 REQUIRED)
+target_link_libraries(alula_kernel PRIVATE Spectra::Spectra)
 
 add_executable(alula app/main.cpp)
 target_link_libraries(alula PRIVATE alula_kernel CLI11::CLI11)

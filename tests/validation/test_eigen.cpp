@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "run_alula.hpp"
@@ -224,4 +226,108 @@ TEST(Eigen, BecksColumnBelowFlutterMatchesTheFrequencyEquation) {
   ASSERT_EQ(W0.size(), 2u);
   EXPECT_NEAR(W0[0], 1.875104068711961 * 1.875104068711961, 1e-9);
   EXPECT_NEAR(W0[1], 4.694091132974175 * 4.694091132974175, 1e-9);
+}
+
+namespace {
+
+struct Eigen2 {
+  nlohmann::json dense, sparse;
+  std::map<std::string, std::vector<double>> dense_probes, sparse_probes;
+};
+
+// The same config by both solvers (`method` set on the command line).
+Eigen2 both_methods(const std::string& config, const std::string& name,
+                    const std::string& extra) {
+  Eigen2 e;
+  for (const char* m : {"dense", "sparse"}) {
+    const fs::path out = scratch_dir("eigen") / (name + "_" + m);
+    const RunResult r = run_alula("run " + config_path(config) + " -o " + out.string() +
+                                  " --set /analysis/method=" + m + " " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json s = read_summary(out);
+    EXPECT_EQ(s["status"], "ok") << s.value("reason", "");
+    (m[0] == 'd' ? e.dense : e.sparse) = s["eigen"];
+    (m[0] == 'd' ? e.dense_probes : e.sparse_probes) = read_probes(out);
+  }
+  return e;
+}
+
+// Both solvers solve the same reduced problem K u = omega^2 M u: the dense one every
+// eigenpair to rounding, the sparse one the modes nearest the shift with Ritz residuals
+// below 1e-10 of |nu| (sparse_eigen.cpp). Measured: at most 8e-11 relative on these
+// cases; 1e-8 is the brief's bound and leaves two decades. The solver choice
+// (symmetric / general) must be the same too.
+void expect_same_frequencies(const Eigen2& e, const std::string& what) {
+  EXPECT_EQ(e.dense["method"], "dense");
+  EXPECT_EQ(e.sparse["method"], "sparse");
+  EXPECT_EQ(e.dense["solver"], e.sparse["solver"]) << what;
+  const auto& fd = e.dense["frequencies_hz"];
+  const auto& fs = e.sparse["frequencies_hz"];
+  ASSERT_EQ(fd.size(), fs.size()) << what;
+  for (std::size_t k = 0; k < fd.size(); ++k)
+    EXPECT_NEAR(fs[k].get<double>() / fd[k].get<double>(), 1.0, 1e-8)
+        << what << ", mode " << k + 1;
+}
+
+// The mode shapes recovered through each solver's condensations: each probe column,
+// per mode, the same up to the sign of the mode (both are scaled to a largest node
+// displacement of a tenth of the model size). Entries below 1e-3 of the column's
+// largest are rounding-level and left out; 1e-6 relative: the eigenvectors' error is
+// about the Ritz residual over the gap to the next eigenvalue, ~1e-9 here.
+void expect_same_shapes(const Eigen2& e, const std::string& probe) {
+  const auto& d = e.dense_probes.at(probe);
+  const auto& s = e.sparse_probes.at(probe);
+  ASSERT_EQ(d.size(), s.size());
+  double largest = 0.0;
+  for (double v : d) largest = std::max(largest, std::abs(v));
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (std::abs(d[k]) <= 1e-3 * largest) continue;
+    EXPECT_NEAR(std::abs(s[k]) / std::abs(d[k]), 1.0, 1e-6)
+        << probe << ", mode " << k + 1;
+  }
+}
+
+}  // namespace
+
+// The sparse shift-invert solver on the cases of the dense one: the seed's cantilever
+// (symmetric), the axially loaded strip in tension and compression (prestressed,
+// symmetric tangent) and Beck's column below and above flutter (non-symmetric: the
+// Arnoldi path; above flutter a complex pair).
+TEST(Eigen, SparseShiftInvertGivesTheDenseFrequencies) {
+  const Eigen2 c = both_methods("eigen/cantilever_8x1.json", "m_cantilever", "");
+  expect_same_frequencies(c, "cantilever");
+  for (const char* comp : {"tip_y", "tip_z"}) expect_same_shapes(c, comp);
+  const Eigen2 t = both_methods("eigen/prestressed_strip_32x1.json", "m_tension",
+                                "--set /constants/ratio=1");
+  expect_same_frequencies(t, "strip in tension");
+  expect_same_shapes(t, "mid_z");
+  const Eigen2 k = both_methods("eigen/prestressed_strip_32x1.json", "m_compression",
+                                "--set /constants/ratio=-0.5");
+  expect_same_frequencies(k, "strip in compression");
+  const Eigen2 b = both_methods("eigen/beck_column_32x1.json", "m_beck", "");
+  expect_same_frequencies(b, "Beck's column at P_f / 2");
+  EXPECT_EQ(b.sparse["solver"], "general");
+  expect_same_shapes(b, "tip_z");
+  const Eigen2 f = both_methods("eigen/beck_column_32x1.json", "m_flutter",
+                                "--set /constants/ratio=1.05");
+  expect_same_frequencies(f, "Beck's column at 1.05 P_f");
+  // The complex pair's |Im omega^2| / |omega^2| (0.363): the same eigenvalues.
+  EXPECT_NEAR(f.sparse["largest_imaginary_part"].get<double>() /
+                  f.dense["largest_imaginary_part"].get<double>(),
+              1.0, 1e-8);
+}
+
+// The demonstration's path on a coarse mesh (configs/sze2004/sze36_40x40_modes.json on
+// 12x12, 2305 unknowns, within the dense solver's reach): the pinched cylinder's modes
+// about its equilibrium at 0.15 P_max, below the snap-through, by both solvers. Here the
+// tangent is symmetric (dead load), 1152 EAS unknowns are condensed and the symmetry
+// planes and diaphragms eliminated. Tolerance: expect_same_frequencies.
+TEST(Eigen, PinchedCylinderModesNearTheSnapThroughSparseMatchesDense) {
+  const std::string mesh12 =
+      "--set /constants/n=12 --set /contributions/1/node=cyl.12.12 "
+      "--set /output/probes/0/node=cyl.12.12 --set /output/probes/1/node=cyl.12.0";
+  const Eigen2 e = both_methods("sze2004/sze36_40x40_modes.json", "m_sze36", mesh12);
+  expect_same_frequencies(e, "Sze 3.6 12x12 at 0.15 P_max");
+  EXPECT_EQ(e.sparse["about"], "static");
+  EXPECT_EQ(e.sparse["frequencies_hz"].size(), 6u);
 }

@@ -95,6 +95,7 @@ set(ALULA_CONFIGS_RUN_BY_TESTS
   beams.cantilever_eigen beams.cantilever_linear beams.cantilever_torsion beams.rigid_spin
   # test_eigen.cpp
   eigen.beck_column_32x1 eigen.cantilever_8x1 eigen.cantilever_8x1_free_vibration
+  eigen.cantilever_8x1_jointed
   eigen.prestressed_strip_32x1 sze2004.sze36_40x40_modes
   # test_flap_plate.cpp, test_flap_plate_full.cpp
   flap_plate.case4_5hz flap_plate.case4_30hz flap_plate.case4_5hz_16x6

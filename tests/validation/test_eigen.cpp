@@ -297,6 +297,18 @@ TEST(Eigen, SparseShiftInvertGivesTheDenseFrequencies) {
   const Eigen2 c = both_methods("eigen/cantilever_8x1.json", "m_cantilever", "");
   expect_same_frequencies(c, "cantilever");
   for (const char* comp : {"tip_y", "tip_z"}) expect_same_shapes(c, comp);
+  // In two halves joined rigidly: each joint row couples two nodes' unknowns, a block
+  // with a null space (the clamps' blocks have none). The same cantilever: its
+  // frequencies are the one-piece model's (the halves' lumped bodies at the joined
+  // nodes add up to the merged node's), to the solvers' 1e-8.
+  const Eigen2 j = both_methods("eigen/cantilever_8x1_jointed.json", "m_jointed", "");
+  expect_same_frequencies(j, "jointed cantilever");
+  for (std::size_t k = 0; k < c.dense["frequencies_hz"].size(); ++k)
+    EXPECT_NEAR(j.sparse["frequencies_hz"][k].get<double>() /
+                    c.dense["frequencies_hz"][k].get<double>(),
+                1.0, 1e-8)
+        << "jointed against one piece, mode " << k + 1;
+  for (const char* comp : {"tip_y", "tip_z"}) expect_same_shapes(j, comp);
   const Eigen2 t = both_methods("eigen/prestressed_strip_32x1.json", "m_tension",
                                 "--set /constants/ratio=1");
   expect_same_frequencies(t, "strip in tension");
@@ -321,13 +333,40 @@ TEST(Eigen, SparseShiftInvertGivesTheDenseFrequencies) {
 // 12x12, 2305 unknowns, within the dense solver's reach): the pinched cylinder's modes
 // about its equilibrium at 0.15 P_max, below the snap-through, by both solvers. Here the
 // tangent is symmetric (dead load), 1152 EAS unknowns are condensed and the symmetry
-// planes and diaphragms eliminated. Tolerance: expect_same_frequencies.
+// planes and diaphragms eliminated. Five load steps instead of the config's 15, for
+// time: the same equilibrium (its frequencies agree to 4e-12). Tolerance:
+// expect_same_frequencies.
 TEST(Eigen, PinchedCylinderModesNearTheSnapThroughSparseMatchesDense) {
   const std::string mesh12 =
       "--set /constants/n=12 --set /contributions/1/node=cyl.12.12 "
-      "--set /output/probes/0/node=cyl.12.12 --set /output/probes/1/node=cyl.12.0";
+      "--set /output/probes/0/node=cyl.12.12 --set /output/probes/1/node=cyl.12.0 "
+      "--set /analysis/steps=5";
   const Eigen2 e = both_methods("sze2004/sze36_40x40_modes.json", "m_sze36", mesh12);
   expect_same_frequencies(e, "Sze 3.6 12x12 at 0.15 P_max");
   EXPECT_EQ(e.sparse["about"], "static");
   EXPECT_EQ(e.sparse["frequencies_hz"].size(), 6u);
+}
+
+// method auto: the dense solver up to 6000 unknowns (every case above), the sparse one
+// above; method dense refuses a model beyond its limit (the 40x40 cylinder, 23333
+// unknowns) with a message that names the way out. About the reference, two modes: a
+// few seconds.
+TEST(Eigen, AutoMethodTakesTheSparseSolverBeyondTheDenseLimit) {
+  const std::string cfg = config_path("sze2004/sze36_40x40_modes.json");
+  const std::string ref = " --set /analysis/about=reference --set /analysis/modes=2";
+  const fs::path a = scratch_dir("eigen") / "auto_40x40";
+  ASSERT_EQ(
+      run_alula("run " + cfg + " -o " + a.string() + ref + " --set /analysis/method=auto")
+          .exit_code,
+      0);
+  const nlohmann::json sa = read_summary(a);
+  EXPECT_EQ(sa["status"], "ok");
+  EXPECT_EQ(sa["eigen"]["method"], "sparse");
+  EXPECT_EQ(sa["statistics"]["unknowns"], 23333);
+  const fs::path d = scratch_dir("eigen") / "dense_40x40";
+  run_alula("run " + cfg + " -o " + d.string() + ref + " --set /analysis/method=dense");
+  const nlohmann::json sd = read_summary(d);
+  EXPECT_EQ(sd["status"], "failed");
+  EXPECT_NE(sd.value("reason", "").find("set method sparse or auto"), std::string::npos)
+      << sd.value("reason", "");
 }

@@ -18,14 +18,19 @@ constexpr Eigen::Index kDenseBlock = 600;
 
 using SpMat = Eigen::SparseMatrix<double>;
 
-// B's rows and columns `idx`.
+// B's rows and columns `idx` (ascending, a block of column_blocks: no entry of these
+// columns lies outside it), gathered column by column.
 SpMat sub(const SpMat& B, const std::vector<Eigen::Index>& idx) {
-  SpMat S(B.rows(), static_cast<Eigen::Index>(idx.size()));
   std::vector<Eigen::Triplet<double>> t;
   for (std::size_t j = 0; j < idx.size(); ++j)
-    t.emplace_back(idx[j], static_cast<Eigen::Index>(j), 1.0);
+    for (SpMat::InnerIterator it(B, idx[j]); it; ++it) {
+      if (it.value() == 0.0) continue;
+      const auto i = std::lower_bound(idx.begin(), idx.end(), it.row()) - idx.begin();
+      t.emplace_back(i, static_cast<Eigen::Index>(j), it.value());
+    }
+  SpMat S(static_cast<Eigen::Index>(idx.size()), static_cast<Eigen::Index>(idx.size()));
   S.setFromTriplets(t.begin(), t.end());
-  return S.transpose() * B * S;
+  return S;
 }
 
 }  // namespace

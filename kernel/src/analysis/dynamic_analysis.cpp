@@ -35,6 +35,7 @@
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/aged_newton.hpp"
 #include "alula/kernel/solver/assembler.hpp"
+#include "alula/kernel/solver/ida_linear_solver.hpp"
 #include "alula/kernel/solver/initial_conditions.hpp"
 #include "alula/kernel/solver/quaternion.hpp"
 #include "alula/kernel/solver/state_io.hpp"
@@ -172,6 +173,7 @@ class DynamicSolver {
             {"events", events_.events_reached()},
             {"error_test_failures_after_events", netf_after_events_},
             {"newton_matrix_rcond", newton_matrix_rcond()},
+            {"linear_solver", linear_solver_statistics()},
             {"last_order", order},
             {"last_step", h},
             {"unknowns", A_.n()},
@@ -210,6 +212,11 @@ class DynamicSolver {
     IDAGetNumLinSolvSetups(ida_, &setups);
     if (setups == last_setups_) return;
     last_setups_ = setups;
+    if (const CondensedLU* lu = condensed_lu_of(ls_)) {  // the scaled S it factors
+      rcond_min_ = std::min(rcond_min_, lu->rcond());
+      rcond_max_ = std::max(rcond_max_, lu->rcond());
+      return;
+    }
     sun_klu_common* c = SUNLinSol_KLUGetCommon(ls_);
     sun_klu_symbolic* sym = SUNLinSol_KLUGetSymbolic(ls_);
     sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(ls_);
@@ -305,14 +312,39 @@ class DynamicSolver {
     J_ = SUNSparseMatrix(n, n, A_.nnz(), CSC_MAT, sun_);
     if (J_ == nullptr) throw KernelError("SUNSparseMatrix failed");
     copy_pattern();
-    ls_ = SUNLinSol_KLU(y_, J_, sun_);
-    if (ls_ == nullptr) throw KernelError("SUNLinSol_KLU failed");
+    ls_ = make_linear_solver();
+    if (ls_ == nullptr) throw KernelError("the linear solver's creation failed");
     check(IDASetLinearSolver(ida_, ls_, J_), "IDASetLinearSolver");
     check(IDASetJacFn(ida_, &DynamicSolver::jacobian), "IDASetJacFn");
     nls_ = make_aged_newton(y_, sun_, s_.jacobian_max_age);
     if (nls_ == nullptr) throw KernelError("SUNNonlinSol_Newton failed");
     check(IDASetNonlinearSolver(ida_, nls_), "IDASetNonlinearSolver");
     check(IDASetMaxNonlinIters(ida_, s_.max_newton_iterations), "IDASetMaxNonlinIters");
+  }
+
+  // analysis.linear_solver: SUNDIALS' KLU solver, or CondensedLU (ida_linear_solver.hpp).
+  SUNLinearSolver make_linear_solver() {
+    if (s_.linear_solver == LinearSolverChoice::Klu) return SUNLinSol_KLU(y_, J_, sun_);
+    CondensedLUOptions o;
+    o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
+    return make_condensed_linear_solver(sun_, A_.n(), A_.col_ptr(), A_.row_idx(),
+                                        o.condense
+                                            ? private_unknowns(m_, dofs_)
+                                            : std::vector<std::vector<alula_index>>{},
+                                        o);
+  }
+
+  nlohmann::json linear_solver_statistics() const {
+    nlohmann::json j = {{"kind", kLinearSolverNames[static_cast<int>(s_.linear_solver)]}};
+    if (const CondensedLU* lu = condensed_lu_of(ls_)) {
+      j["condensed_unknowns"] = lu->condensed_unknowns();
+      j["groups"] = lu->groups();
+      j["factored_unknowns"] = lu->reduced_size();
+      j["factored_nonzeros"] = lu->reduced_nonzeros();
+      j["full_factorizations"] = lu->full_factorisations();
+      j["refactorizations"] = lu->refactorisations();
+    }
+    return j;
   }
 
   void copy_pattern() {

@@ -52,6 +52,8 @@ void DynamicSettings::declare(ParamSpec& p) {
             "Newton solves a Jacobian serves at most (0: IDA's rule, no bound)")
       .defaults(static_cast<double>(d.jacobian_max_age))
       .range(0, 1e9);
+  p.choice("linear_solver", kLinearSolverChoices, kLinearSolverHelp)
+      .defaults(kLinearSolverNames[static_cast<int>(d.linear_solver)]);
 }
 
 DynamicSettings DynamicSettings::from(const Params& p, const std::string&,
@@ -74,6 +76,7 @@ DynamicSettings DynamicSettings::from(const Params& p, const std::string&,
   s.rates_in_error_test =
       static_cast<RatesInErrorTest>(p.choice_index("rates_in_error_test"));
   s.jacobian_max_age = static_cast<long>(p.integer("jacobian_max_age"));
+  s.linear_solver = static_cast<LinearSolverChoice>(p.choice_index("linear_solver"));
   return s;
 }
 

@@ -21,11 +21,19 @@
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/assembler.hpp"
-#include "alula/kernel/solver/sparse_lu.hpp"
+#include "alula/kernel/solver/condensed_lu.hpp"
 #include "alula/kernel/solver/state_io.hpp"
 
 namespace alula::kernel {
 namespace {
+
+// analysis.linear_solver: klu factors the matrix as assembled.
+CondensedLUOptions linear_solver_options(LinearSolverChoice c) {
+  CondensedLUOptions o;
+  o.condense = c == LinearSolverChoice::Condensed;
+  o.equilibrate = c != LinearSolverChoice::Klu;
+  return o;
+}
 
 class StaticSolver {
  public:
@@ -35,7 +43,11 @@ class StaticSolver {
         m_(*b.model),
         dofs_(DofMap::build(m_, Layout::Static)),
         A_(m_, dofs_),
-        lu_(A_.n(), A_.col_ptr(), A_.row_idx()),
+        lu_(A_.n(), A_.col_ptr(), A_.row_idx(),
+            settings.linear_solver == LinearSolverChoice::Condensed
+                ? private_unknowns(m_, dofs_)
+                : std::vector<std::vector<alula_index>>{},
+            linear_solver_options(settings.linear_solver)),
         F_(A_.n()),
         J_(A_.nnz()),
         dF_(A_.n()),
@@ -370,6 +382,12 @@ class StaticSolver {
             {"residual_evaluations", A_.stats().residual_evaluations},
             {"jacobian_evaluations", A_.stats().jacobian_evaluations},
             {"factorizations", lu_.factorisations()},
+            {"linear_solver",
+             {{"kind", kLinearSolverNames[static_cast<int>(s_.linear_solver)]},
+              {"condensed_unknowns", lu_.condensed_unknowns()},
+              {"full_factorizations", lu_.full_factorisations()},
+              {"refactorizations", lu_.refactorisations()},
+              {"last_rcond", lu_.rcond()}}},
             // |F|_inf the convergence test accepted at the last converged step, and the
             // load scale F_scale it was measured against (see the top of this file).
             {"final_residual", accepted_residual_},
@@ -529,7 +547,7 @@ class StaticSolver {
   Model& m_;
   DofMap dofs_;
   Assembler A_;
-  SparseLU lu_;
+  CondensedLU lu_;
   Eigen::VectorXd F_, J_, dF_;
   Recorder rec_;
   const StaticSettings s_;

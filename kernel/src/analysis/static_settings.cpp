@@ -57,6 +57,8 @@ void StaticSettings::declare(ParamSpec& p) {
       .defaults(d.linear);
   p.boolean("log_iterations", "log every Newton iteration's norms at info level")
       .defaults(d.log_iterations);
+  p.choice("linear_solver", kLinearSolverChoices, kLinearSolverHelp)
+      .defaults(kLinearSolverNames[static_cast<int>(d.linear_solver)]);
 }
 
 StaticSettings StaticSettings::from(const Params& p, const std::string& file,
@@ -83,6 +85,7 @@ StaticSettings StaticSettings::from(const Params& p, const std::string& file,
         file, pointer,
         "\"path\": \"displacement\" needs \"control_node\" and \"control_value\" "
         "(and optionally \"control_component\", default z)");
+  s.linear_solver = static_cast<LinearSolverChoice>(p.choice_index("linear_solver"));
   return s;
 }
 

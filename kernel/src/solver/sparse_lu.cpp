@@ -40,26 +40,53 @@ SparseLU::~SparseLU() {
   delete static_cast<klu_l_common*>(common_);
 }
 
+// A refactor keeps the pivot order of the last full factorisation. It holds while its
+// pivots stay comparable to what fresh partial pivoting found then: KLU's rcond (the
+// smallest over the largest |u_ii|) and its reciprocal pivot growth (the smallest, over
+// the columns, of max |a_ij| / max |u_ij|) within a factor kDegrade of those of the last
+// full factorisation. An absolute floor on rcond (as SUNDIALS' KLU solver has) forces
+// a full factorisation, and its allocations, at every step of a model whose Newton
+// matrix is merely badly scaled (flap plate: rcond 3.5e-13 at every factorisation).
+bool SparseLU::refactor_holds(double* vals) {
+  constexpr double kDegrade = 1e-2;
+  klu_l_common& c = common(common_);
+  if (klu_l_refactor(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_),
+                     num(numeric_), &c) != 1)
+    return false;
+  if (klu_l_rcond(sym(symbolic_), num(numeric_), &c) != 1 ||
+      !(c.rcond >= kDegrade * rcond_full_))
+    return false;
+  if (klu_l_rgrowth(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_), num(numeric_),
+                    &c) != 1 ||
+      !(c.rgrowth >= kDegrade * rgrowth_full_))
+    return false;
+  return true;
+}
+
 bool SparseLU::factor(const double* values) {
   ++factorisations_;
   klu_l_common& c = common(common_);
   auto* vals = const_cast<double*>(values);  // KLU does not write the values
   if (numeric_ != nullptr) {
-    // Same pattern: reuse the pivot order unless the new values make it poor.
-    if (klu_l_refactor(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_),
-                       num(numeric_), &c) == 1 &&
-        klu_l_rcond(sym(symbolic_), num(numeric_), &c) == 1 && c.rcond > 1e-12) {
+    if (refactor_holds(vals)) {
+      ++refactors_;
       singular_col_ = -1;
       return true;
     }
     free_numeric(numeric_, &c);
   }
+  ++full_;
   numeric_ = klu_l_factor(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_), &c);
   if (numeric_ == nullptr || c.status == KLU_SINGULAR) {
     singular_col_ = c.singular_col;
     if (numeric_ != nullptr) free_numeric(numeric_, &c);
     return false;
   }
+  klu_l_rcond(sym(symbolic_), num(numeric_), &c);
+  rcond_full_ = c.rcond;
+  klu_l_rgrowth(col_ptr_.data(), row_idx_.data(), vals, sym(symbolic_), num(numeric_),
+                &c);
+  rgrowth_full_ = c.rgrowth;
   singular_col_ = -1;
   return true;
 }

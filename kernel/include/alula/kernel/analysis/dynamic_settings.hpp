@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "alula/kernel/solver/linear_solver_choice.hpp"
 #include "alula/params.hpp"
 
 namespace alula::kernel {
@@ -35,6 +36,8 @@ struct DynamicSettings {
   double jacobian_cj_change = 0.25;
   RatesInErrorTest rates_in_error_test = RatesInErrorTest::All;
   long jacobian_max_age = 0;  // 0: IDA's rule
+
+  LinearSolverChoice linear_solver = LinearSolverChoice::Condensed;
 
   static void declare(ParamSpec& p);
   // The same signature as every analysis' settings (the location is for errors of

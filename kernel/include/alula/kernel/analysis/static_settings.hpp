@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "alula/kernel/solver/linear_solver_choice.hpp"
 #include "alula/params.hpp"
 
 namespace alula::kernel {
@@ -29,6 +30,8 @@ struct StaticSettings {
   bool log_iterations = false;
 
   const char* path_name() const { return kPathNames[static_cast<int>(path)]; }
+
+  LinearSolverChoice linear_solver = LinearSolverChoice::Condensed;
 
   static void declare(ParamSpec& p);
   // ConfigError at `pointer` of `file` when the values do not fit together.

@@ -300,7 +300,7 @@ class DynamicSolver {
           "IDASetErrHandlerFn");
     check(IDAInit(ida_, &DynamicSolver::residual, 0.0, y_, yp_), "IDAInit");
     check(IDASetUserData(ida_, this), "IDASetUserData");
-    check(IDAWFtolerances(ida_, &DynamicSolver::weights), "IDAWFtolerances");
+    check(IDASVtolerances(ida_, s_.rtol, atol_), "IDASVtolerances");
     check(IDASetId(ida_, id_), "IDASetId");
     check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     check(IDASetMaxOrd(ida_, s_.max_order), "IDASetMaxOrd");
@@ -390,15 +390,6 @@ class DynamicSolver {
       rec_.write(out_, t);
       last_output_ = t;
     }
-  }
-
-  // Error weights: per kind of unknown, the rotations in the tangent space
-  // (error_test.hpp).
-  static int weights(N_Vector y, N_Vector ewt, void* user) {
-    auto* self = static_cast<DynamicSolver*>(user);
-    error_weights(self->dofs_, self->s_, NV_DATA_S(self->atol_), NV_DATA_S(y),
-                  NV_DATA_S(ewt));
-    return 0;
   }
 
   static int residual(double t, N_Vector y, N_Vector yp, N_Vector rr, void* user) {

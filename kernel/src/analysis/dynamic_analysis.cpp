@@ -31,6 +31,7 @@
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/analysis/error_test.hpp"
 #include "alula/kernel/analysis/event_schedule.hpp"
+#include "alula/kernel/analysis/tangent_norm.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/aged_newton.hpp"
@@ -54,6 +55,7 @@ class DynamicSolver {
                     : Layout::DynamicGGL),
         dofs_(DofMap::build(m_, layout_)),
         A_(m_, dofs_),
+        norm_(dofs_),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
         refresh_outputs_(std::any_of(
@@ -294,13 +296,14 @@ class DynamicSolver {
     store_dynamic(dofs_, m_, state_, quats, NV_DATA_S(y_), NV_DATA_S(yp_));
     error_test_vectors(dofs_, s_, NV_DATA_S(id_), NV_DATA_S(atol_));
 
+    norm_.install(y_);  // before IDAInit, which clones y_
     ida_ = IDACreate(sun_);
     if (ida_ == nullptr) throw KernelError("IDACreate failed");
     check(IDASetErrHandlerFn(ida_, &DynamicSolver::on_ida_error, this),
           "IDASetErrHandlerFn");
     check(IDAInit(ida_, &DynamicSolver::residual, 0.0, y_, yp_), "IDAInit");
     check(IDASetUserData(ida_, this), "IDASetUserData");
-    check(IDASVtolerances(ida_, s_.rtol, atol_), "IDASVtolerances");
+    check(IDAWFtolerances(ida_, &DynamicSolver::weights), "IDAWFtolerances");
     check(IDASetId(ida_, id_), "IDASetId");
     check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     check(IDASetMaxOrd(ida_, s_.max_order), "IDASetMaxOrd");
@@ -392,6 +395,16 @@ class DynamicSolver {
     }
   }
 
+  // Error weights: per kind of unknown, the rotations in the tangent space
+  // (error_test.hpp).
+  static int weights(N_Vector y, N_Vector ewt, void* user) {
+    auto* self = static_cast<DynamicSolver*>(user);
+    error_weights(self->dofs_, self->s_, NV_DATA_S(self->atol_), NV_DATA_S(y),
+                  NV_DATA_S(ewt));
+    self->norm_.update(self->s_, NV_DATA_S(y));
+    return 0;
+  }
+
   static int residual(double t, N_Vector y, N_Vector yp, N_Vector rr, void* user) {
     auto* self = static_cast<DynamicSolver*>(user);
     try {
@@ -453,6 +466,7 @@ class DynamicSolver {
   Layout layout_;
   DofMap dofs_;
   Assembler A_;
+  TangentNorm norm_;
   Recorder rec_;
   EventSchedule events_;
   const bool refresh_outputs_;  // an aerodynamic model is present

@@ -13,7 +13,7 @@ void DynamicSettings::declare(ParamSpec& p) {
   p.real("atol_position", "m", "absolute tolerance of positions")
       .defaults(d.atol_position)
       .positive();
-  p.real("atol_rotation", "", "absolute tolerance of orientations (quaternion)")
+  p.real("atol_rotation", "rad", "absolute tolerance of orientations (a rotation angle)")
       .defaults(d.atol_rotation)
       .positive();
   p.real("atol_velocity", "m/s", "absolute tolerance of velocities")

@@ -1,5 +1,8 @@
 #include "alula/kernel/analysis/error_test.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace alula::kernel {
 
 void error_test_vectors(const DofMap& d, const DynamicSettings& s, double* id,
@@ -40,6 +43,21 @@ void error_test_vectors(const DofMap& d, const DynamicSettings& s, double* id,
         at[i] = 1.0;
         break;
     }
+  }
+}
+
+void error_weights(const DofMap& d, const DynamicSettings& s, const double* atol,
+                   const double* y, double* ewt) {
+  for (alula_index i = 0; i < d.n; ++i)
+    if (d.kind[static_cast<std::size_t>(i)] != DofKind::Quaternion)
+      ewt[i] = 1.0 / (s.rtol * std::abs(y[i]) + atol[i]);
+  for (const NodeDofs& nd : d.nodes) {
+    const double* q = y + nd.rot;
+    const double u = std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    const double norm = std::hypot(q[0], u);
+    const double angle = 2.0 * std::atan2(u, std::abs(q[0]));  // in [0, pi]
+    const double w = 2.0 / (std::max(norm, 1e-300) * (s.rtol * angle + s.atol_rotation));
+    for (int c = 0; c < 4; ++c) ewt[nd.rot + c] = w;
   }
 }
 

@@ -13,6 +13,7 @@ target_sources(alula_kernel PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/dynamic_analysis.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/dynamic_settings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/error_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/tangent_norm.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/event_schedule.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/recorder.cpp)
 # GCC 12 reports -Wuse-after-free inside Eigen's aligned_free as inlined into Spectra's

@@ -24,7 +24,7 @@ struct DynamicSettings {
   Formulation formulation = Formulation::GGL;
   double rtol = 1e-6;
   double atol_position = 1e-8;          // m
-  double atol_rotation = 1e-8;          // quaternion components
+  double atol_rotation = 1e-8;          // rad, in the tangent space (error_test.hpp)
   double atol_velocity = 1e-6;          // m/s
   double atol_angular_velocity = 1e-6;  // rad/s
   double atol_internal = 1e-8;          // times each internal unknown's scale

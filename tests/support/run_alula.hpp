@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,16 @@ inline nlohmann::json read_summary(const std::filesystem::path& dir) {
   return nlohmann::json::parse(i);
 }
 
+// One probes.csv cell. Not std::stod: it throws on a subnormal value (strtod's
+// ERANGE), which the round-off of a quantity that is exactly zero can print (the rigid
+// hover's side force: -2.6e-309); strtod returns the value.
+inline double parse_cell(const std::string& c) {
+  char* end = nullptr;
+  const double v = std::strtod(c.c_str(), &end);
+  if (end == c.c_str()) throw std::runtime_error("probes.csv: not a number: '" + c + "'");
+  return v;
+}
+
 // probes.csv as columns by name.
 inline std::map<std::string, std::vector<double>> read_probes(
     const std::filesystem::path& dir) {
@@ -66,7 +77,7 @@ inline std::map<std::string, std::vector<double>> read_probes(
     std::stringstream ls(line);
     std::size_t k = 0;
     for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k)
-      cols[names[k]].push_back(std::stod(c));
+      cols[names[k]].push_back(parse_cell(c));
   }
   return cols;
 }

@@ -24,6 +24,7 @@
 #include "alula/kernel/solver/quaternion.hpp"
 #include "alula/kernel/solver/sparse_lu.hpp"
 #include "alula/kernel/solver/state_io.hpp"
+#include "clamped_plate_model.hpp"
 #include "model_fixture.hpp"
 
 namespace {
@@ -215,20 +216,7 @@ TEST(CondensedLU, ReportsASingularPrivateBlock) {
 // The Jacobians of a real model: a shell4 plate (8 EAS parameters per element), a
 // clamped patch, gravity and drag, in the dynamic (GGL, cj = 850) and static layouts,
 // at a deformed, moving state.
-const char* kConfig = R"json({"alula": 1,
-  "meshes": {"plate": {"type": "rectangle", "origin": [0, -0.0135, 0],
-                       "size": [0.08, 0.027], "divisions": [4, 3]}},
-  "node_sets": {"patch": {"where": "x <= 0.021 && y <= -0.004", "mesh": "plate"}},
-  "contributions": [
-    {"type": "shell4", "elements": "plate", "thickness": 0.0002, "young_modulus": 7e10,
-     "poisson_ratio": 0.3, "density": 2700, "mass": "lumped"},
-    {"type": "gravity", "nodes": ["plate.4.3", "plate.0.0"], "mass": 1,
-     "offsets": [0.01, 0.02, 0.003, -0.01, 0.005, 0.002], "acceleration": [0, 300, -981],
-     "drive": "1"},
-    {"type": "drag_load", "elements": "plate", "law": "linear", "coefficient": 0.5}],
-  "constraints": [{"type": "clamp", "for_each_node": "patch", "axis": [0, -1, 0],
-                   "angle": "0.3*(1 - cos(2*pi*5*t))"}],
-  "analysis": {"type": "check"}})json";
+const char* const kConfig = alula::test::kClampedPlateModel;
 
 class ModelJacobian : public ::testing::TestWithParam<alula::kernel::Layout> {};
 

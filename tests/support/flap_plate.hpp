@@ -88,8 +88,8 @@ inline double largest(const std::vector<double>& v) {
 
 // The 5 Hz checks: four cycles ran, the tip against the reference within the given
 // RMS and largest differences, the energy balance within the given fraction (no
-// dissipation in the model: what is left is BDF2's numerical damping of the excited
-// plate modes, and the trapezoidal rule of the work over the steps).
+// dissipation in the model: what is left is the integrator's numerical damping of the
+// excited plate modes, and the trapezoidal rule of the work over the steps).
 inline void expect_five_hertz(const PlateRun& r, double rms, double largest_difference,
                               double energy_fraction) {
   EXPECT_NEAR(r.probes.at("cycles").back(), 4.0, 1e-9);

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "alula/kernel/analysis.hpp"
+#include "alula/kernel/analysis/dynamic_reports.hpp"
 #include "alula/kernel/analysis/error_test.hpp"
 #include "alula/kernel/analysis/event_schedule.hpp"
 #include "alula/kernel/analysis/tangent_norm.hpp"
@@ -58,9 +59,7 @@ class DynamicSolver {
         norm_(dofs_),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
-        refresh_outputs_(std::any_of(
-            m_.instances.begin(), m_.instances.end(),
-            [](const auto& i) { return i->kind() == ALULA_KIND_AERO_MODEL; })) {}
+        refresh_outputs_(rows_need_a_residual(m_)) {}
 
   ~DynamicSolver() {
     if (ida_ != nullptr) IDAFree(&ida_);
@@ -82,12 +81,7 @@ class DynamicSolver {
     try {
       const InitialConditionReport ic =
           consistent_initial_conditions(m_, state_, m_.reference_size());
-      ic_ = {{"position_violation_before", ic.position_violation_before},
-             {"position_violation_after", ic.position_violation_after},
-             {"velocity_violation_before", ic.velocity_violation_before},
-             {"velocity_violation_after", ic.velocity_violation_after},
-             {"acceleration_residual", ic.acceleration_residual},
-             {"iterations", ic.iterations}};
+      ic_ = initial_conditions_json(ic);
       setup(t_end);
       events_.start(m_, state_);
       rec_.start_time_integrals(state_);
@@ -316,6 +310,11 @@ class DynamicSolver {
     J_ = SUNSparseMatrix(n, n, A_.nnz(), CSC_MAT, sun_);
     if (J_ == nullptr) throw KernelError("SUNSparseMatrix failed");
     copy_pattern();
+    // IDA zeroes the matrix before every Jacobian call; SUNMatZero_Sparse clears the
+    // pattern too (4.5% of the flapping plate's run). The Assembler writes every value
+    // (jacobian() starts from zeros of its own), and the pattern is the Assembler's for
+    // the whole run: the zero operation has nothing to do.
+    J_->ops->zero = [](SUNMatrix) { return 0; };
     ls_ = make_linear_solver();
     if (ls_ == nullptr) throw KernelError("the linear solver's creation failed");
     check(IDASetLinearSolver(ida_, ls_, J_), "IDASetLinearSolver");
@@ -341,12 +340,7 @@ class DynamicSolver {
   nlohmann::json linear_solver_statistics() const {
     nlohmann::json j = {{"kind", kLinearSolverNames[static_cast<int>(s_.linear_solver)]}};
     if (const CondensedLU* lu = condensed_lu_of(ls_)) {
-      j["condensed_unknowns"] = lu->condensed_unknowns();
-      j["groups"] = lu->groups();
-      j["factored_unknowns"] = lu->reduced_size();
-      j["factored_nonzeros"] = lu->reduced_nonzeros();
-      j["full_factorizations"] = lu->full_factorisations();
-      j["refactorizations"] = lu->refactorisations();
+      add_condensed_lu_statistics(*lu, j);
     }
     return j;
   }
@@ -428,7 +422,6 @@ class DynamicSolver {
     auto* self = static_cast<DynamicSolver*>(user);
     try {
       load_dynamic(self->dofs_, self->m_, t, NV_DATA_S(y), NV_DATA_S(yp), self->iterate_);
-      self->copy_pattern();
       EvalContext c = self->context(NV_DATA_S(y), NV_DATA_S(yp));
       if (self->layout_ == Layout::DynamicIndex3) c.cj = cj;
       self->A_.jacobian(self->iterate_, c, 1.0, cj, SUNSparseMatrix_Data(J));
@@ -496,6 +489,9 @@ class DynamicSolver {
 }  // namespace
 
 AnalysisResult run_dynamic(BuiltModel& b, const std::filesystem::path& dir) {
+  if (b.analysis.get<DynamicSettings>().integrator ==
+      DynamicSettings::Integrator::GeneralizedAlpha)
+    return run_dynamic_generalized_alpha(b, dir);
   DynamicSolver s(b, dir);
   return s.run();
 }

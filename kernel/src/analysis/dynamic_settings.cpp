@@ -1,10 +1,31 @@
 #include "alula/kernel/analysis/dynamic_settings.hpp"
 
+#include "alula/config/error.hpp"
+
 namespace alula::kernel {
 
 void DynamicSettings::declare(ParamSpec& p) {
   const DynamicSettings d;
   p.real("t_end", "s", "final time").positive();
+  p.choice("integrator", "ida|generalized_alpha",
+           "ida: variable-step, variable-order BDF with an error test (rtol, atol_*); "
+           "generalized_alpha: fixed steps of \"step\" (shortened to land on output "
+           "and event times) with numerical damping of the unresolved modes only "
+           "(rho_infinity); rtol and atol_* are then Newton's tolerances")
+      .defaults(kIntegratorNames[static_cast<int>(d.integrator)]);
+  p.real("step", "s", "generalized_alpha: the time step (required there)")
+      .defaults(d.step)
+      .min(0.0);
+  p.real("rho_infinity", "",
+         "generalized_alpha: spectral radius at h omega -> infinity (1: no numerical "
+         "damping, the trapezoidal rule; 0: the most)")
+      .defaults(d.rho_infinity)
+      .range(0.0, 1.0);
+  p.real("newton_tolerance", "",
+         "generalized_alpha: Newton converges when its rate-corrected correction, "
+         "weighed by rtol and atol_*, is below this (IDA's own test uses 0.33)")
+      .defaults(d.newton_tolerance)
+      .positive();
   p.choice("formulation", "ggl|index3",
            "constraints: stabilised index 2 (GGL) or direct index 3 (rows scaled "
            "by cj)")
@@ -56,10 +77,18 @@ void DynamicSettings::declare(ParamSpec& p) {
       .defaults(kLinearSolverNames[static_cast<int>(d.linear_solver)]);
 }
 
-DynamicSettings DynamicSettings::from(const Params& p, const std::string&,
-                                      const std::string&) {
+DynamicSettings DynamicSettings::from(const Params& p, const std::string& file,
+                                      const std::string& pointer) {
   DynamicSettings s;
   s.t_end = p.real("t_end");
+  s.integrator = static_cast<Integrator>(p.choice_index("integrator"));
+  s.step = p.real("step");
+  s.rho_infinity = p.real("rho_infinity");
+  s.newton_tolerance = p.real("newton_tolerance");
+  if (s.integrator == Integrator::GeneralizedAlpha && !(s.step > 0.0))
+    throw config::ConfigError(file, pointer + "/step",
+                              "\"integrator\": \"generalized_alpha\" needs a time "
+                              "step \"step\" > 0 (s)");
   s.formulation = static_cast<Formulation>(p.choice_index("formulation"));
   s.rtol = p.real("rtol");
   s.atol_position = p.real("atol_position");

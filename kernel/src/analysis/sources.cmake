@@ -11,6 +11,8 @@ target_sources(alula_kernel PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/mass_factor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/column_blocks.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/dynamic_analysis.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/alpha_dynamic_analysis.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/dynamic_reports.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/dynamic_settings.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/error_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/tangent_norm.cpp

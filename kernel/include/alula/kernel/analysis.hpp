@@ -28,8 +28,11 @@ AnalysisResult run_static(BuiltModel& b, const std::filesystem::path& dir);
 // eigenanalysis about a static equilibrium).
 AnalysisResult run_static(BuiltModel& b, const StaticSettings& settings,
                           const std::filesystem::path& dir, State& final_state);
-// "dynamic": IDA (dynamic_analysis.cpp).
+// "dynamic": IDA (dynamic_analysis.cpp), or generalized-alpha when the settings ask
+// (alpha_dynamic_analysis.cpp).
 AnalysisResult run_dynamic(BuiltModel& b, const std::filesystem::path& dir);
+AnalysisResult run_dynamic_generalized_alpha(BuiltModel& b,
+                                             const std::filesystem::path& dir);
 // "eigen": undamped modes about the reference (eigen_analysis.cpp).
 AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir);
 

@@ -14,6 +14,9 @@
 namespace alula::kernel {
 
 struct DynamicSettings {
+  // IDA's variable-step BDF, or fixed steps of generalized-alpha (generalized_alpha.hpp).
+  enum class Integrator { Ida, GeneralizedAlpha };
+  static constexpr const char* kIntegratorNames[] = {"ida", "generalized_alpha"};
   enum class Formulation { GGL, Index3 };
   static constexpr const char* kFormulationNames[] = {"ggl", "index3"};
   // Which rates IDA's error test checks besides positions and rotations (GGL).
@@ -21,6 +24,10 @@ struct DynamicSettings {
   static constexpr const char* kRatesNames[] = {"all", "velocities", "none"};
 
   double t_end = std::numeric_limits<double>::quiet_NaN();  // s, required
+  Integrator integrator = Integrator::Ida;
+  double step = 0.0;               // s, generalized_alpha: the step (required there)
+  double rho_infinity = 0.8;       // generalized_alpha: spectral radius at h omega -> inf
+  double newton_tolerance = 0.33;  // generalized_alpha: Newton's test, in tolerances
   Formulation formulation = Formulation::GGL;
   double rtol = 1e-6;
   double atol_position = 1e-8;          // m

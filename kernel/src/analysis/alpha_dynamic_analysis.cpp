@@ -1,0 +1,471 @@
+// Dynamics with the generalized-alpha method (analysis.integrator = generalized_alpha;
+// generalized_alpha.hpp has the scheme): fixed steps of analysis.step, shortened to land
+// on every output time and every event, the whole residual at the end of the step (the
+// constraints there too, as Arnold and Bruls 2007), and a modified Newton whose matrix,
+// dF/dy + c dF/dy' (the Assembler's, as IDA's), is factored by CondensedLU and kept
+// across steps while Newton converges with it.
+//
+// Why a second integrator: BDF2 (IDA's order cap) damps every mode by an amount that
+// grows with h omega, the structure's own response included. On the flapping plate the
+// step its error test needs for 1e-5 is ~800 steps a cycle, and its damping is the
+// energy balance's error (docs/solvers.md). Generalized-alpha damps only what the step
+// does not resolve (to rho_inf per step), at a step chosen by the user for the
+// frequencies wanted; with no error estimate, rtol and atol_* set Newton's tolerance.
+//
+// Newton: from the predictor (the derivatives extrapolated linearly from the last two
+// steps, the algebraic unknowns too), iterate y += dy, y' += c dy with
+// (dF/dy + c dF/dy') dy = -F. Converged when the WRMS norm of dy (the error test's
+// weights, each quaternion split into rotation and norm, tangent_norm.hpp) times
+// r / (1 - r), r the contraction rate of the last two corrections, is below
+// newton_tolerance (0.33, IDA's). Unlike IDA, never on the first correction and the
+// last step's rate: with no error test behind it, that let corrections of several
+// tolerances through, which excited the flapping plate's unresolved modes (one cycle at
+// h = 1e-3 with atol_velocity 1e-4: 1357 steps, 300 of them halved, and an energy error
+// of 0.19, against 218 steps and 0.0013). A failure
+// (max_newton_iterations reached, divergence, a recoverable hook failure) retries the
+// step with a fresh matrix if the one used was old, then halves the step (up to 20
+// times); after 4 good steps the step doubles back towards analysis.step.
+//
+// Quaternions: the linear update keeps |q| only to O(h^3) per step; after each step q,
+// its derivative and its w are divided by |q| (the kinematic rows are linear in q, so
+// the scaled history solves them as well).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "alula/kernel/analysis.hpp"
+#include "alula/kernel/analysis/dynamic_reports.hpp"
+#include "alula/kernel/analysis/error_test.hpp"
+#include "alula/kernel/analysis/event_schedule.hpp"
+#include "alula/kernel/analysis/generalized_alpha.hpp"
+#include "alula/kernel/analysis/tangent_norm.hpp"
+#include "alula/kernel/log.hpp"
+#include "alula/kernel/recorder.hpp"
+#include "alula/kernel/solver/assembler.hpp"
+#include "alula/kernel/solver/condensed_lu.hpp"
+#include "alula/kernel/solver/initial_conditions.hpp"
+#include "alula/kernel/solver/quaternion.hpp"
+#include "alula/kernel/solver/state_io.hpp"
+
+namespace alula::kernel {
+namespace {
+
+constexpr int kMaxHalvings = 20;        // h down to analysis.step / 2^20
+constexpr int kGoodStepsToGrow = 4;     // after a halving, steps before doubling back
+constexpr double kDivergingRate = 0.9;  // a Newton contraction rate beyond this fails
+
+bool is_differential(DofKind k) {
+  return k != DofKind::InternalAlgebraic && k != DofKind::Multiplier;
+}
+
+class AlphaSolver {
+ public:
+  AlphaSolver(BuiltModel& b, const std::filesystem::path& dir)
+      : b_(b),
+        m_(*b.model),
+        s_(b.analysis.get<DynamicSettings>()),
+        ga_(GeneralizedAlpha::from_spectral_radius(s_.rho_infinity)),
+        layout_(s_.formulation == DynamicSettings::Formulation::Index3
+                    ? Layout::DynamicIndex3
+                    : Layout::DynamicGGL),
+        dofs_(DofMap::build(m_, layout_)),
+        A_(m_, dofs_),
+        norm_(dofs_),
+        rec_(dir, b, "t", 0.0, s_.t_end),
+        events_(m_, s_.t_end),
+        refresh_outputs_(rows_need_a_residual(m_)) {}
+
+  AnalysisResult run() {
+    AnalysisResult r;
+    state_ = m_.reference_state();
+    state_.t = 0.0;
+    state_.lambda = 1.0;
+    iterate_ = state_;
+    try {
+      initial_conditions();
+      setup();
+      events_.start(m_, state_);
+      rec_.start_time_integrals(state_);
+      refresh(state_, y_.data(), yp_.data());
+      rec_.write(state_, 0.0);
+      double t = 0.0;
+      while (t < s_.t_end - events_.tolerance()) {
+        if (steps_ >= s_.max_steps)
+          return fail(
+              r, "reached max_steps (" + std::to_string(s_.max_steps) + ") before t_end",
+              t);
+        const double stop = next_stop();
+        const double h = step_towards(t, stop);
+        const double t1 = (stop - t <= h * (1.0 + 1e-9)) ? stop : t + h;
+        if (!advance(t, t1)) {
+          log().debug("generalized-alpha: step {:.6e} -> {:.6e} failed: {}", t, t1,
+                      last_failure_);
+          if (!cut_step())
+            return fail(r,
+                        "Newton did not converge with the step cut " +
+                            std::to_string(kMaxHalvings) +
+                            " times (h = " + std::to_string(h) + " s): " + last_failure_,
+                        t);
+          continue;
+        }
+        t = t1;
+        ++steps_;
+        last_h_ = h;
+        accepted(t);
+      }
+      rec_.done();
+      if (rec_.rows() == 0 || last_output_ < s_.t_end - events_.tolerance()) {
+        refresh(state_, y_.data(), yp_.data());
+        rec_.write(state_, state_.t);
+      }
+    } catch (const HookError& e) {
+      where_ = e.where();
+      return fail(r, e.what(), state_.t);
+    } catch (const std::exception& e) {
+      return fail(r, e.what(), state_.t);
+    }
+    r.statistics = statistics();
+    r.final_probes = rec_.final_values();
+    r.details = details();
+    return r;
+  }
+
+ private:
+  AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
+    r.ok = false;
+    r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;
+    r.where = where_.is_object() ? where_ : nlohmann::json::object();
+    r.where["time"] = t;
+    r.statistics = statistics();
+    r.final_probes = rec_.final_values();
+    r.details = details();
+    return r;
+  }
+
+  nlohmann::json details() const {
+    return {{"formulation", layout_name(layout_)},
+            {"initial_conditions", ic_},
+            {"integrator",
+             {{"kind", "generalized_alpha"},
+              {"rho_infinity", ga_.rho_inf},
+              {"alpha_m", ga_.alpha_m},
+              {"alpha_f", ga_.alpha_f},
+              {"gamma", ga_.gamma}}}};
+  }
+
+  nlohmann::json statistics() const {
+    nlohmann::json lin = {
+        {"kind", kLinearSolverNames[static_cast<int>(s_.linear_solver)]}};
+    nlohmann::json rcond = nullptr;
+    if (lu_) {
+      add_condensed_lu_statistics(*lu_, lin);
+      if (rcond_max_ >= 0.0) rcond = {{"smallest", rcond_min_}, {"largest", rcond_max_}};
+    }
+    return {{"integrator", "generalized_alpha"},
+            {"steps", steps_},
+            {"residual_evaluations", A_.stats().residual_evaluations},
+            {"parallel_assembly_passes", A_.parallel_passes()},
+            {"jacobian_evaluations", A_.stats().jacobian_evaluations},
+            {"newton_iterations", newton_iterations_},
+            {"convergence_failures", convergence_failures_},
+            {"step_halvings", halvings_total_},
+            {"linear_solver_setups", factorisations_},
+            {"recoverable_failures", recoverable_failures_},
+            {"events", events_.events_reached()},
+            {"newton_matrix_rcond", rcond},
+            {"linear_solver", lin},
+            {"last_step", last_h_},
+            {"unknowns", A_.n()},
+            {"nonzeros", A_.nnz()}};
+  }
+
+  void initial_conditions() {
+    const InitialConditionReport ic =
+        consistent_initial_conditions(m_, state_, m_.reference_size());
+    ic_ = initial_conditions_json(ic);
+  }
+
+  void setup() {
+    const std::size_t n = static_cast<std::size_t>(A_.n());
+    for (auto* v :
+         {&y_, &y_prev_, &yp_, &yp_prev_, &w_, &y1_, &yp1_, &dy_, &ewt_, &atol_, &id_})
+      v->assign(n, 0.0);
+    values_.assign(static_cast<std::size_t>(A_.nnz()), 0.0);
+    std::vector<Eigen::Vector4d> quats;
+    for (const auto& ns : state_.nodes)
+      quats.push_back(quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(ns.R)));
+    store_dynamic(dofs_, m_, state_, quats, y_.data(), yp_.data());
+    differential_.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      differential_[i] = is_differential(dofs_.kind[i]) ? 1 : 0;
+      if (!differential_[i]) yp_[i] = 0.0;
+    }
+    w_ = yp_;  // w_0 = y'_0 (Arnold and Bruls' start)
+    error_test_vectors(dofs_, s_, id_.data(), atol_.data());
+    CondensedLUOptions o;
+    o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
+    o.equilibrate = s_.linear_solver != LinearSolverChoice::Klu;
+    lu_ = std::make_unique<CondensedLU>(A_.n(), A_.col_ptr(), A_.row_idx(),
+                                        o.condense
+                                            ? private_unknowns(m_, dofs_)
+                                            : std::vector<std::vector<alula_index>>{},
+                                        o);
+  }
+
+  // The next time a step must end: an event, an output time or t_end.
+  double next_stop() const {
+    const double next_output =
+        b_.output.interval > 0.0 ? rec_.next() : std::numeric_limits<double>::infinity();
+    return events_.next_stop(next_output);
+  }
+
+  // The step towards `stop`: the current step size, evened out over the steps left
+  // before the stop (no sliver step in front of an output or event time).
+  double step_towards(double t, double stop) const {
+    const double left = stop - t;
+    const double k = std::ceil(left / h_ - 1e-9);
+    return k <= 1.0 ? left : left / k;
+  }
+
+  bool cut_step() {
+    ++convergence_failures_;
+    if (halvings_ >= kMaxHalvings) return false;
+    ++halvings_;
+    ++halvings_total_;
+    h_ *= 0.5;
+    good_steps_ = 0;
+    return true;
+  }
+
+  // One step from (t, y_, yp_, w_) to t1 into y1_, yp1_; false if Newton failed.
+  bool advance(double t, double t1) {
+    const double h = t1 - t;
+    const double c = ga_.c(h);
+    error_weights(dofs_, s_, atol_.data(), y_.data(), ewt_.data());
+    norm_.update(s_, y_.data());
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      predict(h);
+      const int outcome = newton(t1, c, attempt > 0 || needs_jacobian(c));
+      if (outcome == kConverged) return true;
+      if (outcome == kFatal) throw KernelError(last_failure_);
+      if (jacobian_fresh_) return false;  // a fresh matrix failed: cut the step
+    }
+    return false;
+  }
+
+  // The derivatives extrapolated linearly from the last two steps (held on the first),
+  // and the unknowns that go with them.
+  void predict(double h) {
+    const std::size_t n = y_.size();
+    const double slope = last_h_ > 0.0 ? h / last_h_ : 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (differential_[i]) {
+        yp1_[i] = yp_[i] + slope * (yp_[i] - yp_prev_[i]);
+        y1_[i] = ga_.predict(y_[i], yp_[i], w_[i], h, yp1_[i]);
+      } else {  // extrapolated too (shell4's EAS parameters follow the strains)
+        y1_[i] = y_[i] + slope * (y_[i] - y_prev_[i]);
+        yp1_[i] = 0.0;
+      }
+    }
+  }
+
+  bool needs_jacobian(double c) const {
+    if (!have_factor_) return true;
+    if (s_.jacobian_max_age > 0 && age_ >= s_.jacobian_max_age) return true;
+    return std::abs(c / c_factored_ - 1.0) > s_.jacobian_cj_change;
+  }
+
+  enum { kConverged, kFailed, kFatal };
+
+  int newton(double t1, double c, bool new_matrix) {
+    EvalContext ctx;
+    ctx.analysis = ALULA_ANALYSIS_DYNAMIC;
+    ctx.cj = layout_ == Layout::DynamicIndex3 ? c : 1.0;
+    ctx.y = y1_.data();
+    ctx.yp = yp1_.data();
+    const std::size_t n = y1_.size();
+    jacobian_fresh_ = false;
+    double previous = 0.0;
+    for (int k = 0; k < s_.max_newton_iterations; ++k) {
+      try {
+        load_dynamic(dofs_, m_, t1, y1_.data(), yp1_.data(), iterate_);
+        if (new_matrix && k == 0) {
+          A_.jacobian(iterate_, ctx, 1.0, c, values_.data());
+          if (!lu_->factor(values_.data())) {
+            last_failure_ = "the Newton matrix is singular (unknown " +
+                            A_.describe_dof(lu_->singular_column()) + ")";
+            return kFailed;
+          }
+          note_condition();
+          ++factorisations_;
+          have_factor_ = true;
+          jacobian_fresh_ = true;
+          c_factored_ = c;
+          age_ = 0;
+        }
+        A_.residual(iterate_, ctx, dy_.data());
+      } catch (const HookError& e) {
+        where_ = e.where();
+        last_failure_ = e.what();
+        if (e.status != ALULA_RECOVERABLE) return kFatal;
+        ++recoverable_failures_;
+        return kFailed;
+      }
+      for (std::size_t i = 0; i < n; ++i) dy_[i] = -dy_[i];
+      lu_->solve(dy_.data());
+      // A matrix factored for another c solves for the wrong y' weight; rescaling the
+      // correction by c_factored / c (IDA's cj ratio) restores the leading behaviour.
+      if (c != c_factored_) {
+        const double ratio = 2.0 / (1.0 + c / c_factored_);
+        for (std::size_t i = 0; i < n; ++i) dy_[i] *= ratio;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        y1_[i] += dy_[i];
+        if (differential_[i]) yp1_[i] += c * dy_[i];
+      }
+      ++newton_iterations_;
+      const double norm =
+          norm_.wrms(dy_.data(), ewt_.data(), nullptr, static_cast<long>(n));
+      if (log().should_log(spdlog::level::trace)) trace_iteration(k, norm, new_matrix);
+      if (!std::isfinite(norm)) {
+        last_failure_ = "the Newton correction is not finite";
+        return kFailed;
+      }
+      bool converged = norm <= 1e-3 * s_.newton_tolerance;  // the predictor was it
+      if (k > 0) {
+        const double rate = norm / previous;
+        if (rate > kDivergingRate) {
+          last_failure_ =
+              "Newton diverged (contraction rate " + std::to_string(rate) + ")";
+          return kFailed;
+        }
+        converged = converged || rate / (1.0 - rate) * norm <= s_.newton_tolerance;
+      }
+      if (converged) {
+        ++age_;
+        return kConverged;
+      }
+      previous = norm;
+    }
+    last_failure_ = "Newton did not converge in " +
+                    std::to_string(s_.max_newton_iterations) + " iterations";
+    return kFailed;
+  }
+
+  // --log-level trace: each Newton iteration's weighted norm and the unknown with the
+  // largest weighted correction (what keeps Newton from converging).
+  void trace_iteration(int k, double norm, bool new_matrix) const {
+    double worst = 0.0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < dy_.size(); ++i)
+      if (std::abs(dy_[i] * ewt_[i]) > worst) {
+        worst = std::abs(dy_[i] * ewt_[i]);
+        at = i;
+      }
+    log().trace(
+        "generalized-alpha: Newton {} norm {:.3e} ({} matrix), largest {:.3e} at {}", k,
+        norm, new_matrix ? "new" : "kept", worst,
+        A_.describe_dof(static_cast<alula_index>(at)));
+  }
+
+  // The step to t is accepted in y1_, yp1_: the method's history moves on, the
+  // quaternions are normalised, and the plugins commit; then rows, events.
+  void accepted(double t) {
+    const std::size_t n = y_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (differential_[i]) w_[i] = ga_.next_w(yp1_[i], yp_[i], w_[i]);
+      yp_prev_[i] = yp_[i];
+      y_prev_[i] = y_[i];
+      y_[i] = y1_[i];
+      yp_[i] = yp1_[i];
+    }
+    for (const NodeDofs& nd : dofs_.nodes) {
+      double* q = &y_[static_cast<std::size_t>(nd.rot)];
+      const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (!(len > 0.0)) continue;
+      for (int c = 0; c < 4; ++c) {
+        const std::size_t i = static_cast<std::size_t>(nd.rot + c);
+        y_[i] /= len;
+        yp_[i] /= len;
+        yp_prev_[i] /= len;
+        w_[i] /= len;
+      }
+    }
+    if (halvings_ > 0 && ++good_steps_ >= kGoodStepsToGrow) {
+      h_ = std::min(2.0 * h_, s_.step);
+      --halvings_;
+      good_steps_ = 0;
+    }
+    load_dynamic(dofs_, m_, t, y_.data(), yp_.data(), state_);
+    if (b_.output.interval <= 0.0 ||
+        rec_.next() <= t + events_.tolerance()) {  // a row at every step, or due
+      refresh(state_, y_.data(), yp_.data());
+      rec_.write(state_, t, events_.tolerance());
+      last_output_ = t;
+    }
+    commit_instances(m_, state_, ALULA_ANALYSIS_DYNAMIC);
+    rec_.commit_step(state_);
+    if (!events_.empty()) events_.reached(m_, state_);
+    rec_.progress(t, steps_);
+  }
+
+  // An aerodynamic model reports its most recent loads evaluation in its output fields,
+  // so before a row is written the residual is evaluated at the row's state.
+  void refresh(const State& s, const double* y, const double* yp) {
+    if (!refresh_outputs_) return;
+    EvalContext ctx;
+    ctx.analysis = ALULA_ANALYSIS_DYNAMIC;
+    ctx.y = y;
+    ctx.yp = yp;
+    if (layout_ == Layout::DynamicIndex3) ctx.cj = c_factored_ > 0.0 ? c_factored_ : 1.0;
+    dy_.resize(y_.size());
+    A_.residual(s, ctx, dy_.data());
+  }
+
+  void note_condition() {
+    rcond_min_ = std::min(rcond_min_, lu_->rcond());
+    rcond_max_ = std::max(rcond_max_, lu_->rcond());
+  }
+
+  BuiltModel& b_;
+  Model& m_;
+  const DynamicSettings s_;
+  const GeneralizedAlpha ga_;
+  Layout layout_;
+  DofMap dofs_;
+  Assembler A_;
+  TangentNorm norm_;
+  Recorder rec_;
+  EventSchedule events_;
+  const bool refresh_outputs_;
+  std::unique_ptr<CondensedLU> lu_;
+  // The accepted step (y, y', w), the step being solved (y1, y1'), Newton's correction,
+  // the weights and the per-unknown vectors of the error test.
+  std::vector<double> y_, y_prev_, yp_, yp_prev_, w_, y1_, yp1_, dy_, ewt_, atol_, id_,
+      values_;
+  std::vector<char> differential_;
+  double h_ = s_.step, last_h_ = 0.0, last_output_ = 0.0;
+  double c_factored_ = 0.0;
+  bool have_factor_ = false, jacobian_fresh_ = false;
+  long age_ = 0;
+  int halvings_ = 0, good_steps_ = 0;
+  long steps_ = 0, newton_iterations_ = 0, convergence_failures_ = 0, halvings_total_ = 0,
+       factorisations_ = 0, recoverable_failures_ = 0;
+  double rcond_min_ = 1.0, rcond_max_ = -1.0;
+  State state_, iterate_;
+  std::string last_failure_;
+  nlohmann::json where_;
+  nlohmann::json ic_ = nlohmann::json::object();
+};
+
+}  // namespace
+
+AnalysisResult run_dynamic_generalized_alpha(BuiltModel& b,
+                                             const std::filesystem::path& dir) {
+  AlphaSolver s(b, dir);
+  return s.run();
+}
+
+}  // namespace alula::kernel

@@ -21,10 +21,13 @@
 // last step's rate: with no error test behind it, that let corrections of several
 // tolerances through, which excited the flapping plate's unresolved modes (one cycle at
 // h = 1e-3 with atol_velocity 1e-4: 1357 steps, 300 of them halved, and an energy error
-// of 0.19, against 218 steps and 0.0013). A failure
-// (max_newton_iterations reached, divergence, a recoverable hook failure) retries the
-// step with a fresh matrix if the one used was old, then halves the step (up to 20
-// times); after 4 good steps the step doubles back towards analysis.step.
+// of 0.19, against 218 steps and 0.0013). Matrices: one is kept across steps while it
+// converges; a kept one slower than rate 0.5, or any diverging one, is replaced at the
+// current iterate and Newton goes on (at most twice a step), and after a kept matrix
+// failed the next steps start with new ones (see needs_jacobian). A failure
+// (max_newton_iterations reached, divergence after that, a recoverable hook failure)
+// halves the step (up to 20 times); after 4 good steps it doubles back towards
+// analysis.step.
 //
 // Quaternions: the linear update keeps |q| only to O(h^3) per step; after each step q,
 // its derivative and its w are divided by |q| (the kinematic rows are linear in q, so
@@ -55,6 +58,8 @@ namespace {
 constexpr int kMaxHalvings = 20;        // h down to analysis.step / 2^20
 constexpr int kGoodStepsToGrow = 4;     // after a halving, steps before doubling back
 constexpr double kDivergingRate = 0.9;  // a Newton contraction rate beyond this fails
+constexpr double kSlowRate = 0.5;       // a kept matrix converging slower is replaced
+constexpr int kMaxRefreshes = 2;        // new matrices within one step
 
 bool is_differential(DofKind k) {
   return k != DofKind::InternalAlgebraic && k != DofKind::Multiplier;
@@ -245,14 +250,10 @@ class AlphaSolver {
     const double c = ga_.c(h);
     error_weights(dofs_, s_, atol_.data(), y_.data(), ewt_.data());
     norm_.update(s_, y_.data());
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      predict(h);
-      const int outcome = newton(t1, c, attempt > 0 || needs_jacobian(c));
-      if (outcome == kConverged) return true;
-      if (outcome == kFatal) throw KernelError(last_failure_);
-      if (jacobian_fresh_) return false;  // a fresh matrix failed: cut the step
-    }
-    return false;
+    predict(h);
+    const int outcome = newton(t1, c, needs_jacobian(c));
+    if (outcome == kFatal) throw KernelError(last_failure_);
+    return outcome == kConverged;
   }
 
   // The derivatives extrapolated linearly from the last two steps (held on the first),
@@ -271,40 +272,64 @@ class AlphaSolver {
     }
   }
 
+  // Whether the step starts with a new matrix: none yet, too old, c moved too far, or a
+  // kept matrix failed lately (then kept ones are skipped for 1, 3, 7, ... up to 31
+  // steps: on the flapping plate a matrix one step old nearly always fails, and trying
+  // it first costs two residuals a step).
   bool needs_jacobian(double c) const {
     if (!have_factor_) return true;
     if (s_.jacobian_max_age > 0 && age_ >= s_.jacobian_max_age) return true;
+    if (steps_ < keep_again_at_) return true;
     return std::abs(c / c_factored_ - 1.0) > s_.jacobian_cj_change;
   }
 
   enum { kConverged, kFailed, kFatal };
 
-  int newton(double t1, double c, bool new_matrix) {
+  // A new matrix at the current iterate (y1_, yp1_); false if singular.
+  bool new_matrix(double t1, double c, const EvalContext& ctx) {
+    load_dynamic(dofs_, m_, t1, y1_.data(), yp1_.data(), iterate_);
+    A_.jacobian(iterate_, ctx, 1.0, c, values_.data());
+    if (!lu_->factor(values_.data())) {
+      last_failure_ = "the Newton matrix is singular (unknown " +
+                      A_.describe_dof(lu_->singular_column()) + ")";
+      return false;
+    }
+    note_condition();
+    ++factorisations_;
+    have_factor_ = true;
+    c_factored_ = c;
+    age_ = 0;
+    return true;
+  }
+
+  // Newton from the predictor. A kept matrix that converges slower than kSlowRate, or
+  // any matrix that diverges, is replaced by one at the current iterate (after undoing
+  // a diverging correction) and the iteration goes on from there, at most
+  // kMaxRefreshes times a step: Newton with a fresh matrix converges quadratically from
+  // a point closer than the predictor, where restarting from the predictor or halving
+  // the step would both cost more (a halving also changes c, hence a new matrix, and
+  // adds steps).
+  int newton(double t1, double c, bool start_with_new_matrix) {
     EvalContext ctx;
     ctx.analysis = ALULA_ANALYSIS_DYNAMIC;
     ctx.cj = layout_ == Layout::DynamicIndex3 ? c : 1.0;
     ctx.y = y1_.data();
     ctx.yp = yp1_.data();
     const std::size_t n = y1_.size();
-    jacobian_fresh_ = false;
-    double previous = 0.0;
+    bool fresh = false;  // the matrix was made in this step
+    bool refresh = start_with_new_matrix;
+    bool kept_failed = false;
+    int refreshes = 0;
+    double previous = -1.0;  // the last norm with the current matrix
     for (int k = 0; k < s_.max_newton_iterations; ++k) {
       try {
-        load_dynamic(dofs_, m_, t1, y1_.data(), yp1_.data(), iterate_);
-        if (new_matrix && k == 0) {
-          A_.jacobian(iterate_, ctx, 1.0, c, values_.data());
-          if (!lu_->factor(values_.data())) {
-            last_failure_ = "the Newton matrix is singular (unknown " +
-                            A_.describe_dof(lu_->singular_column()) + ")";
-            return kFailed;
-          }
-          note_condition();
-          ++factorisations_;
-          have_factor_ = true;
-          jacobian_fresh_ = true;
-          c_factored_ = c;
-          age_ = 0;
+        if (refresh) {
+          if (!new_matrix(t1, c, ctx)) return kFailed;
+          fresh = true;
+          refresh = false;
+          previous = -1.0;
         }
+        load_dynamic(dofs_, m_, t1, y1_.data(), yp1_.data(), iterate_);
         A_.residual(iterate_, ctx, dy_.data());
       } catch (const HookError& e) {
         where_ = e.where();
@@ -316,35 +341,47 @@ class AlphaSolver {
       for (std::size_t i = 0; i < n; ++i) dy_[i] = -dy_[i];
       lu_->solve(dy_.data());
       // A matrix factored for another c solves for the wrong y' weight; rescaling the
-      // correction by c_factored / c (IDA's cj ratio) restores the leading behaviour.
+      // correction by 2 / (1 + c / c_factored) (IDA's cj ratio) restores the leading
+      // behaviour.
       if (c != c_factored_) {
         const double ratio = 2.0 / (1.0 + c / c_factored_);
         for (std::size_t i = 0; i < n; ++i) dy_[i] *= ratio;
       }
-      for (std::size_t i = 0; i < n; ++i) {
-        y1_[i] += dy_[i];
-        if (differential_[i]) yp1_[i] += c * dy_[i];
-      }
+      apply_correction(c, 1.0);
       ++newton_iterations_;
       const double norm =
           norm_.wrms(dy_.data(), ewt_.data(), nullptr, static_cast<long>(n));
-      if (log().should_log(spdlog::level::trace)) trace_iteration(k, norm, new_matrix);
+      if (log().should_log(spdlog::level::trace)) trace_iteration(k, norm, fresh);
       if (!std::isfinite(norm)) {
         last_failure_ = "the Newton correction is not finite";
         return kFailed;
       }
       bool converged = norm <= 1e-3 * s_.newton_tolerance;  // the predictor was it
-      if (k > 0) {
+      if (previous > 0.0) {
         const double rate = norm / previous;
-        if (rate > kDivergingRate) {
-          last_failure_ =
-              "Newton diverged (contraction rate " + std::to_string(rate) + ")";
-          return kFailed;
+        const bool diverging = rate > kDivergingRate;
+        if (diverging || (!fresh && rate > kSlowRate)) {
+          if (!fresh) kept_failed = true;
+          if (refreshes >= kMaxRefreshes) {
+            last_failure_ = "Newton diverged (contraction rate " + std::to_string(rate) +
+                            ", after " + std::to_string(refreshes) + " new matrices)";
+            return kFailed;
+          }
+          if (diverging) apply_correction(c, -1.0);  // back to the better iterate
+          ++refreshes;
+          refresh = true;
+          continue;
         }
         converged = converged || rate / (1.0 - rate) * norm <= s_.newton_tolerance;
       }
       if (converged) {
         ++age_;
+        if (kept_failed) {
+          kept_backoff_ = std::min(2 * kept_backoff_ + 1, 31L);
+          keep_again_at_ = steps_ + 1 + kept_backoff_;
+        } else if (!start_with_new_matrix) {
+          kept_backoff_ = 0;  // a kept matrix served: keep trying them
+        }
         return kConverged;
       }
       previous = norm;
@@ -352,6 +389,14 @@ class AlphaSolver {
     last_failure_ = "Newton did not converge in " +
                     std::to_string(s_.max_newton_iterations) + " iterations";
     return kFailed;
+  }
+
+  // y1 += sign dy, y1' += sign c dy (the derivatives of the differential unknowns).
+  void apply_correction(double c, double sign) {
+    for (std::size_t i = 0; i < y1_.size(); ++i) {
+      y1_[i] += sign * dy_[i];
+      if (differential_[i]) yp1_[i] += sign * c * dy_[i];
+    }
   }
 
   // --log-level trace: each Newton iteration's weighted norm and the unknown with the
@@ -448,7 +493,8 @@ class AlphaSolver {
   std::vector<char> differential_;
   double h_ = s_.step, last_h_ = 0.0, last_output_ = 0.0;
   double c_factored_ = 0.0;
-  bool have_factor_ = false, jacobian_fresh_ = false;
+  bool have_factor_ = false;
+  long kept_backoff_ = 0, keep_again_at_ = 0;
   long age_ = 0;
   int halvings_ = 0, good_steps_ = 0;
   long steps_ = 0, newton_iterations_ = 0, convergence_failures_ = 0, halvings_total_ = 0,

@@ -48,6 +48,11 @@ add_subdirectory(sdk)
 add_subdirectory(kernel)
 add_subdirectory(plugins)
 
+# What a user runs: the alula binary and every in-tree plugin, without the tests
+# (`cmake --build build --target alula_app`, the main job's build, .ci/main).
+get_property(_alula_plugins GLOBAL PROPERTY ALULA_PLUGIN_TARGETS)
+add_custom_target(alula_app DEPENDS alula ${_alula_plugins})
+
 if(ALULA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

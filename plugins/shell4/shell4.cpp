@@ -30,6 +30,7 @@
 #include "shell_geometry.hpp"
 #include "shell_inertia.hpp"
 #include "shell_material.hpp"
+#include "shell_stiffness.hpp"
 #include "shell_strain.hpp"
 #include "shell_variation.hpp"
 
@@ -303,20 +304,15 @@ class Shell4 {
                  const alula::JacobianWriter& jw) const {
     const auto [x, R] = pose(e);
     const double* q_eas = K > kNodeDirections ? e.q.data() : nullptr;
-    Eigen::Matrix<double, K, K> Kt = Eigen::Matrix<double, K, K>::Zero();
+    GroupedStiffness Kt;
     std::array<Strain<double>, 4> sigma;
     {
       StrainVariations<double> s;
       strain_variations<double>(geo_, form_, x, R, A_, q_eas, eas_, s);
-      Eigen::Matrix<double, 12, K> B;
       for (std::size_t q = 0; q < 4; ++q) {
-        B.template leftCols<kNodeDirections>() = s.B[q];
-        if constexpr (K > kNodeDirections)
-          B.template rightCols<kEasParameters>() = eas_[q];
         sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
         const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
-        const Eigen::Matrix<double, 12, K> DB = D.lazyProduct(B);
-        Kt.noalias() += B.transpose().lazyProduct(DB);
+        Kt.add_material(s.B[q], q_eas != nullptr ? &eas_[q] : nullptr, D);
       }
     }
     using S = Dual<kNodalDirections>;
@@ -342,21 +338,8 @@ class Shell4 {
     Eigen::Matrix<double, kNodeDirections, kNodalDirections> G;
     for (int c = 0; c < kNodeDirections; ++c)
       G.row(c) = Fd[static_cast<std::size_t>(c)].grad.transpose();
-    for (int j = 0; j < kNodalDirections; ++j) {
-      const int col = 6 * (j / 3) + kRotationOffset + j % 3;
-      for (int c = 0; c < kNodeDirections; ++c) {
-        Kt(c, col) += G(c, j);
-        if (c % 6 < 3) Kt(col, c) += G(c, j);  // rotation row, position column
-      }
-    }
-    // Rows: node rows (6 per node, same as the ABI) then the EAS rows at 24; columns:
-    // 12 per node in the ABI (x, theta, v, w), the internal unknowns at 48.
-    auto column = [](int c) -> alula_index {
-      return c < 24 ? 12 * (c / 6) + c % 6 : 48 + (c - 24);
-    };
-    for (int c = 0; c < K; ++c)
-      for (int r = 0; r < K; ++r)
-        if (Kt(r, c) != 0.0) jw.add(r, column(c), alpha * Kt(r, c));
+    Kt.add_geometric(G);
+    Kt.write(jw, alpha, K > kNodeDirections);
   }
 
   // ADDS the inertia forces of every node.

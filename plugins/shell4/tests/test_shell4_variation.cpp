@@ -8,9 +8,11 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "../shell_material.hpp"
 #include "../shell_strain.hpp"
 #include "../shell_variation.hpp"
 #include "alula/rotation.hpp"
+#include "model_fixture.hpp"
 // make_geometry() and point_data() are defined in the plugin's source, which the test
 // executable does not link: compile that one file in.
 #include "../shell_geometry.cpp"
@@ -217,6 +219,87 @@ TEST_P(Variation, GeometricStiffnessMatchesNestedDuals) {
       for (int j = 0; j < kNodalDirections; ++j)
         EXPECT_NEAR(f[static_cast<std::size_t>(d)].grad[j], G_ref(d, j), 1e-10 * scale)
             << "row " << d << " rotation " << j;
+  }
+}
+
+// The element's whole stiffness through the C boundary (the plugin's grouped blocks,
+// shell_stiffness.hpp, and its geometric pass) against the tangent assembled here from
+// the reference formulas: sum_gp det J (B^T D B + (dB/dtheta)^T sigma), B from
+// Dual<32> strains, the geometric part from the nested duals of the test above, its
+// rotation-position block the transpose of its position-rotation one. The element is
+// make_case()'s (same nodes, node c's frame turned) as a config, without inertia.
+// Tolerance: the geometric part's 1e-10 of the largest entry (above); the material
+// part agrees to rounding.
+TEST_P(Variation, ElementStiffnessIsTheReferenceTangent) {
+  using S = Dual<kNodalDirections>;
+  static const char* names[] = {"eas_ans", "eas", "ans", "displacement"};
+  const double E = 2.0e5, nu = 0.3, h = 0.05;
+  alula::test::ModelFixture f({"shell4"}, std::string(R"({"alula": 1,
+    "nodes": [
+      {"label": "a", "position": [0, 0, 0]},
+      {"label": "b", "position": [1.2, 0.1, 0.02]},
+      {"label": "c", "position": [1.0, 0.9, 0.08],
+       "orientation": {"axis": [1, 2, 3], "angle": 0.7}},
+      {"label": "d", "position": [-0.1, 1.1, -0.03]}],
+    "contributions": [{"type": "shell4", "label": "s", "nodes": ["a", "b", "c", "d"],
+      "thickness": 0.05, "young_modulus": 2.0e5, "poisson_ratio": 0.3,
+      "formulation": ")") + names[GetParam()] +
+                                              R"("}],
+    "analysis": {"type": "check"}})");
+  const shell4::Mat12 D = shell4::isotropic_plate(E, nu, h, 5.0 / 6.0, 1.0, 1.0);
+  const int ne = form().eas ? kEasParameters : 0;
+  for (int seed = 0; seed < 3; ++seed) {
+    const Case c = make_case(seed, 2.8 * seed);
+    auto in = f.input("s");
+    for (std::size_t n = 0; n < 4; ++n) {
+      Eigen::Map<Vector3d>(in.nodes[n].x) = c.x[n];
+      Eigen::Map<Matrix3d>(in.nodes[n].R) = c.R[n];
+    }
+    for (int k = 0; k < ne; ++k)
+      in.q[static_cast<std::size_t>(k)] = c.alpha[static_cast<std::size_t>(k)];
+    const Eigen::MatrixXd J = f.jacobian("s", in, 1.0, 0.0);
+    // Reference, rows and columns: the 24 node directions (6n + i), then the EAS ones.
+    const auto ref = reference_strains<double>(c, form(), c.x, c.R);
+    std::array<shell4::Strain<double>, 4> sigma;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(24 + ne, 24 + ne);
+    for (std::size_t q = 0; q < 4; ++q) {
+      const double w = c.g.gauss[q].det_J;
+      Eigen::Matrix<double, 12, 32> B;
+      shell4::Strain<double> e;
+      for (int i = 0; i < 12; ++i) {
+        B.row(i) = ref[q][i].grad.transpose();
+        e[i] = ref[q][i].val;
+      }
+      sigma[q] = w * D * e;
+      const Eigen::MatrixXd Bq = B.leftCols(24 + ne);
+      K += w * Bq.transpose() * D * Bq;
+    }
+    std::array<V3<S>, 4> xs;
+    for (std::size_t n = 0; n < 4; ++n)
+      for (int i = 0; i < 3; ++i) xs[n][i] = S(c.x[n][i]);
+    const auto refd = reference_strains<S>(c, form(), xs, seeded_rotations<S>(c.R));
+    for (std::size_t q = 0; q < 4; ++q)
+      for (int i = 0; i < 12; ++i)
+        for (int d = 0; d < kNodeDirections; ++d)
+          for (int j = 0; j < kNodalDirections; ++j) {
+            const double g = sigma[q][i] * refd[q][i].grad[d].grad[j];
+            const int col = 6 * (j / 3) + 3 + j % 3;
+            K(d, col) += g;
+            if (d % 6 < 3) K(col, d) += g;
+          }
+    const double scale = K.cwiseAbs().maxCoeff();
+    ASSERT_EQ(J.rows(), 24 + ne);
+    ASSERT_EQ(J.cols(), 48 + ne);
+    for (int r = 0; r < 24 + ne; ++r)
+      for (int cc = 0; cc < 48 + ne; ++cc) {
+        const bool node = cc < 48;
+        const bool pose = node && cc % 12 < 6;
+        const double expect = !node  ? K(r, 24 + cc - 48)
+                              : pose ? K(r, 6 * (cc / 12) + cc % 12)
+                                     : 0.0;
+        EXPECT_NEAR(J(r, cc), expect, 1e-10 * scale)
+            << "seed " << seed << " row " << r << " column " << cc;
+      }
   }
 }
 

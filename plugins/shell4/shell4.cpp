@@ -17,7 +17,8 @@
 // the EAS parameters: F = sum_gp det J B^T sigma, formed in reverse in double
 // (shell_variation.hpp). The Jacobian is its exact derivative: the material part from
 // B in double, the geometric part from one Dual<12> pass of the reverse forces over the
-// rotation columns (see stiffness()); consistent with the residual to rounding.
+// rotation columns, seeded from the double pass (see stiffness()); consistent with the
+// residual to rounding.
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
@@ -296,8 +297,9 @@ class Shell4 {
   // part has no position-position or EAS entries, and its rotation-position block is
   // the transpose of the position-rotation one (mixed partials of e(x, exp(theta) R)
   // commute). Its 12 rotation columns are the derivative of B^T sigma (sigma held
-  // fixed) along R -> exp(theta) R: the same hand-written B evaluated once in a dual
-  // over the 12 nodal rotations. The rotation-rotation block keeps the non-symmetry of
+  // fixed) along R -> exp(theta) R: the reverse forces evaluated once in a dual over
+  // the 12 nodal rotations, seeded from the double pass's values and variations
+  // (seeded_element_state()). The rotation-rotation block keeps the non-symmetry of
   // spatial increments away from equilibrium.
   template <int K>
   void stiffness(const alula::Eval& e, double alpha,
@@ -306,32 +308,16 @@ class Shell4 {
     const double* q_eas = K > kNodeDirections ? e.q.data() : nullptr;
     GroupedStiffness Kt;
     std::array<Strain<double>, 4> sigma;
-    {
-      StrainVariations<double> s;
-      strain_variations<double>(geo_, form_, x, R, A_, q_eas, eas_, s);
-      for (std::size_t q = 0; q < 4; ++q) {
-        sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
-        const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
-        Kt.add_material(s.B[q], q_eas != nullptr ? &eas_[q] : nullptr, D);
-      }
+    StrainVariations<double> s;
+    strain_variations<double>(geo_, form_, x, R, A_, q_eas, eas_, s);
+    for (std::size_t q = 0; q < 4; ++q) {
+      sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
+      const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
+      Kt.add_material(s.B[q], q_eas != nullptr ? &eas_[q] : nullptr, D);
     }
     using S = Dual<kNodalDirections>;
-    std::array<V3<S>, 4> xs;
-    std::array<M3<S>, 4> Rs;
-    for (std::size_t n = 0; n < 4; ++n) {
-      const int c = 3 * static_cast<int>(n);
-      for (int i = 0; i < 3; ++i) {
-        xs[n][i] = S(x[n][i]);
-        for (int m = 0; m < 3; ++m) Rs[n](i, m) = S(R[n](i, m));
-      }
-      for (int k = 0; k < 3; ++k)
-        for (int m = 0; m < 3; ++m) {
-          const Vec3 d = Vec3::Unit(k).cross(R[n].col(m));
-          for (int i = 0; i < 3; ++i) Rs[n](i, m).grad[c + k] = d[i];
-        }
-    }
     ElementState<S> sd;
-    element_state<S>(geo_, form_, xs, Rs, A_, nullptr, eas_, sd);
+    seeded_element_state<S>(form_, s, R, A_, sd);
     std::array<S, kNodeDirections> Fd{};
     add_node_forces<S>(geo_, form_, sd, sigma, Fd.data());
     // G(c, j) = d F_c / d theta_j with sigma held fixed.

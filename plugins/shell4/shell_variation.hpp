@@ -47,6 +47,30 @@ struct FieldState {
   std::array<M3<S>, 4> Gamma_inv;
 };
 
+// The linear maps of the field (UHinv, C_n, Gamma_inv_n) from the nodal triads T_n,
+// their mean and Tbar = U (in v.f.Tbar); phi_n = log(U^T T_n) too when take_log, else
+// v.f.phi is given (the seeded geometric pass, seeded_element_state()).
+template <class S>
+void field_maps(const std::array<M3<S>, 4>& T, const M3<S>& mean, bool take_log,
+                FieldState<S>& v) {
+  const M3<S>& U = v.f.Tbar;
+  const M3<S> Ut = U.transpose();
+  const M3<S> P = Ut * mean;
+  M3<S> H = -P;
+  const S trP = P.trace();
+  for (int i = 0; i < 3; ++i) H(i, i) += trP;
+  // H^{-1} (H is symmetric positive definite: P's eigenvalues are positive).
+  v.UHinv = (S(0.25) * U) * inverse_transpose(H).transpose();
+  for (std::size_t n = 0; n < 4; ++n) {
+    const M3<S> Q = Ut * T[n];
+    if (take_log) v.f.phi[n] = alula::so3::log(Q);
+    v.C[n] = -Q;
+    const S trQ = Q.trace();
+    for (int i = 0; i < 3; ++i) v.C[n](i, i) += trQ;
+    v.Gamma_inv[n] = alula::so3::tangent_inverse(v.f.phi[n]);
+  }
+}
+
 template <class S>
 FieldState<S> field_state(const std::array<M3<S>, 4>& R,
                           const std::array<Eigen::Matrix3d, 4>& A) {
@@ -58,23 +82,8 @@ FieldState<S> field_state(const std::array<M3<S>, 4>& R,
     mean += T[n];
   }
   mean = (S(0.25) * mean).eval();
-  const M3<S> U = polar_rotation<S>(mean);
-  const M3<S> Ut = U.transpose();
-  v.f.Tbar = U;
-  const M3<S> P = Ut * mean;
-  M3<S> H = -P;
-  const S trP = P.trace();
-  for (int i = 0; i < 3; ++i) H(i, i) += trP;
-  // H^{-1} (H is symmetric positive definite: P's eigenvalues are positive).
-  v.UHinv = (S(0.25) * U) * inverse_transpose(H).transpose();
-  for (std::size_t n = 0; n < 4; ++n) {
-    const M3<S> Q = Ut * T[n];
-    v.f.phi[n] = alula::so3::log(Q);
-    v.C[n] = -Q;
-    const S trQ = Q.trace();
-    for (int i = 0; i < 3; ++i) v.C[n](i, i) += trQ;
-    v.Gamma_inv[n] = alula::so3::tangent_inverse(v.f.phi[n]);
-  }
+  v.f.Tbar = polar_rotation<S>(mean);
+  field_maps<S>(T, mean, true, v);
   return v;
 }
 
@@ -110,6 +119,9 @@ struct PointVariation {
   V3<S> phi;
   RotationRows<S> dphi;
   M3<S> Gamma;
+  M3<S> T;                   // the triad
+  RotationRows<S> Psi;       // its spatial turn: dT = [Psi x] T
+  Eigen::Matrix<S, 3, 2> y;  // y,a
 };
 
 template <class S>
@@ -117,15 +129,18 @@ void point_variation(const PointData& p, const std::array<V3<S>, 4>& x,
                      const FieldVariation<S>& v, PointVariation<S>& k) {
   k.phi = V3<S>::Zero();
   k.dphi.setZero();
-  Eigen::Matrix<S, 3, 2> y = Eigen::Matrix<S, 3, 2>::Zero();
+  Eigen::Matrix<S, 3, 2>& y = k.y;
+  y.setZero();
   for (std::size_t n = 0; n < 4; ++n) {
     k.phi += p.N[n] * v.f.phi[n];
     k.dphi += p.N[n] * v.dphi[n];
     for (int a = 0; a < 2; ++a) y.col(a) += p.dN_dxi(static_cast<int>(n), a) * x[n];
   }
-  const M3<S> T = v.f.Tbar * alula::so3::exp(k.phi);
+  M3<S>& T = k.T;
+  T = v.f.Tbar * alula::so3::exp(k.phi);
   k.Gamma = alula::so3::tangent(k.phi);
-  RotationRows<S> Psi = v.omega;
+  RotationRows<S>& Psi = k.Psi;
+  Psi = v.omega;
   Psi.noalias() += (v.f.Tbar * k.Gamma) * k.dphi;
   for (int a = 0; a < 2; ++a)
     for (int j = 0; j < 3; ++j) {
@@ -160,12 +175,39 @@ inline EasRows eas_rows(const ElementGeometry& g, const PointData& p) {
   return B;
 }
 
-// Strains at the four Gauss points with their node rows of B. alpha: the EAS
+// A point's rotation state with its variation along the nodal rotations, kept for
+// seeding the geometric pass (seeded_element_state()); phi_s and dphi_s at the Gauss
+// points only.
+template <class S>
+struct PointSeed {
+  V3<S> phi;
+  RotationRows<S> dphi;
+  M3<S> T;
+  RotationRows<S> Psi;
+  Eigen::Matrix<S, 3, 2> y;
+  Eigen::Matrix<S, 3, 2> phi_s;           // phi/k
+  std::array<RotationRows<S>, 2> dphi_s;  // d phi/k
+};
+
+template <class S>
+void keep_seed(const PointVariation<S>& k, PointSeed<S>& seed) {
+  seed.phi = k.phi;
+  seed.dphi = k.dphi;
+  seed.T = k.T;
+  seed.Psi = k.Psi;
+  seed.y = k.y;
+}
+
+// Strains at the four Gauss points with their node rows of B, and the rotation state
+// with its variation (the field, the tying and Gauss points). alpha: the EAS
 // parameters or null; eas: eas_rows() of the Gauss points (used with alpha).
 template <class S>
 struct StrainVariations {
   std::array<Strain<S>, 4> e;
   std::array<StrainB<S>, 4> B;
+  FieldVariation<S> field;
+  std::array<PointSeed<S>, 4> tying;
+  std::array<PointSeed<S>, 4> gauss;
 };
 
 template <class S>
@@ -173,7 +215,8 @@ void strain_variations(const ElementGeometry& g, const Formulation& form,
                        const std::array<V3<S>, 4>& x, const std::array<M3<S>, 4>& R,
                        const std::array<Eigen::Matrix3d, 4>& A, const double* alpha,
                        const std::array<EasRows, 4>& eas, StrainVariations<S>& out) {
-  const FieldVariation<S> v = field_variation<S>(field_state<S>(R, A));
+  out.field = field_variation<S>(field_state<S>(R, A));
+  const FieldVariation<S>& v = out.field;
   // ANS: the transverse shears e_xi(3) at A, C and e_eta(3) at B, D with their rows.
   std::array<S, 4> gt{};
   std::array<Eigen::Matrix<S, 1, kNodeDirections>, 4> Bt;
@@ -181,6 +224,7 @@ void strain_variations(const ElementGeometry& g, const Formulation& form,
   if (form.ans)
     for (std::size_t t = 0; t < 4; ++t) {
       point_variation<S>(g.tying[t], x, v, k);
+      keep_seed(k, out.tying[t]);
       const int a = t < 2 ? 0 : 1;
       gt[t] = k.e_nat(2, a);
       Bt[t] = k.B_nat.row(2 + 3 * a);
@@ -188,6 +232,8 @@ void strain_variations(const ElementGeometry& g, const Formulation& form,
   for (std::size_t q = 0; q < 4; ++q) {
     const PointData& p = g.gauss[q];
     point_variation<S>(p, x, v, k);
+    PointSeed<S>& seed = out.gauss[q];
+    keep_seed(k, seed);
     if (form.ans) {
       const double xi = p.xi, eta = p.eta;
       k.e_nat(2, 0) = 0.5 * (1.0 - eta) * gt[0] + 0.5 * (1.0 + eta) * gt[1];
@@ -209,12 +255,14 @@ void strain_variations(const ElementGeometry& g, const Formulation& form,
     const M3<S> GammaT = k.Gamma.transpose();
     for (int c = 0; c < 2; ++c) {
       V3<S> phi_s = V3<S>::Zero();
-      RotationRows<S> dphi_s = RotationRows<S>::Zero();
+      RotationRows<S>& dphi_s = seed.dphi_s[static_cast<std::size_t>(c)];
+      dphi_s.setZero();
       for (std::size_t n = 0; n < 4; ++n) {
         const double w = p.dN_ds(static_cast<int>(n), c);
         phi_s += w * v.f.phi[n];
         dphi_s += w * v.dphi[n];
       }
+      seed.phi_s.col(c) = phi_s;
       e.template segment<3>(6 + 3 * c) = GammaT * phi_s;
       RotationRows<S> dk = GammaT * dphi_s;
       dk.noalias() -= alula::so3::d_tangent(V3<S>(-k.phi), phi_s) * k.dphi;
@@ -244,14 +292,15 @@ void strain_variations(const ElementGeometry& g, const Formulation& form,
 // Omega_n = UHinv C_n U^T. A few 3x3 products per point, in double for the residual
 // and in a dual over the rotations for the geometric stiffness.
 
-// The quantities of a point the forces reuse.
+// The quantities of a point the forces reuse. The positions are never differentiated
+// here (the geometric pass is over the rotations), so y,a is a double.
 template <class S>
 struct PointState {
   V3<S> phi;
   M3<S> T;
   M3<S> Gamma;
-  Eigen::Matrix<S, 3, 2> y;      // y,a (natural derivatives of the position)
-  Eigen::Matrix<S, 3, 2> phi_s;  // phi/k (Gauss points only)
+  Eigen::Matrix<double, 3, 2> y;  // y,a (natural derivatives of the position)
+  Eigen::Matrix<S, 3, 2> phi_s;   // phi/k (Gauss points only)
 };
 
 template <class S>
@@ -263,10 +312,10 @@ struct ElementState {
 };
 
 template <class S>
-void point_state(const PointData& p, const std::array<V3<S>, 4>& x,
+void point_state(const PointData& p, const std::array<V3<double>, 4>& x,
                  const OrientationField<S>& f, bool curvature, PointState<S>& k) {
   k.phi = V3<S>::Zero();
-  k.y = Eigen::Matrix<S, 3, 2>::Zero();
+  k.y = Eigen::Matrix<double, 3, 2>::Zero();
   k.phi_s = Eigen::Matrix<S, 3, 2>::Zero();
   for (std::size_t n = 0; n < 4; ++n) {
     k.phi += p.N[n] * f.phi[n];
@@ -282,7 +331,7 @@ void point_state(const PointData& p, const std::array<V3<S>, 4>& x,
 // The state and the strains at the Gauss points (alpha: the EAS parameters or null).
 template <class S>
 void element_state(const ElementGeometry& g, const Formulation& form,
-                   const std::array<V3<S>, 4>& x, const std::array<M3<S>, 4>& R,
+                   const std::array<V3<double>, 4>& x, const std::array<M3<S>, 4>& R,
                    const std::array<Eigen::Matrix3d, 4>& A, const double* alpha,
                    const std::array<EasRows, 4>& eas, ElementState<S>& s) {
   s.field = field_state<S>(R, A);
@@ -320,6 +369,130 @@ void element_state(const ElementGeometry& g, const Formulation& form,
   }
 }
 
+// ------------------------------------------------- the seeded geometric pass
+// The geometric stiffness differentiates the reverse forces along the 12 nodal
+// rotations. Rather than recomputing the field (the polar factor's iteration, log) and
+// the point triads (exp) in dual numbers, their duals are seeded from the values and
+// first variations the double pass already has (StrainVariations):
+//   Tbar = U          dU = [omega x] U
+//   phi_n             d phi_n (FieldVariation)
+//   T at a point      dT = [Psi x] T
+//   phi, phi/k        d phi, d phi/k
+// and only what the forces read beyond these (the field's maps UHinv, C_n, Gamma_inv_n
+// and Gamma at the points) is evaluated in dual arithmetic from the seeded values
+// (field_maps(), tangent()). Values are those of the double pass; gradients are the
+// exact first variations, so the result is that of element_state() in duals up to
+// rounding.
+
+// The dual of a 3-vector or a 3x3 matrix from its value and its rows of variation: entry
+// (i, m) of the value with gradient row i of d[m] (d[m]: 3 x 12, the variation of
+// column m).
+template <class S>
+V3<S> seeded(const V3<double>& v, const RotationRows<double>& d) {
+  V3<S> r;
+  for (int i = 0; i < 3; ++i) r[i] = S(v[i], d.row(i).transpose());
+  return r;
+}
+
+// The dual of a matrix whose columns turn with the spatial rotations Psi (3 x 12):
+// d(column m) along direction d = Psi_d x M_m.
+template <class S>
+M3<S> seeded_turning(const M3<double>& M, const RotationRows<double>& Psi) {
+  M3<S> r;
+  for (int m = 0; m < 3; ++m)
+    for (int i = 0; i < 3; ++i) r(i, m).val = M(i, m);
+  for (int d = 0; d < kNodalDirections; ++d) {
+    const V3<double> w = Psi.col(d);
+    for (int m = 0; m < 3; ++m) {
+      const V3<double> c = w.cross(V3<double>(M.col(m)));
+      for (int i = 0; i < 3; ++i) r(i, m).grad[d] = c[i];
+    }
+  }
+  return r;
+}
+
+// The same for node n's triad, which turns with node n's rotation only: direction
+// 3n + k is e_k x M_m, the others are zero.
+template <class S>
+M3<S> seeded_nodal_turning(const M3<double>& M, int n) {
+  M3<S> r;
+  for (int m = 0; m < 3; ++m)
+    for (int i = 0; i < 3; ++i) r(i, m) = S(M(i, m));
+  for (int k = 0; k < 3; ++k)
+    for (int m = 0; m < 3; ++m) {
+      const V3<double> c = V3<double>::Unit(k).cross(V3<double>(M.col(m)));
+      for (int i = 0; i < 3; ++i) r(i, m).grad[3 * n + k] = c[i];
+    }
+  return r;
+}
+
+template <class S>
+void seeded_point_state(const PointSeed<double>& seed, bool curvature, PointState<S>& k) {
+  k.phi = seeded<S>(seed.phi, seed.dphi);
+  k.T = seeded_turning<S>(seed.T, seed.Psi);
+  k.Gamma = alula::so3::tangent(k.phi);
+  k.y = seed.y;
+  if (curvature)
+    for (int c = 0; c < 2; ++c)
+      k.phi_s.col(c) = seeded<S>(V3<double>(seed.phi_s.col(c)),
+                                 seed.dphi_s[static_cast<std::size_t>(c)]);
+}
+
+// The element state over the rotations, S = Dual<12>, seeded from the double pass v
+// (strain_variations() at the same state); R: the nodal orientations. The strains
+// s.e are not set (the forces do not read them).
+template <class S>
+void seeded_element_state(const Formulation& form, const StrainVariations<double>& v,
+                          const std::array<M3<double>, 4>& R,
+                          const std::array<Eigen::Matrix3d, 4>& A, ElementState<S>& s) {
+  static_assert(S::size == kNodalDirections, "a dual over the 12 nodal rotations");
+  // The nodal triads T_n = R_n A_n turn with node n's rotation only.
+  std::array<M3<S>, 4> T;
+  M3<S> mean = M3<S>::Zero();
+  for (std::size_t n = 0; n < 4; ++n) {
+    T[n] = seeded_nodal_turning<S>(M3<double>(R[n] * A[n]), static_cast<int>(n));
+    mean += T[n];
+  }
+  mean = (S(0.25) * mean).eval();
+  s.field.f.Tbar = seeded_turning<S>(v.field.f.Tbar, v.field.omega);
+  for (std::size_t n = 0; n < 4; ++n)
+    s.field.f.phi[n] = seeded<S>(v.field.f.phi[n], v.field.dphi[n]);
+  field_maps<S>(T, mean, false, s.field);
+  if (form.ans)
+    for (std::size_t t = 0; t < 4; ++t)
+      seeded_point_state<S>(v.tying[t], false, s.tying[t]);
+  for (std::size_t q = 0; q < 4; ++q) seeded_point_state<S>(v.gauss[q], true, s.gauss[q]);
+}
+
+// a x b for a double b: no products with b's (zero) gradient.
+template <class S>
+V3<S> cross_double(const V3<S>& a, const V3<double>& b) {
+  if constexpr (std::is_same_v<S, double>) {
+    return a.cross(b);
+  } else {
+    return V3<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                 a[0] * b[1] - a[1] * b[0]);
+  }
+}
+
+// D(theta, v)^T l, D(theta, v) = d(Gamma(theta) v)/d theta (alula::so3::d_tangent),
+// as vectors. alula::so3::d_tangent writes
+//   D = -b [v x] - c ([u x] + [theta x][v x]) + 2 (b_s u + c_s w) theta^T,
+// u = theta x v, w = theta x u, b, c the coefficients of Gamma and b_s, c_s their
+// derivatives in s = theta.theta; with [a x]^T = -[a x],
+//   D^T l = 2 (b_s u.l + c_s w.l) theta + b v x l + c (u x l - v x (theta x l)):
+// five cross products instead of a 3 x 3 matrix of products (l is a double).
+template <class S>
+V3<S> d_tangent_transpose_times(const V3<S>& theta, const V3<S>& v, const V3<double>& l) {
+  namespace co = alula::so3::detail;
+  const S s = theta.squaredNorm();
+  const V3<S> u = theta.cross(v);
+  const V3<S> w = theta.cross(u);
+  const S radial = 2.0 * (co::coef_b_ds(s) * u.dot(l) + co::coef_c_ds(s) * w.dot(l));
+  return radial * theta + co::coef_b(s) * cross_double(v, l) +
+         co::coef_c(s) * (cross_double(u, l) - v.cross(cross_double(theta, l)));
+}
+
 // ADDS sum_gp B_gp^T sigma_gp into the 24 node rows of out. sigma: the stress
 // resultants times the Gauss weights det J (held fixed: double).
 template <class S>
@@ -341,15 +514,14 @@ void add_node_forces(const ElementGeometry& g, const Formulation& form,
         const double w = p.dN_dxi(n, a);
         for (int i = 0; i < 3; ++i) out[6 * n + kPositionOffset + i] += w * ta[i];
       }
-      m += ta.cross(k.y.col(a));
+      m += cross_double(ta, V3<double>(k.y.col(a)));
     }
     m_sum += m;
     V3<S> gphi = k.Gamma.transpose() * (s.field.f.Tbar.transpose() * m);
     if (l != nullptr)
       for (int c = 0; c < 2; ++c) {
-        const V3<S> lc = l->col(c).template cast<S>();
-        gphi.noalias() -=
-            alula::so3::d_tangent(V3<S>(-k.phi), V3<S>(k.phi_s.col(c))).transpose() * lc;
+        const V3<double> lc = l->col(c);
+        gphi -= d_tangent_transpose_times<S>(V3<S>(-k.phi), V3<S>(k.phi_s.col(c)), lc);
         const V3<S> gs = k.Gamma * lc;
         for (std::size_t n = 0; n < 4; ++n) gn[n] += p.dN_ds(static_cast<int>(n), c) * gs;
       }

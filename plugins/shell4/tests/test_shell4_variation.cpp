@@ -188,11 +188,13 @@ TEST_P(Variation, ReverseForcesAreBTransposeSigma) {
   }
 }
 
-// The geometric stiffness: d(B^T sigma)/d theta_j with sigma fixed, the element's
-// one Dual<12> pass of the reverse forces, against nested duals of the reference
-// strains (outer dual over the 12 rotations, as the element's former Jacobian).
-// Tolerance: second derivatives through the polar factor's iteration, 1e-10 of the
-// largest entry.
+// The geometric stiffness: d(B^T sigma)/d theta_j with sigma fixed, one Dual<12> pass
+// of the reverse forces, against nested duals of the reference strains (outer dual
+// over the 12 rotations, as the element's former Jacobian): the pass over the whole
+// state in duals (element_state()) and the element's, seeded from the double pass
+// (seeded_element_state()). Tolerance: second derivatives through the polar factor's
+// iteration, 1e-10 of the largest entry; the two passes are the same derivatives by
+// two routes (the polar iteration in duals against omega), 1e-12 of each other.
 TEST_P(Variation, GeometricStiffnessMatchesNestedDuals) {
   using S = Dual<kNodalDirections>;
   const auto sigma = some_stresses();
@@ -211,14 +213,27 @@ TEST_P(Variation, GeometricStiffnessMatchesNestedDuals) {
         for (int d = 0; d < kNodeDirections; ++d)
           G_ref.row(d) += sigma[q][i] * ref[q][i].grad[d].grad.transpose();
     shell4::ElementState<S> st;
-    shell4::element_state<S>(c.g, form(), xs, Rs, c.A, nullptr, eas, st);
+    shell4::element_state<S>(c.g, form(), c.x, Rs, c.A, nullptr, eas, st);
     std::array<S, kNodeDirections> f{};
     shell4::add_node_forces<S>(c.g, form(), st, sigma, f.data());
+    shell4::StrainVariations<double> v;
+    shell4::strain_variations<double>(c.g, form(), c.x, c.R, c.A,
+                                      form().eas ? c.alpha.data() : nullptr, eas, v);
+    shell4::ElementState<S> ss;
+    shell4::seeded_element_state<S>(form(), v, c.R, c.A, ss);
+    std::array<S, kNodeDirections> fs{};
+    shell4::add_node_forces<S>(c.g, form(), ss, sigma, fs.data());
     const double scale = G_ref.cwiseAbs().maxCoeff();
     for (int d = 0; d < kNodeDirections; ++d)
-      for (int j = 0; j < kNodalDirections; ++j)
-        EXPECT_NEAR(f[static_cast<std::size_t>(d)].grad[j], G_ref(d, j), 1e-10 * scale)
+      for (int j = 0; j < kNodalDirections; ++j) {
+        const auto dd = static_cast<std::size_t>(d);
+        EXPECT_NEAR(f[dd].grad[j], G_ref(d, j), 1e-10 * scale)
             << "row " << d << " rotation " << j;
+        EXPECT_NEAR(fs[dd].grad[j], G_ref(d, j), 1e-10 * scale)
+            << "seeded: row " << d << " rotation " << j;
+        EXPECT_NEAR(fs[dd].grad[j], f[dd].grad[j], 1e-12 * scale)
+            << "seeded against duals: row " << d << " rotation " << j;
+      }
   }
 }
 

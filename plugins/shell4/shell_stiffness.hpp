@@ -5,10 +5,10 @@
 // parameters alpha (k). The material part sum_gp B^T D B skips the structural zeros of
 // B (shell_variation.hpp): the curvature rows 6..11 have no position entries, and the
 // membrane EAS modes (alpha 0..3) touch the rows 0..5 only, the bending ones (4..7) the
-// rows 6..11 only (eas_rows()). D is symmetric (the ShellLaw contract; general_law()
+// rows 6..11 only, each column two rows (eas_rows()). D is symmetric (the ShellLaw contract; general_law()
 // symmetrises), so the material part is symmetric: the theta-x, x-alpha and
 // theta-alpha blocks are the transposes of the x-theta, alpha-x and alpha-theta ones
-// and are not formed. Per Gauss point this is 8.2k multiply-adds instead of the 17k of
+// and are not formed. Per Gauss point this is 6.8k multiply-adds instead of the 17k of
 // the full 12 x 32 product.
 //
 // The geometric part (rotation columns only, shell4.cpp) adds to x-theta and
@@ -51,18 +51,25 @@ struct GroupedStiffness {
     xt.noalias() += Bx.transpose().lazyProduct(Yt.topRows<6>());
     tt.noalias() += Bt.transpose().lazyProduct(Yt);
     if (E == nullptr) return;
-    const auto Em = E->block<6, 4>(0, 0);  // membrane modes on rows 0..5
-    const auto Eb = E->block<6, 4>(6, 4);  // bending modes on rows 6..11
-    ax.topRows<4>().noalias() += Em.transpose().lazyProduct(Yx.topRows<6>());
-    ax.bottomRows<4>().noalias() += Eb.transpose().lazyProduct(Yx.bottomRows<6>());
-    at.topRows<4>().noalias() += Em.transpose().lazyProduct(Yt.topRows<6>());
-    at.bottomRows<4>().noalias() += Eb.transpose().lazyProduct(Yt.bottomRows<6>());
+    // E^T Y and E^T D E from the two rows of each EAS column.
     Eigen::Matrix<double, 12, kEasParameters> DE;
-    DE.leftCols<4>().noalias() = D.leftCols<6>().lazyProduct(Em);
-    DE.rightCols<4>().noalias() = D.rightCols<6>().lazyProduct(Eb);
-    aa.topRows<4>().noalias() += Em.transpose().lazyProduct(DE.topRows<6>());
-    aa.bottomRows<4>().noalias() += Eb.transpose().lazyProduct(DE.bottomRows<6>());
+    std::array<double, kEasParameters> w0, w1;
+    for (int c = 0; c < kEasParameters; ++c) {
+      const int r0 = eas_row(c, 0), r1 = eas_row(c, 1);
+      w0[c] = (*E)(r0, c);
+      w1[c] = (*E)(r1, c);
+      ax.row(c) += w0[c] * Yx.row(r0) + w1[c] * Yx.row(r1);
+      at.row(c) += w0[c] * Yt.row(r0) + w1[c] * Yt.row(r1);
+      DE.col(c) = w0[c] * D.col(r0) + w1[c] * D.col(r1);
+    }
+    for (int c = 0; c < kEasParameters; ++c)
+      aa.row(c) += w0[c] * DE.row(eas_row(c, 0)) + w1[c] * DE.row(eas_row(c, 1));
   }
+
+  // The rows of EAS column c (eas_rows()): mode (a, j) of the membrane (c = 2a + j) or
+  // of the bending (c = 4 + 2a + j) strains enters component j of the k-th Cartesian
+  // derivative, row 3k + j of eps (k = 0, 1) or of kappa (6 + 3k + j), and no other.
+  static int eas_row(int c, int k) { return (c < 4 ? 0 : 6) + 3 * k + c % 2; }
 
   // ADDS the geometric part G(c, j) = d F_c / d theta_j (c: the 24 node rows in the
   // ABI's order 6n + i, sigma held fixed).

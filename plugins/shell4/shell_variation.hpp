@@ -26,6 +26,7 @@
 // over the 12 nodal rotations it gives dB/dtheta exactly, the geometric stiffness.
 #pragma once
 
+#include "lifted_rotation.hpp"
 #include "shell_strain.hpp"
 
 namespace shell4 {
@@ -67,7 +68,10 @@ void field_maps(const std::array<M3<S>, 4>& T, const M3<S>& mean, bool take_log,
     v.C[n] = -Q;
     const S trQ = Q.trace();
     for (int i = 0; i < 3; ++i) v.C[n](i, i) += trQ;
-    v.Gamma_inv[n] = alula::so3::tangent_inverse(v.f.phi[n]);
+    if constexpr (std::is_same_v<S, double>)
+      v.Gamma_inv[n] = alula::so3::tangent_inverse(v.f.phi[n]);
+    else
+      v.Gamma_inv[n] = lifted_tangent_inverse<S>(v.f.phi[n]);
   }
 }
 
@@ -380,13 +384,13 @@ void element_state(const ElementGeometry& g, const Formulation& form,
 //   phi, phi/k        d phi, d phi/k
 // and only what the forces read beyond these (the field's maps UHinv, C_n, Gamma_inv_n
 // and Gamma at the points) is evaluated in dual arithmetic from the seeded values
-// (field_maps(), tangent()). Values are those of the double pass; gradients are the
+// (field_maps(), lifted_tangent(): the coefficients lifted, lifted_rotation.hpp).
+// Values are those of the double pass; gradients are the
 // exact first variations, so the result is that of element_state() in duals up to
 // rounding.
 
-// The dual of a 3-vector or a 3x3 matrix from its value and its rows of variation: entry
-// (i, m) of the value with gradient row i of d[m] (d[m]: 3 x 12, the variation of
-// column m).
+// The dual of a 3-vector from its value and its variation d (3 x 12): entry i with
+// gradient row i of d.
 template <class S>
 V3<S> seeded(const V3<double>& v, const RotationRows<double>& d) {
   V3<S> r;
@@ -430,7 +434,7 @@ template <class S>
 void seeded_point_state(const PointSeed<double>& seed, bool curvature, PointState<S>& k) {
   k.phi = seeded<S>(seed.phi, seed.dphi);
   k.T = seeded_turning<S>(seed.T, seed.Psi);
-  k.Gamma = alula::so3::tangent(k.phi);
+  k.Gamma = lifted_tangent<S>(k.phi);
   k.y = seed.y;
   if (curvature)
     for (int c = 0; c < 2; ++c)
@@ -462,35 +466,6 @@ void seeded_element_state(const Formulation& form, const StrainVariations<double
     for (std::size_t t = 0; t < 4; ++t)
       seeded_point_state<S>(v.tying[t], false, s.tying[t]);
   for (std::size_t q = 0; q < 4; ++q) seeded_point_state<S>(v.gauss[q], true, s.gauss[q]);
-}
-
-// a x b for a double b: no products with b's (zero) gradient.
-template <class S>
-V3<S> cross_double(const V3<S>& a, const V3<double>& b) {
-  if constexpr (std::is_same_v<S, double>) {
-    return a.cross(b);
-  } else {
-    return V3<S>(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                 a[0] * b[1] - a[1] * b[0]);
-  }
-}
-
-// D(theta, v)^T l, D(theta, v) = d(Gamma(theta) v)/d theta (alula::so3::d_tangent),
-// as vectors. alula::so3::d_tangent writes
-//   D = -b [v x] - c ([u x] + [theta x][v x]) + 2 (b_s u + c_s w) theta^T,
-// u = theta x v, w = theta x u, b, c the coefficients of Gamma and b_s, c_s their
-// derivatives in s = theta.theta; with [a x]^T = -[a x],
-//   D^T l = 2 (b_s u.l + c_s w.l) theta + b v x l + c (u x l - v x (theta x l)):
-// five cross products instead of a 3 x 3 matrix of products (l is a double).
-template <class S>
-V3<S> d_tangent_transpose_times(const V3<S>& theta, const V3<S>& v, const V3<double>& l) {
-  namespace co = alula::so3::detail;
-  const S s = theta.squaredNorm();
-  const V3<S> u = theta.cross(v);
-  const V3<S> w = theta.cross(u);
-  const S radial = 2.0 * (co::coef_b_ds(s) * u.dot(l) + co::coef_c_ds(s) * w.dot(l));
-  return radial * theta + co::coef_b(s) * cross_double(v, l) +
-         co::coef_c(s) * (cross_double(u, l) - v.cross(cross_double(theta, l)));
 }
 
 // ADDS sum_gp B_gp^T sigma_gp into the 24 node rows of out. sigma: the stress

@@ -5,11 +5,12 @@
 // parameters alpha (k). The material part sum_gp B^T D B skips the structural zeros of
 // B (shell_variation.hpp): the curvature rows 6..11 have no position entries, and the
 // membrane EAS modes (alpha 0..3) touch the rows 0..5 only, the bending ones (4..7) the
-// rows 6..11 only, each column two rows (eas_rows()). D is symmetric (the ShellLaw contract; general_law()
-// symmetrises), so the material part is symmetric: the theta-x, x-alpha and
-// theta-alpha blocks are the transposes of the x-theta, alpha-x and alpha-theta ones
-// and are not formed. Per Gauss point this is 6.8k multiply-adds instead of the 17k of
-// the full 12 x 32 product.
+// rows 6..11 only, each column two rows (eas_rows()). D is symmetric (the ShellLaw
+// contract; general_law() symmetrises), so the material part is symmetric: the theta-x,
+// x-alpha and theta-alpha blocks are the transposes of the x-theta, alpha-x and
+// alpha-theta ones and are not formed. Per Gauss point this is 6.8k multiply-adds
+// with a dense D (4.6k with the isotropic one, D B from D's non-zero entries) instead
+// of the 17k of the full 12 x 32 product.
 //
 // The geometric part (rotation columns only, shell4.cpp) adds to x-theta and
 // theta-theta; its theta-x block is the transpose of its x-theta one (mixed partials
@@ -38,15 +39,24 @@ struct GroupedStiffness {
   // ADDS B^T D B of one Gauss point (D: the law's tangent times the Gauss weight; E:
   // the EAS rows of the point, or null without EAS).
   void add_material(const StrainB<double>& B, const EasRows* E, const Mat12& D) {
-    Eigen::Matrix<double, 6, 12> Bx;   // rows 0..5, position directions
-    Eigen::Matrix<double, 12, 12> Bt;  // all rows, rotation directions
+    using Rows12 = Eigen::Matrix<double, 12, 12, Eigen::RowMajor>;
+    Eigen::Matrix<double, 6, 12, Eigen::RowMajor> Bx;  // rows 0..5, position directions
+    Rows12 Bt;                                         // all rows, rotation directions
     for (int n = 0; n < 4; ++n) {
       Bx.middleCols<3>(3 * n) = B.block<6, 3>(0, 6 * n + kPositionOffset);
       Bt.middleCols<3>(3 * n) = B.block<12, 3>(0, 6 * n + kRotationOffset);
     }
-    Eigen::Matrix<double, 12, 12> Yx, Yt;  // D B over positions, over rotations
-    Yx.noalias() = D.leftCols<6>().lazyProduct(Bx);
-    Yt.noalias() = D.lazyProduct(Bt);
+    // D B over positions and over rotations, row by row from the non-zero entries of
+    // D: the isotropic law has 20 of 144 (no membrane-bending coupling), a general
+    // one costs what the dense product would.
+    Rows12 Yx = Rows12::Zero(), Yt = Rows12::Zero();
+    for (int k = 0; k < 12; ++k)
+      for (int i = 0; i < 12; ++i) {
+        const double d = D(i, k);
+        if (d == 0.0) continue;
+        if (k < 6) Yx.row(i) += d * Bx.row(k);
+        Yt.row(i) += d * Bt.row(k);
+      }
     xx.noalias() += Bx.transpose().lazyProduct(Yx.topRows<6>());
     xt.noalias() += Bx.transpose().lazyProduct(Yt.topRows<6>());
     tt.noalias() += Bt.transpose().lazyProduct(Yt);

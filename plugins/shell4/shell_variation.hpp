@@ -496,7 +496,14 @@ void add_node_forces(const ElementGeometry& g, const Formulation& form,
     if (l != nullptr)
       for (int c = 0; c < 2; ++c) {
         const V3<double> lc = l->col(c);
-        gphi -= d_tangent_transpose_times<S>(V3<S>(-k.phi), V3<S>(k.phi_s.col(c)), lc);
+        // The residual keeps the matrix form (its arithmetic unchanged to the bit); the
+        // geometric pass takes the cheaper vector form, equal to rounding.
+        if constexpr (std::is_same_v<S, double>)
+          gphi.noalias() -=
+              alula::so3::d_tangent(V3<S>(-k.phi), V3<S>(k.phi_s.col(c))).transpose() *
+              lc;
+        else
+          gphi -= d_tangent_transpose_times<S>(V3<S>(-k.phi), V3<S>(k.phi_s.col(c)), lc);
         const V3<S> gs = k.Gamma * lc;
         for (std::size_t n = 0; n < 4; ++n) gn[n] += p.dN_ds(static_cast<int>(n), c) * gs;
       }

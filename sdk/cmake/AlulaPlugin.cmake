@@ -15,6 +15,15 @@ function(alula_add_plugin name)
   if(DEFINED ALULA_WARNINGS)
     target_compile_options(${name} PRIVATE ${ALULA_WARNINGS})
   endif()
+  # GCC leaves Eigen's small fixed-size kernels (the gradient of every dual-number
+  # operation) as out-of-line calls; forcing Eigen's EIGEN_STRONG_INLINE to
+  # always_inline keeps them inline. Measured: shell4's Jacobian 70 -> 27 us per
+  # element (bench_shell4 JacobianIntoBlock), beam3's Sze 3.2 run (static, beam3 87%
+  # of it) 0.44 -> 0.38 s user, results equal to the bit; compile time +25% (shell4).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_definitions(${name}
+      PRIVATE "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
+  endif()
   if(P_OUTPUT_DIR)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${P_OUTPUT_DIR}")
   elseif(DEFINED ALULA_PLUGIN_OUTPUT_DIR)

@@ -17,7 +17,8 @@
 // the EAS parameters: F = sum_gp det J B^T sigma, formed in reverse in double
 // (shell_variation.hpp). The Jacobian is its exact derivative: the material part from
 // B in double, the geometric part from one Dual<12> pass of the reverse forces over the
-// rotation columns (see stiffness()); consistent with the residual to rounding.
+// rotation columns, seeded from the double pass (see stiffness()); consistent with the
+// residual to rounding.
 #include <alula/sdk.hpp>
 #include <array>
 #include <cmath>
@@ -30,6 +31,7 @@
 #include "shell_geometry.hpp"
 #include "shell_inertia.hpp"
 #include "shell_material.hpp"
+#include "shell_stiffness.hpp"
 #include "shell_strain.hpp"
 #include "shell_variation.hpp"
 
@@ -295,68 +297,35 @@ class Shell4 {
   // part has no position-position or EAS entries, and its rotation-position block is
   // the transpose of the position-rotation one (mixed partials of e(x, exp(theta) R)
   // commute). Its 12 rotation columns are the derivative of B^T sigma (sigma held
-  // fixed) along R -> exp(theta) R: the same hand-written B evaluated once in a dual
-  // over the 12 nodal rotations. The rotation-rotation block keeps the non-symmetry of
+  // fixed) along R -> exp(theta) R: the reverse forces evaluated once in a dual over
+  // the 12 nodal rotations, seeded from the double pass's values and variations
+  // (seeded_element_state()). The rotation-rotation block keeps the non-symmetry of
   // spatial increments away from equilibrium.
   template <int K>
   void stiffness(const alula::Eval& e, double alpha,
                  const alula::JacobianWriter& jw) const {
     const auto [x, R] = pose(e);
     const double* q_eas = K > kNodeDirections ? e.q.data() : nullptr;
-    Eigen::Matrix<double, K, K> Kt = Eigen::Matrix<double, K, K>::Zero();
+    GroupedStiffness Kt;
     std::array<Strain<double>, 4> sigma;
-    {
-      StrainVariations<double> s;
-      strain_variations<double>(geo_, form_, x, R, A_, q_eas, eas_, s);
-      Eigen::Matrix<double, 12, K> B;
-      for (std::size_t q = 0; q < 4; ++q) {
-        B.template leftCols<kNodeDirections>() = s.B[q];
-        if constexpr (K > kNodeDirections)
-          B.template rightCols<kEasParameters>() = eas_[q];
-        sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
-        const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
-        const Eigen::Matrix<double, 12, K> DB = D.lazyProduct(B);
-        Kt.noalias() += B.transpose().lazyProduct(DB);
-      }
+    StrainVariations<double> s;
+    strain_variations<double>(geo_, form_, x, R, A_, q_eas, eas_, s);
+    for (std::size_t q = 0; q < 4; ++q) {
+      sigma[q] = geo_.gauss[q].det_J * law_->resultants(s.e[q]);
+      const Mat12 D = geo_.gauss[q].det_J * law_->tangent(s.e[q]);
+      Kt.add_material(s.B[q], q_eas != nullptr ? &eas_[q] : nullptr, D);
     }
     using S = Dual<kNodalDirections>;
-    std::array<V3<S>, 4> xs;
-    std::array<M3<S>, 4> Rs;
-    for (std::size_t n = 0; n < 4; ++n) {
-      const int c = 3 * static_cast<int>(n);
-      for (int i = 0; i < 3; ++i) {
-        xs[n][i] = S(x[n][i]);
-        for (int m = 0; m < 3; ++m) Rs[n](i, m) = S(R[n](i, m));
-      }
-      for (int k = 0; k < 3; ++k)
-        for (int m = 0; m < 3; ++m) {
-          const Vec3 d = Vec3::Unit(k).cross(R[n].col(m));
-          for (int i = 0; i < 3; ++i) Rs[n](i, m).grad[c + k] = d[i];
-        }
-    }
     ElementState<S> sd;
-    element_state<S>(geo_, form_, xs, Rs, A_, nullptr, eas_, sd);
+    seeded_element_state<S>(form_, s, R, A_, sd);
     std::array<S, kNodeDirections> Fd{};
     add_node_forces<S>(geo_, form_, sd, sigma, Fd.data());
     // G(c, j) = d F_c / d theta_j with sigma held fixed.
     Eigen::Matrix<double, kNodeDirections, kNodalDirections> G;
     for (int c = 0; c < kNodeDirections; ++c)
       G.row(c) = Fd[static_cast<std::size_t>(c)].grad.transpose();
-    for (int j = 0; j < kNodalDirections; ++j) {
-      const int col = 6 * (j / 3) + kRotationOffset + j % 3;
-      for (int c = 0; c < kNodeDirections; ++c) {
-        Kt(c, col) += G(c, j);
-        if (c % 6 < 3) Kt(col, c) += G(c, j);  // rotation row, position column
-      }
-    }
-    // Rows: node rows (6 per node, same as the ABI) then the EAS rows at 24; columns:
-    // 12 per node in the ABI (x, theta, v, w), the internal unknowns at 48.
-    auto column = [](int c) -> alula_index {
-      return c < 24 ? 12 * (c / 6) + c % 6 : 48 + (c - 24);
-    };
-    for (int c = 0; c < K; ++c)
-      for (int r = 0; r < K; ++r)
-        if (Kt(r, c) != 0.0) jw.add(r, column(c), alpha * Kt(r, c));
+    Kt.add_geometric(G);
+    Kt.write(jw, alpha, K > kNodeDirections);
   }
 
   // ADDS the inertia forces of every node.

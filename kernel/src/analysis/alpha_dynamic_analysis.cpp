@@ -207,11 +207,11 @@ class AlphaSolver {
     CondensedLUOptions o;
     o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
     o.equilibrate = s_.linear_solver != LinearSolverChoice::Klu;
-    lu_ = std::make_unique<CondensedLU>(A_.n(), A_.col_ptr(), A_.row_idx(),
-                                        o.condense
-                                            ? private_unknowns(m_, dofs_)
-                                            : std::vector<std::vector<alula_index>>{},
-                                        o);
+    // condensed: the EAS parameters condensed and the velocities eliminated.
+    lu_ = std::make_unique<CondensedLU>(
+        A_.n(), A_.col_ptr(), A_.row_idx(),
+        o.condense ? private_unknowns(m_, dofs_) : std::vector<std::vector<alula_index>>{},
+        o, o.condense ? kinematic_blocks(dofs_) : std::vector<KinematicBlock>{});
   }
 
   // The next time a step must end: an event, an output time or t_end.

@@ -330,11 +330,11 @@ class DynamicSolver {
     if (s_.linear_solver == LinearSolverChoice::Klu) return SUNLinSol_KLU(y_, J_, sun_);
     CondensedLUOptions o;
     o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
-    return make_condensed_linear_solver(sun_, A_.n(), A_.col_ptr(), A_.row_idx(),
-                                        o.condense
-                                            ? private_unknowns(m_, dofs_)
-                                            : std::vector<std::vector<alula_index>>{},
-                                        o);
+    // condensed: the EAS parameters condensed and the velocities eliminated.
+    return make_condensed_linear_solver(
+        sun_, A_.n(), A_.col_ptr(), A_.row_idx(),
+        o.condense ? private_unknowns(m_, dofs_) : std::vector<std::vector<alula_index>>{},
+        o, o.condense ? kinematic_blocks(dofs_) : std::vector<KinematicBlock>{});
   }
 
   nlohmann::json linear_solver_statistics() const {

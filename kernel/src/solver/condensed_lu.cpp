@@ -96,10 +96,13 @@ class SlotFinder {
 CondensedLU::CondensedLU(alula_index n, const std::vector<alula_index>& col_ptr,
                          const std::vector<alula_index>& row_idx,
                          const std::vector<std::vector<alula_index>>& private_sets,
-                         const CondensedLUOptions& options)
+                         const CondensedLUOptions& options,
+                         const std::vector<KinematicBlock>& kinematic)
     : n_(n), col_ptr_(col_ptr), row_idx_(row_idx), opt_(options) {
   if (opt_.condense) find_groups(private_sets, opt_.max_group);
   build_reduced();
+  if (opt_.eliminate_velocities && !kinematic.empty()) build_kinematic(kinematic);
+  build_factored();
 }
 
 CondensedLU::~CondensedLU() = default;
@@ -269,11 +272,48 @@ void CondensedLU::build_reduced() {
   }
   for (alula_index& s : s_slot_) s = s_of_a[static_cast<std::size_t>(s)];
   s_val_.assign(s_row_.size(), 0.0);
-  row_scale_.assign(static_cast<std::size_t>(nr_), 1.0);
-  col_scale_.assign(static_cast<std::size_t>(nr_), 1.0);
   rhs_.assign(static_cast<std::size_t>(nr_), 0.0);
-  cf_.assign(static_cast<std::size_t>(nr_), 1.0);
-  lu_ = std::make_unique<SparseLU>(nr_, s_ptr_, s_row_);
+}
+
+// The kinematic blocks in S's numbering (those with an unknown condensed, none in
+// practice, are left out).
+void CondensedLU::build_kinematic(const std::vector<KinematicBlock>& kinematic) {
+  std::vector<KinematicBlock> blocks;
+  for (const KinematicBlock& b : kinematic) {
+    KinematicBlock r;
+    bool ok = true;
+    for (std::size_t i = 0; i < 7; ++i) {
+      r.rows[i] = reduced_of_[static_cast<std::size_t>(b.rows[i])];
+      ok = ok && r.rows[i] >= 0;
+    }
+    for (std::size_t i = 0; i < 6; ++i) {
+      r.cols[i] = reduced_of_[static_cast<std::size_t>(b.cols[i])];
+      ok = ok && r.cols[i] >= 0;
+    }
+    if (ok) blocks.push_back(r);
+  }
+  kin_ = std::make_unique<KinematicElimination>(nr_, s_ptr_, s_row_, std::move(blocks));
+  if (kin_->eliminated_blocks() == 0) kin_.reset();
+}
+
+// What KLU factors: S, or S with the velocities eliminated; its scaling and KLU.
+void CondensedLU::build_factored() {
+  if (kin_) {
+    f_ptr_ = &kin_->col_ptr();
+    f_row_ = &kin_->row_idx();
+    k_val_.assign(kin_->row_idx().size(), 0.0);
+    k_rhs_.assign(static_cast<std::size_t>(kin_->size()), 0.0);
+    f_val_ = &k_val_;
+  } else {
+    f_ptr_ = &s_ptr_;
+    f_row_ = &s_row_;
+    f_val_ = &s_val_;
+  }
+  const std::size_t nf = f_ptr_->size() - 1;
+  row_scale_.assign(nf, 1.0);
+  col_scale_.assign(nf, 1.0);
+  cf_.assign(nf, 1.0);
+  lu_ = std::make_unique<SparseLU>(static_cast<alula_index>(nf), *f_ptr_, *f_row_);
 }
 
 // S_RC -= A_ni A_ii^-1 A_in for one group, keeping A_ii's factors, X = A_ii^-1 A_in
@@ -310,16 +350,20 @@ void CondensedLU::equilibrate() {
   constexpr int kSweeps = 3;
   std::fill(row_scale_.begin(), row_scale_.end(), 1.0);
   std::fill(col_scale_.begin(), col_scale_.end(), 1.0);
-  std::vector<double>& rf = rhs_;  // scratch until solve()
+  const std::vector<alula_index>& ptr = *f_ptr_;
+  const std::vector<alula_index>& row = *f_row_;
+  std::vector<double>& val = *f_val_;
+  const auto nf = static_cast<alula_index>(ptr.size() - 1);
+  std::vector<double>& rf = kin_ ? k_rhs_ : rhs_;  // scratch until solve()
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     std::fill(rf.begin(), rf.end(), 0.0);
-    for (alula_index c = 0; c < nr_; ++c) {
+    for (alula_index c = 0; c < nf; ++c) {
       double cmax = 0.0;
-      for (alula_index k = s_ptr_[static_cast<std::size_t>(c)];
-           k < s_ptr_[static_cast<std::size_t>(c) + 1]; ++k) {
-        const double v = std::abs(s_val_[static_cast<std::size_t>(k)]);
+      for (alula_index k = ptr[static_cast<std::size_t>(c)];
+           k < ptr[static_cast<std::size_t>(c) + 1]; ++k) {
+        const double v = std::abs(val[static_cast<std::size_t>(k)]);
         cmax = std::max(cmax, v);
-        double& r = rf[static_cast<std::size_t>(s_row_[static_cast<std::size_t>(k)])];
+        double& r = rf[static_cast<std::size_t>(row[static_cast<std::size_t>(k)])];
         r = std::max(r, v);
       }
       cf_[static_cast<std::size_t>(c)] = cmax > 0.0 ? 1.0 / std::sqrt(cmax) : 1.0;
@@ -329,12 +373,12 @@ void CondensedLU::equilibrate() {
       row_scale_[j] *= rf[j];
       col_scale_[j] *= cf_[j];
     }
-    for (alula_index c = 0; c < nr_; ++c)
-      for (alula_index k = s_ptr_[static_cast<std::size_t>(c)];
-           k < s_ptr_[static_cast<std::size_t>(c) + 1]; ++k)
-        s_val_[static_cast<std::size_t>(k)] *=
+    for (alula_index c = 0; c < nf; ++c)
+      for (alula_index k = ptr[static_cast<std::size_t>(c)];
+           k < ptr[static_cast<std::size_t>(c) + 1]; ++k)
+        val[static_cast<std::size_t>(k)] *=
             cf_[static_cast<std::size_t>(c)] *
-            rf[static_cast<std::size_t>(s_row_[static_cast<std::size_t>(k)])];
+            rf[static_cast<std::size_t>(row[static_cast<std::size_t>(k)])];
   }
 }
 
@@ -347,9 +391,18 @@ bool CondensedLU::factor(const double* values) {
       singular_col_ = idx_[g.unknowns];
       return false;
     }
+  // A rank-deficient velocity block: that node keeps its velocities (rebuilt without
+  // it, a rare path that allocates), and the stage runs again on the same S.
+  while (kin_ && !kin_->reduce_matrix(s_val_.data(), k_val_.data())) {
+    kin_->exclude(kin_->failed_candidate());
+    if (kin_->eliminated_blocks() == 0) kin_.reset();
+    build_factored();
+  }
   if (opt_.equilibrate) equilibrate();
-  if (!lu_->factor(s_val_.data())) {
-    const alula_index c = lu_->singular_column();
+  if (!lu_->factor(f_val_->data())) {
+    alula_index c = lu_->singular_column();
+    const alula_index nf = reduced_size();
+    if (c >= 0 && c < nf && kin_) c = kin_->unknown_of(c);
     singular_col_ = c >= 0 && c < nr_ ? retained_[static_cast<std::size_t>(c)] : -1;
     return false;
   }
@@ -372,12 +425,16 @@ void CondensedLU::solve(double* b) {
       for (alula_index r = 0; r < g.nrow; ++r) b[R[r]] -= ani[r + k * g.nrow] * z[k];
     }
   }
-  // S x_n = b_n, scaled: (Dr S Dc) y = Dr b_n, x_n = Dc y.
-  for (std::size_t j = 0; j < retained_.size(); ++j)
-    rhs_[j] = b[retained_[j]] * row_scale_[j];
-  lu_->solve(rhs_.data());
-  for (std::size_t j = 0; j < retained_.size(); ++j)
-    b[retained_[j]] = rhs_[j] * col_scale_[j];
+  // S x_n = b_n: the velocities eliminated (f the reduced system's right-hand side),
+  // then scaled: (Dr S' Dc) y = Dr f, x' = Dc y; the velocities back.
+  for (std::size_t j = 0; j < retained_.size(); ++j) rhs_[j] = b[retained_[j]];
+  std::vector<double>& f = kin_ ? k_rhs_ : rhs_;
+  if (kin_) kin_->reduce_rhs(rhs_.data(), f.data());
+  for (std::size_t j = 0; j < f.size(); ++j) f[j] *= row_scale_[j];
+  lu_->solve(f.data());
+  for (std::size_t j = 0; j < f.size(); ++j) f[j] *= col_scale_[j];
+  if (kin_) kin_->back_substitute(f.data(), rhs_.data());
+  for (std::size_t j = 0; j < retained_.size(); ++j) b[retained_[j]] = rhs_[j];
   // Back-substitute: x_I = z_I - X x_C.
   for (const Group& g : groups_) {
     const alula_index m = g.m;

@@ -62,9 +62,10 @@ SUNLinearSolver make_condensed_linear_solver(
     SUNContext ctx, alula_index n, const std::vector<alula_index>& col_ptr,
     const std::vector<alula_index>& row_idx,
     const std::vector<std::vector<alula_index>>& private_sets,
-    const CondensedLUOptions& options) {
+    const CondensedLUOptions& options, const std::vector<KinematicBlock>& kinematic) {
   auto c = std::make_unique<Content>();
-  c->lu = std::make_unique<CondensedLU>(n, col_ptr, row_idx, private_sets, options);
+  c->lu = std::make_unique<CondensedLU>(n, col_ptr, row_idx, private_sets, options,
+                                        kinematic);
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (s == nullptr) return nullptr;
   s->ops->gettype = get_type;

@@ -16,12 +16,20 @@
 // buffers are built once: factor() and solve() do not allocate (except KLU's full
 // factorisation, see sparse_lu.hpp).
 //
-// Equilibrating: S is factored as Dr S Dc, with Dr and Dc from a few sweeps of Ruiz's
-// scaling (rows and columns divided by the square root of their largest entry),
-// recomputed from the values at each factor(): the Newton matrix mixes positions,
-// rotations, velocities and multipliers with entries from 1 to 1e10, which KLU's row
-// scaling alone leaves with an rcond of 1e-13. Scaling is internal (scale, solve,
-// unscale): the solution is that of the unscaled system.
+// Eliminating the velocities (dynamic layouts, kinematic_elimination.hpp): the
+// condensed S is reduced once more, the nodes' v and w through their kinematic rows,
+// and KLU factors that (7 of each node's 13 unknowns). The private unknowns go first:
+// their groups are found on A's pattern and add no fill, so the kinematic stage sees
+// S with A's pattern on the kept unknowns (a shell's EAS rows are force-like rows on a
+// node's velocities, which the other order would have to carry through); the solve
+// undoes the stages in reverse.
+//
+// Equilibrating: the matrix KLU factors, S, is factored as Dr S Dc, with Dr and Dc from a
+// few sweeps of Ruiz's scaling (rows and columns divided by the square root of their
+// largest entry), recomputed from the values at each factor(): the Newton matrix mixes
+// positions, rotations, velocities and multipliers with entries from 1 to 1e10, which
+// KLU's row scaling alone leaves with an rcond of 1e-13. Scaling is internal (scale,
+// solve, unscale): the solution is that of the unscaled system.
 #pragma once
 
 #include <memory>
@@ -30,43 +38,56 @@
 #include "alula/abi.h"
 #include "alula/kernel/model.hpp"
 #include "alula/kernel/solver/dof_map.hpp"
+#include "alula/kernel/solver/kinematic_elimination.hpp"
 #include "alula/kernel/solver/sparse_lu.hpp"
 
 namespace alula::kernel {
 
 struct CondensedLUOptions {
-  bool condense = true;     // condense the private unknowns' groups
-  bool equilibrate = true;  // Ruiz-scale the (condensed) matrix before KLU
+  bool condense = true;              // condense the private unknowns' groups
+  bool equilibrate = true;           // Ruiz-scale the (condensed) matrix before KLU
+  bool eliminate_velocities = true;  // through the kinematic blocks given, if any
   alula_index max_group = 64;
 };
 
 class CondensedLU {
  public:
   // private_sets: for each contribution, the unknowns only it sees (candidates; each
-  // set is split into groups and each group checked as above).
+  // set is split into groups and each group checked as above). kinematic: the nodes'
+  // kinematic rows and velocity unknowns (kinematic_blocks(); none: no elimination).
   CondensedLU(alula_index n, const std::vector<alula_index>& col_ptr,
               const std::vector<alula_index>& row_idx,
               const std::vector<std::vector<alula_index>>& private_sets,
-              const CondensedLUOptions& options = {});
+              const CondensedLUOptions& options = {},
+              const std::vector<KinematicBlock>& kinematic = {});
   ~CondensedLU();
   CondensedLU(const CondensedLU&) = delete;
   CondensedLU& operator=(const CondensedLU&) = delete;
 
   // Factors the matrix with these CSC values; false if singular (a group's block or
-  // S), singular_column() naming an unknown of the original numbering.
+  // S), singular_column() naming an unknown of the original numbering. A node whose
+  // velocity block is rank-deficient is no longer eliminated (the structure is rebuilt
+  // once for it, allocating: kinematic_fallbacks()).
   bool factor(const double* values);
   // Solves in place (b holds the right-hand side, then the solution).
   void solve(double* b);
   alula_index singular_column() const { return singular_col_; }
 
-  double rcond() const { return lu_->rcond(); }  // of the scaled S KLU factors
+  double rcond() const { return lu_->rcond(); }  // of the scaled matrix KLU factors
   long factorisations() const { return lu_->factorisations(); }
   long full_factorisations() const { return lu_->full_factorisations(); }
   long refactorisations() const { return lu_->refactorisations(); }
   alula_index condensed_unknowns() const { return n_ - nr_; }
   alula_index groups() const { return static_cast<alula_index>(groups_.size()); }
-  alula_index reduced_size() const { return nr_; }
-  alula_index reduced_nonzeros() const { return static_cast<alula_index>(s_row_.size()); }
+  // What KLU factors (after both stages).
+  alula_index reduced_size() const { return kin_ ? kin_->size() : nr_; }
+  alula_index reduced_nonzeros() const {
+    return kin_ ? kin_->nonzeros() : static_cast<alula_index>(s_row_.size());
+  }
+  alula_index eliminated_velocities() const {
+    return kin_ ? kin_->eliminated_unknowns() : 0;
+  }
+  alula_index kinematic_fallbacks() const { return kin_ ? kin_->excluded() : 0; }
 
  private:
   struct Group {
@@ -80,6 +101,8 @@ class CondensedLU {
   void find_groups(const std::vector<std::vector<alula_index>>& private_sets,
                    alula_index max_group);
   void build_reduced();
+  void build_kinematic(const std::vector<KinematicBlock>& kinematic);
+  void build_factored();
   bool condense(const Group& g, const double* values);
   void equilibrate();
 
@@ -93,6 +116,12 @@ class CondensedLU {
   std::vector<alula_index> retained_;    // S index -> original unknown
   std::vector<alula_index> s_ptr_, s_row_, s_from_;  // S's CSC and source A slots
   std::vector<double> s_val_, row_scale_, col_scale_, cf_, rhs_, work_;
+  // The velocity elimination on S, and what it gives KLU (f_*: S's or these).
+  std::unique_ptr<KinematicElimination> kin_;
+  std::vector<double> k_val_, k_rhs_;
+  const std::vector<alula_index>* f_ptr_ = nullptr;
+  const std::vector<alula_index>* f_row_ = nullptr;
+  std::vector<double>* f_val_ = nullptr;
   std::unique_ptr<SparseLU> lu_;
   alula_index singular_col_ = -1;
 };

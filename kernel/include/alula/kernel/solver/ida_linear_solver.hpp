@@ -13,12 +13,14 @@
 
 namespace alula::kernel {
 
-// The pattern is the CSC pattern of the SUNSparseMatrix IDA will pass to setup().
+// The pattern is the CSC pattern of the SUNSparseMatrix IDA will pass to setup();
+// kinematic: the nodes' blocks whose velocities CondensedLU eliminates.
 SUNLinearSolver make_condensed_linear_solver(
     SUNContext ctx, alula_index n, const std::vector<alula_index>& col_ptr,
     const std::vector<alula_index>& row_idx,
     const std::vector<std::vector<alula_index>>& private_sets,
-    const CondensedLUOptions& options = {});
+    const CondensedLUOptions& options = {},
+    const std::vector<KinematicBlock>& kinematic = {});
 
 // The factorisation behind a solver made above (for statistics); nullptr otherwise.
 const CondensedLU* condensed_lu_of(SUNLinearSolver ls);

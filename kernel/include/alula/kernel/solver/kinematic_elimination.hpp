@@ -1,0 +1,113 @@
+// Elimination of the nodes' velocity unknowns through their kinematic rows, a stage of
+// CondensedLU between the condensation of the private unknowns and KLU.
+//
+// In the dynamic layouts each node has 7 kinematic rows (x: c dx - dv, q: (c I -
+// 1/2 Omega_L(w)) dq - 1/2 Xi(q) dw, plus GGL's mu terms), indexed as its x and q
+// unknowns, and 6 velocity unknowns v, w. The kinematic rows' block on the velocity
+// columns, M (7 x 6), has full column rank (Xi(q)^T Xi(q) = |q|^2 I): with the
+// Householder QR M = Q [R; 0], the rows Q^T K split into 6 pivot rows [R, Q_1^T N] that
+// give the velocities,
+//   dV = W b_K - X dC,   W = R^-1 Q_1^T (6 x 7),  X = W N,
+// (N: the kinematic rows on the other columns C), and one row q_7^T K free of them up to
+// round-off (exactly (0, q)^T K for the assembler's M: |q|'s equation), which stays.
+// Every other row r with entries on V loses Y_r dV (Schur complement): S = A_rest -
+// Y X on the rows and columns kept, with the pattern's fill (GGL: neighbouring force rows
+// on the node's mu columns) found once, symbolically. Per node 13 unknowns become 7
+// (x, q): KLU factors about 7/13 of them.
+//
+// Everything is read from the values (M, N, Y), so the elimination is exact for
+// whatever the assembler writes. A node is eliminated when its velocity columns have
+// entries in its kinematic rows and its kinematic rows and velocity columns do not
+// meet another eliminated node's (then the pivot blocks are independent and the
+// eliminations commute: mechanisms whose GGL blocks couple two nodes' kinematic rows
+// to both nodes' velocities keep one of them). A node whose M turns out rank-deficient
+// at factor() is reported, and the caller rebuilds without it (exclude()).
+//
+// Rows and columns of the reduced matrix: the columns are the kept unknowns in order;
+// each kept row keeps its unknown's index, except an eliminated node's 6 force and
+// moment rows (indexed as v, w) and its kept kinematic row, which take the indices of
+// its x and q (so S stays square with a block per node): force rows on x, the kept row
+// on the quaternion's scalar part, the moment rows on its vector part, so that the
+// diagonal holds the entries KLU's diagonal preference pivots on (its ordering is
+// chosen for diagonal pivots: with the moment rows on s, whose entries vanish at
+// small rotations, the 16x6 plate's factor filled up and refactoring took 3 times
+// the run).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "alula/abi.h"
+#include "alula/kernel/solver/dof_map.hpp"
+
+namespace alula::kernel {
+
+struct KinematicBlock {
+  std::array<alula_index, 7> rows{};  // kinematic rows (= the x and q unknowns)
+  std::array<alula_index, 6> cols{};  // velocity unknowns (v, w)
+};
+
+// The nodes' blocks of a dynamic layout (none for the static one).
+std::vector<KinematicBlock> kinematic_blocks(const DofMap& d);
+
+class KinematicElimination {
+ public:
+  // The square CSC pattern of the matrix A the stage reduces, and the candidate blocks
+  // in its numbering.
+  KinematicElimination(alula_index n, const std::vector<alula_index>& col_ptr,
+                       const std::vector<alula_index>& row_idx,
+                       std::vector<KinematicBlock> candidates);
+
+  // The reduced matrix's values from A's; false when an eliminated block's M is not of
+  // full column rank (failed_candidate() names it: exclude it and rebuild).
+  bool reduce_matrix(const double* a, double* s);
+  // b (A's numbering) -> the reduced right-hand side.
+  void reduce_rhs(const double* b, double* reduced);
+  // The reduced solution -> x (A's numbering), with the eliminated velocities.
+  void back_substitute(const double* reduced, double* x);
+
+  // Rebuilds the structure without this candidate (a fallback: allocates).
+  void exclude(alula_index candidate);
+
+  alula_index size() const { return n2_; }
+  const std::vector<alula_index>& col_ptr() const { return s_ptr_; }
+  const std::vector<alula_index>& row_idx() const { return s_row_; }
+  alula_index nonzeros() const { return static_cast<alula_index>(s_row_.size()); }
+  alula_index eliminated_blocks() const {
+    return static_cast<alula_index>(blocks_.size());
+  }
+  alula_index eliminated_unknowns() const { return 6 * eliminated_blocks(); }
+  alula_index failed_candidate() const { return failed_; }
+  alula_index excluded() const { return static_cast<alula_index>(excluded_.size()); }
+  // A's unknown of a reduced column.
+  alula_index unknown_of(alula_index reduced_col) const {
+    return kept_[static_cast<std::size_t>(reduced_col)];
+  }
+
+ private:
+  struct Block {
+    alula_index candidate = 0;
+    alula_index nc = 0, nr = 0;  // |C| (other columns of K), |R| (other rows of V)
+    std::size_t idx = 0;         // offset in idx_: C (nc), then R (nr)
+    std::size_t slots = 0;       // offset in slot_: K x [V, C] (7 (6 + nc)), R x V (6 nr)
+    std::size_t targets = 0;     // offset in target_: R x C (nr nc), kept row x C (nc)
+    std::size_t values = 0;      // offset in pool_: W (42), q7 (7), m7 (6), X, Y, z (6)
+    alula_index kept_row = 0;    // reduced row of q7^T K
+  };
+  void build();
+
+  alula_index n_, n2_ = 0;
+  std::vector<alula_index> col_ptr_, row_idx_;
+  std::vector<KinematicBlock> candidates_;
+  std::vector<alula_index> excluded_;
+  std::vector<Block> blocks_;
+  std::vector<alula_index> idx_, slot_, target_;
+  std::vector<double> pool_, work_;
+  std::vector<alula_index> col_of_, row_of_;  // A's unknown / row -> reduced (-1: gone)
+  std::vector<alula_index> kept_;             // reduced column -> A's unknown
+  std::vector<alula_index> s_ptr_, s_row_;    // the reduced pattern
+  std::vector<alula_index> copy_from_, copy_to_;  // A slot -> reduced slot
+  alula_index failed_ = -1;
+};
+
+}  // namespace alula::kernel

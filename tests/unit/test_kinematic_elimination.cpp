@@ -1,0 +1,251 @@
+// CondensedLU with the nodes' velocities eliminated through their kinematic rows
+// (kinematic_elimination.hpp) against the plain KLU solve (SparseLU) of the full Newton
+// matrix dF/dy + c dF/dy', on real models in both constraint formulations: the clamped
+// shell plate (EAS parameters condensed first; GGL's mu terms in the clamped nodes'
+// kinematic rows fill neighbouring force rows) and the pendulum (a revolute hinge whose
+// dense GGL block couples both nodes' kinematic rows to both nodes' velocities, so only
+// one node may be eliminated). The states are off the constraint manifold with
+// quaternions off unit length, non-zero rates and multipliers, so Xi(q), Omega_L(w)
+// and the mu terms all differ from their textbook values: the elimination must read
+// them from the matrix.
+//
+// Tolerance: both solves are backward-stable direct solves of the same system, so
+// they agree to about cond(A) eps; observed (printed) 1e-14 .. 1e-12. 1e-10 relative
+// (the brief's) leaves a margin of 100 or more; each planted bug (the Schur update
+// left out, the right-hand side not reduced, the back-substitution without -X dC, the
+// independence of eliminated nodes not checked, the fill left out) gives 1e-3 or worse.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <iostream>
+#include <vector>
+
+#include "alula/kernel/solver/assembler.hpp"
+#include "alula/kernel/solver/condensed_lu.hpp"
+#include "alula/kernel/solver/dof_map.hpp"
+#include "alula/kernel/solver/kinematic_elimination.hpp"
+#include "alula/kernel/solver/quaternion.hpp"
+#include "alula/kernel/solver/sparse_lu.hpp"
+#include "alula/kernel/solver/state_io.hpp"
+#include "clamped_plate_model.hpp"
+#include "model_fixture.hpp"
+
+namespace {
+
+using namespace alula::kernel;
+using Index = alula_index;
+
+const char* const kPendulum = R"json({"alula": 1,
+  "nodes": [{"label": "ground", "position": [0, 0, 0]},
+            {"label": "pivot", "position": [0, 0, 0]}],
+  "constraints": [
+    {"type": "clamp", "label": "ground_clamp", "node": "ground"},
+    {"type": "revolute_hinge", "label": "hinge", "node1": "ground", "node2": "pivot"}],
+  "contributions": [
+    {"type": "rigid_body", "label": "bob", "node": "pivot", "mass": 1,
+     "offset": [1, 0, 0], "inertia": [0.01, 0.02, 0.03]},
+    {"type": "gravity", "label": "weight", "nodes": ["pivot"], "mass": 1,
+     "offsets": [1, 0, 0], "acceleration": [0, -9.81, 0]}],
+  "analysis": {"type": "check"}})json";
+
+// A model's Newton matrix at a moving state off the manifold.
+struct NewtonMatrix {
+  alula::test::ModelFixture f;
+  DofMap dofs;
+  Assembler A;
+  std::vector<double> J;
+
+  NewtonMatrix(std::initializer_list<std::string> plugins, const char* config,
+               Layout layout, double cj)
+      : f(plugins, config), dofs(DofMap::build(f.model(), layout)), A(f.model(), dofs) {
+    const auto n = static_cast<std::size_t>(A.n());
+    State st = f.state;
+    for (std::size_t k = 0; k < st.nodes.size(); ++k) {
+      const double s = static_cast<double>(k);
+      st.nodes[k].x[2] += 2e-5 * std::sin(0.9 * s);
+      st.nodes[k].v[2] = 0.3 * std::cos(0.4 * s);
+      st.nodes[k].w[0] = 2.0 * std::sin(1.1 * s + 0.3);
+      st.nodes[k].w[1] = 1.5 * std::cos(0.7 * s);
+    }
+    std::vector<Eigen::Vector4d> quats;
+    for (const auto& s : st.nodes)
+      quats.push_back(quat::from_rotation(Eigen::Map<const Eigen::Matrix3d>(s.R)));
+    std::vector<double> y(n), yp(n);
+    store_dynamic(dofs, f.model(), st, quats, y.data(), yp.data());
+    for (std::size_t i = 0; i < n; ++i) {  // |q| != 1, multipliers and mu != 0
+      const double s = static_cast<double>(i);
+      const DofKind kind = dofs.kind[i];
+      const double size = kind == DofKind::Position || kind == DofKind::InternalAlgebraic
+                              ? 1e-6
+                          : kind == DofKind::Quaternion ? 1e-2
+                                                        : 1e-1;
+      y[i] += size * std::sin(1.7 * s);
+      yp[i] += 1e-1 * std::cos(0.3 * s);
+    }
+    EvalContext c;
+    c.analysis = ALULA_ANALYSIS_DYNAMIC;
+    c.y = y.data();
+    c.yp = yp.data();
+    c.cj = cj;
+    load_dynamic(dofs, f.model(), 0.013, y.data(), yp.data(), st);
+    J.assign(static_cast<std::size_t>(A.nnz()), 0.0);
+    A.jacobian(st, c, 1.0, cj, J.data());
+  }
+  Index n() const { return A.n(); }
+  std::vector<double> rhs() const {
+    std::vector<double> b(static_cast<std::size_t>(A.n()));
+    for (std::size_t i = 0; i < b.size(); ++i) b[i] = std::sin(1.3 * double(i)) + 0.2;
+    return b;
+  }
+  // The slot of (r, c), -1 if not in the pattern.
+  Index slot(Index r, Index c) const {
+    for (Index k = A.col_ptr()[static_cast<std::size_t>(c)];
+         k < A.col_ptr()[static_cast<std::size_t>(c) + 1]; ++k)
+      if (A.row_idx()[static_cast<std::size_t>(k)] == r) return k;
+    return -1;
+  }
+};
+
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    d = std::max(d, std::abs(a[i] - b[i]));
+    s = std::max(s, std::abs(b[i]));
+  }
+  return d / s;
+}
+
+std::vector<double> klu_solve(const NewtonMatrix& m, const std::vector<double>& J) {
+  SparseLU lu(m.n(), m.A.col_ptr(), m.A.row_idx());
+  EXPECT_TRUE(lu.factor(J.data()));
+  auto b = m.rhs();
+  lu.solve(b.data());
+  return b;
+}
+
+std::vector<double> condensed_solve(CondensedLU& lu, const NewtonMatrix& m,
+                                    const std::vector<double>& J) {
+  EXPECT_TRUE(lu.factor(J.data()));
+  auto b = m.rhs();
+  lu.solve(b.data());
+  return b;
+}
+
+class Formulation : public ::testing::TestWithParam<Layout> {};
+
+// The plate: 5 x 4 nodes, 12 shells with 8 EAS parameters, 4 clamped nodes (one clamp
+// each). Every node is eliminated: a clamp touches one node, so no kinematic row meets
+// another node's velocities. KLU factors n - 8*12 - 6*20 unknowns, with the EAS
+// condensation and without it, and the solve is plain KLU's.
+TEST_P(Formulation, PlateSolveMatchesKluWithTheVelocitiesEliminated) {
+  NewtonMatrix m({"shell4", "clamp", "gravity", "drag_load"},
+                 alula::test::kClampedPlateModel, GetParam(), 850.0);
+  const auto ref = klu_solve(m, m.J);
+  const auto blocks = kinematic_blocks(m.dofs);
+  ASSERT_EQ(blocks.size(), 20u);
+  for (const bool condense : {true, false}) {
+    CondensedLUOptions o;
+    o.condense = condense;
+    CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(),
+                   private_unknowns(m.f.model(), m.dofs), o, blocks);
+    EXPECT_EQ(lu.eliminated_velocities(), 6 * 20);
+    EXPECT_EQ(lu.reduced_size(), m.n() - (condense ? 8 * 12 : 0) - 6 * 20);
+    const double d = relative_difference(condensed_solve(lu, m, m.J), ref);
+    std::cout << "  plate " << layout_name(GetParam())
+              << (condense ? ", EAS condensed" : "") << ": factored " << lu.reduced_size()
+              << " of " << m.n() << " (" << lu.reduced_nonzeros() << " nonzeros of "
+              << m.J.size() << "), |x - x_klu| / |x_klu| = " << d << "\n";
+    EXPECT_LT(d, 1e-10);
+    // New values on the same pattern: a refactorisation, the same agreement.
+    std::vector<double> J2 = m.J;
+    for (std::size_t k = 0; k < J2.size(); ++k) J2[k] *= 1.0 + 0.01 * std::sin(double(k));
+    EXPECT_LT(relative_difference(condensed_solve(lu, m, J2), klu_solve(m, J2)), 1e-10);
+    EXPECT_EQ(lu.full_factorisations(), 1);
+    EXPECT_EQ(lu.kinematic_fallbacks(), 0);
+  }
+}
+
+// The pendulum: index 3 eliminates both nodes (constraint rows have no velocity
+// columns and add nothing to kinematic rows); GGL's hinge block (dense, over both
+// nodes) puts each node's velocity columns in the other's kinematic rows, so only the
+// first node (ground) is eliminated. The solve is plain KLU's either way.
+TEST_P(Formulation, PendulumSolveMatchesKlu) {
+  NewtonMatrix m({"clamp", "revolute_hinge", "rigid_body", "gravity"}, kPendulum,
+                 GetParam(), 400.0);
+  const bool ggl = GetParam() == Layout::DynamicGGL;
+  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(), {}, {}, kinematic_blocks(m.dofs));
+  EXPECT_EQ(lu.eliminated_velocities(), ggl ? 6 : 12);
+  EXPECT_EQ(lu.reduced_size(), m.n() - (ggl ? 6 : 12));
+  const double d = relative_difference(condensed_solve(lu, m, m.J), klu_solve(m, m.J));
+  std::cout << "  pendulum " << layout_name(GetParam()) << ": factored "
+            << lu.reduced_size() << " of " << m.n() << ", |x - x_klu| / |x_klu| = " << d
+            << "\n";
+  EXPECT_LT(d, 1e-10);
+}
+
+// A node whose velocity block is rank-deficient (the plate's node 9 with its x rows'
+// v entries zeroed, the matrix still regular through the force rows' mass): that node
+// keeps its velocities, the others are eliminated, the solve is still KLU's.
+TEST_P(Formulation, FallsBackForARankDeficientVelocityBlock) {
+  NewtonMatrix m({"shell4", "clamp", "gravity", "drag_load"},
+                 alula::test::kClampedPlateModel, GetParam(), 850.0);
+  const NodeDofs& nd = m.dofs.nodes[9];
+  for (Index r = 0; r < 3; ++r)
+    for (Index c = 0; c < 3; ++c) {
+      const Index s = m.slot(nd.x + r, nd.v + c);
+      if (s >= 0) m.J[static_cast<std::size_t>(s)] = 0.0;
+    }
+  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(),
+                 private_unknowns(m.f.model(), m.dofs), {}, kinematic_blocks(m.dofs));
+  const auto x = condensed_solve(lu, m, m.J);
+  EXPECT_EQ(lu.kinematic_fallbacks(), 1);
+  EXPECT_EQ(lu.eliminated_velocities(), 6 * 19);
+  EXPECT_EQ(lu.reduced_size(), m.n() - 8 * 12 - 6 * 19);
+  const double d = relative_difference(x, klu_solve(m, m.J));
+  std::cout << "  plate " << layout_name(GetParam())
+            << ", node 9 rank-deficient: |x - x_klu| / |x_klu| = " << d << "\n";
+  EXPECT_LT(d, 1e-10);
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, Formulation,
+                         ::testing::Values(Layout::DynamicGGL, Layout::DynamicIndex3));
+
+// GGL's pendulum with the entries that keep the pivot from being eliminated made
+// non-zero (the ground's kinematic rows on the pivot's velocities and back: zero in
+// the assembler's matrix, as the hinge's mu terms do not depend on velocities): still
+// KLU's solve, which holds only if the second node is really left in.
+TEST(KinematicElimination, KeepsANodeWhoseKinematicRowsMeetAnEliminatedOne) {
+  NewtonMatrix m({"clamp", "revolute_hinge", "rigid_body", "gravity"}, kPendulum,
+                 Layout::DynamicGGL, 400.0);
+  const NodeDofs &g = m.dofs.nodes[0], &p = m.dofs.nodes[1];
+  int planted = 0;
+  for (Index r = 0; r < 7; ++r)
+    for (Index c = 0; c < 6; ++c) {
+      const Index rg = r < 3 ? g.x + r : g.rot + r - 3,
+                  rp = r < 3 ? p.x + r : p.rot + r - 3;
+      const Index cg = c < 3 ? g.v + c : g.w + c - 3, cp = c < 3 ? p.v + c : p.w + c - 3;
+      for (const auto& [rr, cc] : {std::pair{rg, cp}, std::pair{rp, cg}}) {
+        const Index s = m.slot(rr, cc);
+        if (s < 0) continue;
+        m.J[static_cast<std::size_t>(s)] += 0.7 * std::sin(double(3 * r + c) + 0.5);
+        ++planted;
+      }
+    }
+  ASSERT_GT(planted, 0);
+  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(), {}, {}, kinematic_blocks(m.dofs));
+  EXPECT_EQ(lu.eliminated_velocities(), 6);
+  const double d = relative_difference(condensed_solve(lu, m, m.J), klu_solve(m, m.J));
+  std::cout << "  pendulum ggl, cross entries non-zero: |x - x_klu| / |x_klu| = " << d
+            << "\n";
+  EXPECT_LT(d, 1e-10);
+}
+
+// The static layout has no kinematic rows: nothing to eliminate.
+TEST(KinematicElimination, StaticLayoutHasNoBlocks) {
+  alula::test::ModelFixture f({"shell4", "clamp", "gravity", "drag_load"},
+                              alula::test::kClampedPlateModel);
+  EXPECT_TRUE(kinematic_blocks(DofMap::build(f.model(), Layout::Static)).empty());
+}
+
+}  // namespace

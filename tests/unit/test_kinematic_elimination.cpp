@@ -1,19 +1,23 @@
-// CondensedLU with the nodes' velocities eliminated through their kinematic rows
-// (kinematic_elimination.hpp) against the plain KLU solve (SparseLU) of the full Newton
-// matrix dF/dy + c dF/dy', on real models in both constraint formulations: the clamped
+// CondensedLU with the nodes' positions and quaternions, or their velocities,
+// eliminated through their kinematic rows (kinematic_elimination.hpp) against the
+// plain KLU solve (SparseLU) of the full Newton matrix dF/dy + c dF/dy', on real
+// models in both constraint formulations: the clamped
 // shell plate (EAS parameters condensed first; GGL's mu terms in the clamped nodes'
 // kinematic rows fill neighbouring force rows) and the pendulum (a revolute hinge whose
-// dense GGL block couples both nodes' kinematic rows to both nodes' velocities, so only
+// dense GGL block couples both nodes' kinematic rows to both nodes' unknowns, so only
 // one node may be eliminated). The states are off the constraint manifold with
 // quaternions off unit length, non-zero rates and multipliers, so Xi(q), Omega_L(w)
 // and the mu terms all differ from their textbook values: the elimination must read
 // them from the matrix.
 //
 // Tolerance: both solves are backward-stable direct solves of the same system, so
-// they agree to about cond(A) eps; observed (printed) 1e-14 .. 1e-12. 1e-10 relative
-// (the brief's) leaves a margin of 100 or more; each planted bug (the Schur update
-// left out, the right-hand side not reduced, the back-substitution without -X dC, the
-// independence of eliminated nodes not checked, the fill left out) gives 1e-3 or worse.
+// they agree to about cond(A) eps; observed (printed) 1e-14 .. 1.3e-12. 1e-10 relative
+// (the brief's) leaves a margin of 70 or more. Each planted bug fails: the Schur update
+// or the right-hand side's reduction or the back-substitution's -X dC left out (every
+// case, 2e-6 .. 0.4), the fill left out (the GGL cases, 1.4e-4 .. 1e3 or a singular
+// factor), velocities eliminated without the kept row (a singular factor), the
+// independence of eliminated nodes not checked (the GGL pendulum's structure breaks),
+// no rank check (the fallback case).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -132,27 +136,52 @@ std::vector<double> condensed_solve(CondensedLU& lu, const NewtonMatrix& m,
   return b;
 }
 
-class Formulation : public ::testing::TestWithParam<Layout> {};
+// A formulation and the unknowns the kinematic rows eliminate (p a node: 6 or 7).
+struct Case {
+  Layout layout;
+  Eliminated eliminated;
+};
+std::string case_name(const Case& c) {
+  return std::string(layout_name(c.layout)) +
+         (c.eliminated == Eliminated::Velocities ? ", velocities" : ", positions");
+}
+
+class CondensedLUKinematic : public ::testing::TestWithParam<Case> {
+ protected:
+  Index p() const { return GetParam().eliminated == Eliminated::Velocities ? 6 : 7; }
+  CondensedLUOptions options(bool condense = true) const {
+    CondensedLUOptions o;
+    o.condense = condense;
+    o.eliminated = GetParam().eliminated;
+    return o;
+  }
+  // The unknowns a node's block eliminates, and its kinematic rows.
+  Index eliminated_unknown(const NodeDofs& nd, Index k) const {
+    if (p() == 6) return k < 3 ? nd.v + k : nd.w + k - 3;
+    return k < 3 ? nd.x + k : nd.rot + k - 3;
+  }
+  static Index kinematic_row(const NodeDofs& nd, Index k) {
+    return k < 3 ? nd.x + k : nd.rot + k - 3;
+  }
+};
 
 // The plate: 5 x 4 nodes, 12 shells with 8 EAS parameters, 4 clamped nodes (one clamp
 // each). Every node is eliminated: a clamp touches one node, so no kinematic row meets
-// another node's velocities. KLU factors n - 8*12 - 6*20 unknowns, with the EAS
-// condensation and without it, and the solve is plain KLU's.
-TEST_P(Formulation, PlateSolveMatchesKluWithTheVelocitiesEliminated) {
+// another node's eliminated unknowns. KLU factors n - 8*12 - p*20 unknowns (p = 6 or
+// 7), with the EAS condensation and without it, and the solve is plain KLU's.
+TEST_P(CondensedLUKinematic, PlateSolveMatchesKlu) {
   NewtonMatrix m({"shell4", "clamp", "gravity", "drag_load"},
-                 alula::test::kClampedPlateModel, GetParam(), 850.0);
+                 alula::test::kClampedPlateModel, GetParam().layout, 850.0);
   const auto ref = klu_solve(m, m.J);
   const auto blocks = kinematic_blocks(m.dofs);
   ASSERT_EQ(blocks.size(), 20u);
   for (const bool condense : {true, false}) {
-    CondensedLUOptions o;
-    o.condense = condense;
     CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(),
-                   private_unknowns(m.f.model(), m.dofs), o, blocks);
-    EXPECT_EQ(lu.eliminated_velocities(), 6 * 20);
-    EXPECT_EQ(lu.reduced_size(), m.n() - (condense ? 8 * 12 : 0) - 6 * 20);
+                   private_unknowns(m.f.model(), m.dofs), options(condense), blocks);
+    EXPECT_EQ(lu.kinematic_eliminated(), p() * 20);
+    EXPECT_EQ(lu.reduced_size(), m.n() - (condense ? 8 * 12 : 0) - p() * 20);
     const double d = relative_difference(condensed_solve(lu, m, m.J), ref);
-    std::cout << "  plate " << layout_name(GetParam())
+    std::cout << "  plate " << case_name(GetParam())
               << (condense ? ", EAS condensed" : "") << ": factored " << lu.reduced_size()
               << " of " << m.n() << " (" << lu.reduced_nonzeros() << " nonzeros of "
               << m.J.size() << "), |x - x_klu| / |x_klu| = " << d << "\n";
@@ -166,83 +195,94 @@ TEST_P(Formulation, PlateSolveMatchesKluWithTheVelocitiesEliminated) {
   }
 }
 
-// The pendulum: index 3 eliminates both nodes (constraint rows have no velocity
-// columns and add nothing to kinematic rows); GGL's hinge block (dense, over both
-// nodes) puts each node's velocity columns in the other's kinematic rows, so only the
+// The pendulum: index 3 eliminates both nodes (constraint rows add nothing to
+// kinematic rows); GGL's hinge block (dense, over both nodes) puts each node's
+// velocity, position and quaternion columns in the other's kinematic rows, so only the
 // first node (ground) is eliminated. The solve is plain KLU's either way.
-TEST_P(Formulation, PendulumSolveMatchesKlu) {
+TEST_P(CondensedLUKinematic, PendulumSolveMatchesKlu) {
   NewtonMatrix m({"clamp", "revolute_hinge", "rigid_body", "gravity"}, kPendulum,
-                 GetParam(), 400.0);
-  const bool ggl = GetParam() == Layout::DynamicGGL;
-  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(), {}, {}, kinematic_blocks(m.dofs));
-  EXPECT_EQ(lu.eliminated_velocities(), ggl ? 6 : 12);
-  EXPECT_EQ(lu.reduced_size(), m.n() - (ggl ? 6 : 12));
+                 GetParam().layout, 400.0);
+  const Index nodes = GetParam().layout == Layout::DynamicGGL ? 1 : 2;
+  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(), {}, options(),
+                 kinematic_blocks(m.dofs));
+  EXPECT_EQ(lu.kinematic_eliminated(), p() * nodes);
+  EXPECT_EQ(lu.reduced_size(), m.n() - p() * nodes);
   const double d = relative_difference(condensed_solve(lu, m, m.J), klu_solve(m, m.J));
-  std::cout << "  pendulum " << layout_name(GetParam()) << ": factored "
+  std::cout << "  pendulum " << case_name(GetParam()) << ": factored "
             << lu.reduced_size() << " of " << m.n() << ", |x - x_klu| / |x_klu| = " << d
             << "\n";
   EXPECT_LT(d, 1e-10);
 }
 
-// A node whose velocity block is rank-deficient (the plate's node 9 with its x rows'
-// v entries zeroed, the matrix still regular through the force rows' mass): that node
-// keeps its velocities, the others are eliminated, the solve is still KLU's.
-TEST_P(Formulation, FallsBackForARankDeficientVelocityBlock) {
+// A node whose pivot block is rank-deficient (the plate's node 9 with its x rows'
+// entries on v, or on x, zeroed; the matrix still regular through the force rows):
+// that node keeps its unknowns, the others are eliminated, the solve is still KLU's.
+TEST_P(CondensedLUKinematic, FallsBackForARankDeficientBlock) {
   NewtonMatrix m({"shell4", "clamp", "gravity", "drag_load"},
-                 alula::test::kClampedPlateModel, GetParam(), 850.0);
+                 alula::test::kClampedPlateModel, GetParam().layout, 850.0);
   const NodeDofs& nd = m.dofs.nodes[9];
   for (Index r = 0; r < 3; ++r)
     for (Index c = 0; c < 3; ++c) {
-      const Index s = m.slot(nd.x + r, nd.v + c);
+      const Index s = m.slot(nd.x + r, eliminated_unknown(nd, c));
       if (s >= 0) m.J[static_cast<std::size_t>(s)] = 0.0;
     }
   CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(),
-                 private_unknowns(m.f.model(), m.dofs), {}, kinematic_blocks(m.dofs));
+                 private_unknowns(m.f.model(), m.dofs), options(),
+                 kinematic_blocks(m.dofs));
   const auto x = condensed_solve(lu, m, m.J);
   EXPECT_EQ(lu.kinematic_fallbacks(), 1);
-  EXPECT_EQ(lu.eliminated_velocities(), 6 * 19);
-  EXPECT_EQ(lu.reduced_size(), m.n() - 8 * 12 - 6 * 19);
+  EXPECT_EQ(lu.kinematic_eliminated(), p() * 19);
+  EXPECT_EQ(lu.reduced_size(), m.n() - 8 * 12 - p() * 19);
   const double d = relative_difference(x, klu_solve(m, m.J));
-  std::cout << "  plate " << layout_name(GetParam())
+  std::cout << "  plate " << case_name(GetParam())
             << ", node 9 rank-deficient: |x - x_klu| / |x_klu| = " << d << "\n";
   EXPECT_LT(d, 1e-10);
 }
 
-INSTANTIATE_TEST_SUITE_P(Layouts, Formulation,
-                         ::testing::Values(Layout::DynamicGGL, Layout::DynamicIndex3));
-
-// GGL's pendulum with the entries that keep the pivot from being eliminated made
-// non-zero (the ground's kinematic rows on the pivot's velocities and back: zero in
-// the assembler's matrix, as the hinge's mu terms do not depend on velocities): still
-// KLU's solve, which holds only if the second node is really left in.
-TEST(KinematicElimination, KeepsANodeWhoseKinematicRowsMeetAnEliminatedOne) {
+// The pendulum with the entries that keep the second node from being eliminated made
+// larger (each node's kinematic rows on the other's eliminated unknowns: the hinge's
+// mu terms, or zeros): still KLU's solve, which holds only if that node is really left
+// in.
+TEST_P(CondensedLUKinematic, KeepsANodeWhoseKinematicRowsMeetAnEliminatedOne) {
+  if (GetParam().layout != Layout::DynamicGGL) GTEST_SKIP() << "GGL's hinge rows only";
   NewtonMatrix m({"clamp", "revolute_hinge", "rigid_body", "gravity"}, kPendulum,
-                 Layout::DynamicGGL, 400.0);
-  const NodeDofs &g = m.dofs.nodes[0], &p = m.dofs.nodes[1];
+                 GetParam().layout, 400.0);
+  const NodeDofs &g = m.dofs.nodes[0], &q = m.dofs.nodes[1];
   int planted = 0;
   for (Index r = 0; r < 7; ++r)
-    for (Index c = 0; c < 6; ++c) {
-      const Index rg = r < 3 ? g.x + r : g.rot + r - 3,
-                  rp = r < 3 ? p.x + r : p.rot + r - 3;
-      const Index cg = c < 3 ? g.v + c : g.w + c - 3, cp = c < 3 ? p.v + c : p.w + c - 3;
-      for (const auto& [rr, cc] : {std::pair{rg, cp}, std::pair{rp, cg}}) {
+    for (Index c = 0; c < p(); ++c)
+      for (const auto& [rr, cc] :
+           {std::pair{kinematic_row(g, r), eliminated_unknown(q, c)},
+            std::pair{kinematic_row(q, r), eliminated_unknown(g, c)}}) {
         const Index s = m.slot(rr, cc);
         if (s < 0) continue;
         m.J[static_cast<std::size_t>(s)] += 0.7 * std::sin(double(3 * r + c) + 0.5);
         ++planted;
       }
-    }
   ASSERT_GT(planted, 0);
-  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(), {}, {}, kinematic_blocks(m.dofs));
-  EXPECT_EQ(lu.eliminated_velocities(), 6);
+  CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(), {}, options(),
+                 kinematic_blocks(m.dofs));
+  EXPECT_EQ(lu.kinematic_eliminated(), p());
   const double d = relative_difference(condensed_solve(lu, m, m.J), klu_solve(m, m.J));
-  std::cout << "  pendulum ggl, cross entries non-zero: |x - x_klu| / |x_klu| = " << d
-            << "\n";
+  std::cout << "  pendulum " << case_name(GetParam())
+            << ", cross entries non-zero: |x - x_klu| / |x_klu| = " << d << "\n";
   EXPECT_LT(d, 1e-10);
 }
 
+INSTANTIATE_TEST_SUITE_P(
+    Layouts, CondensedLUKinematic,
+    ::testing::Values(Case{Layout::DynamicGGL, Eliminated::Positions},
+                      Case{Layout::DynamicIndex3, Eliminated::Positions},
+                      Case{Layout::DynamicGGL, Eliminated::Velocities},
+                      Case{Layout::DynamicIndex3, Eliminated::Velocities}),
+    [](const ::testing::TestParamInfo<Case>& i) {
+      return std::string(layout_name(i.param.layout)) +
+             (i.param.eliminated == Eliminated::Velocities ? "_velocities"
+                                                           : "_positions");
+    });
+
 // The static layout has no kinematic rows: nothing to eliminate.
-TEST(KinematicElimination, StaticLayoutHasNoBlocks) {
+TEST(CondensedLUKinematic, StaticLayoutHasNoBlocks) {
   alula::test::ModelFixture f({"shell4", "clamp", "gravity", "drag_load"},
                               alula::test::kClampedPlateModel);
   EXPECT_TRUE(kinematic_blocks(DofMap::build(f.model(), Layout::Static)).empty());

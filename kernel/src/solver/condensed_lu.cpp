@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 
 #include "alula/kernel/error.hpp"
@@ -101,7 +102,7 @@ CondensedLU::CondensedLU(alula_index n, const std::vector<alula_index>& col_ptr,
     : n_(n), col_ptr_(col_ptr), row_idx_(row_idx), opt_(options) {
   if (opt_.condense) find_groups(private_sets, opt_.max_group);
   build_reduced();
-  if (opt_.eliminate_velocities && !kinematic.empty()) build_kinematic(kinematic);
+  if (opt_.eliminate_kinematic && !kinematic.empty()) build_kinematic(kinematic);
   build_factored();
 }
 
@@ -292,7 +293,8 @@ void CondensedLU::build_kinematic(const std::vector<KinematicBlock>& kinematic) 
     }
     if (ok) blocks.push_back(r);
   }
-  kin_ = std::make_unique<KinematicElimination>(nr_, s_ptr_, s_row_, std::move(blocks));
+  kin_ = std::make_unique<KinematicElimination>(nr_, s_ptr_, s_row_, std::move(blocks),
+                                                opt_.eliminated);
   if (kin_->eliminated_blocks() == 0) kin_.reset();
 }
 

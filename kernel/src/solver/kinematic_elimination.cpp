@@ -13,9 +13,13 @@ namespace {
 
 using Mat = Eigen::Map<Eigen::MatrixXd>;
 using ConstMat = Eigen::Map<const Eigen::MatrixXd>;
-using Mat76 = Eigen::Matrix<double, 7, 6>;
-using Mat67 = Eigen::Matrix<double, 6, 7>;
+// The pivot block: 7 kinematic rows on p = 6 (velocities) or 7 (positions) columns;
+// fixed maximum sizes, so no heap allocation.
+using Pivot = Eigen::Matrix<double, 7, Eigen::Dynamic, 0, 7, 7>;
+using Inverse = Eigen::Matrix<double, Eigen::Dynamic, 7, 0, 7, 7>;
 using Mat77 = Eigen::Matrix<double, 7, 7>;
+using Vec7 = Eigen::Matrix<double, 7, 1>;
+using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
 
 // A pivot of R below this fraction of the largest: M is taken as rank-deficient. The
 // assembler's M has singular values 1 and |q|/2, so only a broken block comes near.
@@ -78,9 +82,19 @@ std::vector<KinematicBlock> kinematic_blocks(const DofMap& d) {
 KinematicElimination::KinematicElimination(alula_index n,
                                            const std::vector<alula_index>& col_ptr,
                                            const std::vector<alula_index>& row_idx,
-                                           std::vector<KinematicBlock> candidates)
-    : n_(n), col_ptr_(col_ptr), row_idx_(row_idx), candidates_(std::move(candidates)) {
+                                           std::vector<KinematicBlock> candidates,
+                                           Eliminated eliminated)
+    : n_(n),
+      p_(eliminated == Eliminated::Velocities ? 6 : 7),
+      col_ptr_(col_ptr),
+      row_idx_(row_idx),
+      candidates_(std::move(candidates)) {
   build();
+}
+
+// The unknowns a block eliminates: its velocities, or its x and q (the rows' own).
+const alula_index* KinematicElimination::eliminated_of(const KinematicBlock& b) const {
+  return p_ == 6 ? b.cols.data() : b.rows.data();
 }
 
 void KinematicElimination::exclude(alula_index candidate) {
@@ -111,12 +125,15 @@ void KinematicElimination::build() {
   }
 
   // Choose the blocks: greedily in order, each independent of those chosen before.
+  // k_owner: the chosen block of a kinematic row; v_owner, v_pos: of an eliminated
+  // unknown, and its place in the block.
   std::vector<alula_index> k_owner(N, -1), v_owner(N, -1), v_pos(N, -1);
   std::vector<alula_index> chosen;
   for (std::size_t b = 0; b < candidates_.size(); ++b) {
     const auto id = static_cast<alula_index>(b);
     if (std::find(excluded_.begin(), excluded_.end(), id) != excluded_.end()) continue;
     const KinematicBlock& kb = candidates_[b];
+    const alula_index* E = eliminated_of(kb);
     bool ok = true;
     const auto free = [&](alula_index u) {
       return u >= 0 && u < n_ && k_owner[at(u)] < 0 && v_owner[at(u)] < 0;
@@ -127,9 +144,10 @@ void KinematicElimination::build() {
     const auto in_rows = [&](alula_index r) {
       return std::find(kb.rows.begin(), kb.rows.end(), r) != kb.rows.end();
     };
-    // Every velocity column has an entry in the block's rows and none in a chosen
-    // block's; no kinematic row has an entry on a chosen block's velocity.
-    for (alula_index c : kb.cols) {
+    // Every eliminated column has an entry in the block's rows and none in a chosen
+    // block's; no kinematic row has an entry on a chosen block's eliminated unknowns.
+    for (const alula_index* e = E; e != E + p_; ++e) {
+      const alula_index c = *e;
       bool any = false;
       for (alula_index k = col_ptr_[at(c)]; k < col_ptr_[at(c) + 1]; ++k) {
         const alula_index r = row_idx_[at(k)];
@@ -145,9 +163,9 @@ void KinematicElimination::build() {
         if (v_owner[at(row_col[at(k)])] >= 0) ok = false;
     if (!ok) continue;
     for (alula_index r : kb.rows) k_owner[at(r)] = id;
-    for (std::size_t j = 0; j < 6; ++j) {
-      v_owner[at(kb.cols[j])] = id;
-      v_pos[at(kb.cols[j])] = static_cast<alula_index>(j);
+    for (alula_index j = 0; j < p_; ++j) {
+      v_owner[at(E[j])] = id;
+      v_pos[at(E[j])] = j;
     }
     chosen.push_back(id);
   }
@@ -163,8 +181,8 @@ void KinematicElimination::build() {
   n2_ = static_cast<alula_index>(kept_.size());
   row_of_.assign(N, -1);
   for (std::size_t r = 0; r < N; ++r) {
-    if (k_owner[r] >= 0) continue;
-    if (v_owner[r] >= 0)
+    if (k_owner[r] >= 0) continue;  // pivot rows (or the kept one, below)
+    if (v_owner[r] >= 0)            // velocities eliminated: a force or moment row
       row_of_[r] =
           col_of_[at(candidates_[at(v_owner[r])].rows[at(force_row_at(v_pos[r]))])];
     else
@@ -191,8 +209,9 @@ void KinematicElimination::build() {
         const alula_index c = row_col[at(k)];
         if (v_owner[at(c)] != id) C.push_back(c);
       }
-    for (alula_index c : kb.cols)
-      for (alula_index k = col_ptr_[at(c)]; k < col_ptr_[at(c) + 1]; ++k) {
+    const alula_index* E = eliminated_of(kb);
+    for (const alula_index* e = E; e != E + p_; ++e)
+      for (alula_index k = col_ptr_[at(*e)]; k < col_ptr_[at(*e) + 1]; ++k) {
         const alula_index r = row_idx_[at(k)];
         if (k_owner[at(r)] != id) R.push_back(r);
       }
@@ -204,17 +223,17 @@ void KinematicElimination::build() {
     b.candidate = id;
     b.nc = static_cast<alula_index>(C.size());
     b.nr = static_cast<alula_index>(R.size());
-    b.kept_row = col_of_[at(kb.rows[kKeptRowAt])];
+    b.kept_row = p_ == 6 ? col_of_[at(kb.rows[kKeptRowAt])] : -1;
     b.idx = idx_.size();
     for (alula_index c : C) idx_.push_back(col_of_[at(c)]);
     for (alula_index r : R) idx_.push_back(row_of_[at(r)]);
     b.slots = slot_.size();
-    for (alula_index c : kb.cols)  // K x V, then K x C, column-major
-      for (alula_index r : kb.rows) slot_.push_back(slots.find(r, c));
+    for (const alula_index* e = E; e != E + p_; ++e)  // K x E, then K x C, col-major
+      for (alula_index r : kb.rows) slot_.push_back(slots.find(r, *e));
     for (alula_index c : C)
       for (alula_index r : kb.rows) slot_.push_back(slots.find(r, c));
-    for (alula_index c : kb.cols)  // R x V
-      for (alula_index r : R) slot_.push_back(slots.find(r, c));
+    for (const alula_index* e = E; e != E + p_; ++e)  // R x E
+      for (alula_index r : R) slot_.push_back(slots.find(r, *e));
     b.targets = target_.size();
     for (alula_index c : C) {  // R x C, then the kept row x C (entries' indices for now)
       for (alula_index r : R) {
@@ -222,13 +241,14 @@ void KinematicElimination::build() {
         entries.emplace_back(col_of_[at(c)], row_of_[at(r)]);
       }
     }
-    for (alula_index c : C) {
-      target_.push_back(static_cast<alula_index>(entries.size()));
-      entries.emplace_back(col_of_[at(c)], b.kept_row);
-    }
+    if (b.kept_row >= 0)
+      for (alula_index c : C) {
+        target_.push_back(static_cast<alula_index>(entries.size()));
+        entries.emplace_back(col_of_[at(c)], b.kept_row);
+      }
     b.values = pool_.size();
-    pool_.resize(pool_.size() + 42 + 7 + 6 + at(6 * b.nc) + at(6 * b.nr) + 6);
-    work = std::max(work, at(7 * (6 + b.nc)) + at(b.nr * b.nc));
+    pool_.resize(pool_.size() + at(7 * p_ + 7 + p_ + p_ * (b.nc + b.nr) + p_));
+    work = std::max(work, at(7 * (p_ + b.nc)) + at(b.nr * b.nc));
     blocks_.push_back(b);
   }
   work_.assign(work, 0.0);
@@ -257,16 +277,17 @@ void KinematicElimination::build() {
 
 bool KinematicElimination::reduce_matrix(const double* a, double* s) {
   failed_ = -1;
+  const alula_index p = p_;
   std::fill(s, s + s_row_.size(), 0.0);
   for (std::size_t k = 0; k < copy_from_.size(); ++k) s[copy_to_[k]] = a[copy_from_[k]];
   for (const Block& b : blocks_) {
     const alula_index nc = b.nc, nr = b.nr;
     const alula_index* slot = slot_.data() + b.slots;
-    double* g = work_.data();  // K x [V, C]
-    for (alula_index k = 0; k < 7 * (6 + nc); ++k) g[k] = slot[k] >= 0 ? a[slot[k]] : 0.0;
-    const Mat76 M = Eigen::Map<const Mat76>(g);
-    const Eigen::HouseholderQR<Mat76> qr(M);
-    const auto Rd = qr.matrixQR().diagonal().head<6>().cwiseAbs();
+    double* g = work_.data();  // K x [E, C]
+    for (alula_index k = 0; k < 7 * (p + nc); ++k) g[k] = slot[k] >= 0 ? a[slot[k]] : 0.0;
+    const Pivot M = ConstMat(g, 7, p);
+    const Eigen::HouseholderQR<Pivot> qr(M);
+    const auto Rd = qr.matrixQR().diagonal().cwiseAbs();
     const double rmax = Rd.maxCoeff();
     if (!std::isfinite(rmax) || !(Rd.minCoeff() > kRankTolerance * rmax)) {
       failed_ = b.candidate;
@@ -274,60 +295,63 @@ bool KinematicElimination::reduce_matrix(const double* a, double* s) {
     }
     const Mat77 Q = qr.householderQ();
     double* pool = pool_.data() + b.values;
-    Eigen::Map<Mat67> W(pool);
-    Eigen::Map<Eigen::Matrix<double, 7, 1>> q7(pool + 42);
-    Eigen::Map<Eigen::Matrix<double, 1, 6>> m7(pool + 49);
-    Mat X(pool + 55, 6, nc), Y(pool + 55 + 6 * nc, nr, 6);
-    W = Q.leftCols<6>().transpose();
-    qr.matrixQR().topLeftCorner<6, 6>().triangularView<Eigen::Upper>().solveInPlace(W);
-    q7 = Q.col(6);
-    m7.noalias() = q7.transpose() * M;
-    const ConstMat Nk(g + 42, 7, nc);
+    Mat W(pool, p, 7), X(pool + 7 * p + 7 + p, p, nc),
+        Y(pool + 7 * p + 7 + p + p * nc, nr, p);
+    W = Q.leftCols(p).transpose();
+    qr.matrixQR().topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(W);
+    const ConstMat Nk(g + 7 * p, 7, nc);
     X.noalias() = W * Nk;
-    const alula_index* yslot = slot + 7 * (6 + nc);
-    for (alula_index k = 0; k < 6 * nr; ++k)
+    const alula_index* yslot = slot + 7 * (p + nc);
+    for (alula_index k = 0; k < p * nr; ++k)
       Y.data()[k] = yslot[k] >= 0 ? a[yslot[k]] : 0.0;
-    Mat T(g + 7 * (6 + nc), nr, nc);
+    Mat T(g + 7 * (p + nc), nr, nc);
     T.noalias() = Y * X;
     const alula_index* t = target_.data() + b.targets;
     for (alula_index k = 0; k < nr * nc; ++k) s[t[k]] -= T.data()[k];
     t += nr * nc;
+    if (b.kept_row < 0) continue;
+    // The kept row q7^T K, less its (round-off) part on the velocities through dV.
+    Eigen::Map<Vec7> q7(pool + 7 * p);
+    Eigen::Map<VecP> m7(pool + 7 * p + 7, p);
+    q7 = Q.col(6);
+    m7.noalias() = M.transpose() * q7;
     for (alula_index j = 0; j < nc; ++j) s[t[j]] += q7.dot(Nk.col(j)) - m7.dot(X.col(j));
   }
   return true;
 }
 
 void KinematicElimination::reduce_rhs(const double* b, double* reduced) {
+  const alula_index p = p_;
   for (std::size_t r = 0; r < row_of_.size(); ++r)
     if (row_of_[r] >= 0) reduced[row_of_[r]] = b[r];
   for (const Block& bl : blocks_) {
     const KinematicBlock& kb = candidates_[at(bl.candidate)];
     double* pool = pool_.data() + bl.values;
-    const Eigen::Map<const Mat67> W(pool);
-    const Eigen::Map<const Eigen::Matrix<double, 7, 1>> q7(pool + 42);
-    const Eigen::Map<const Eigen::Matrix<double, 1, 6>> m7(pool + 49);
-    const ConstMat Y(pool + 55 + 6 * bl.nc, bl.nr, 6);
-    Eigen::Map<Eigen::Matrix<double, 6, 1>> z(pool + 55 + 6 * (bl.nc + bl.nr));
-    Eigen::Matrix<double, 7, 1> bk;
+    const ConstMat W(pool, p, 7), Y(pool + 7 * p + 7 + p + p * bl.nc, bl.nr, p);
+    Mat z(pool + 7 * p + 7 + p + p * (bl.nc + bl.nr), p, 1);
+    Vec7 bk;
     for (int i = 0; i < 7; ++i) bk[i] = b[kb.rows[at(i)]];
     z.noalias() = W * bk;
     const alula_index* R = idx_.data() + bl.idx + bl.nc;
-    for (alula_index i = 0; i < bl.nr; ++i) reduced[R[i]] -= Y.row(i).dot(z);
-    reduced[bl.kept_row] = q7.dot(bk) - m7.dot(z);
+    for (alula_index i = 0; i < bl.nr; ++i) reduced[R[i]] -= Y.row(i).dot(z.col(0));
+    if (bl.kept_row >= 0)
+      reduced[bl.kept_row] = Eigen::Map<const Vec7>(pool + 7 * p).dot(bk) -
+                             ConstMat(pool + 7 * p + 7, p, 1).col(0).dot(z.col(0));
   }
 }
 
 void KinematicElimination::back_substitute(const double* reduced, double* x) {
+  const alula_index p = p_;
   for (std::size_t j = 0; j < kept_.size(); ++j) x[kept_[j]] = reduced[j];
   for (const Block& bl : blocks_) {
     const KinematicBlock& kb = candidates_[at(bl.candidate)];
     const double* pool = pool_.data() + bl.values;
-    const ConstMat X(pool + 55, 6, bl.nc);
-    Eigen::Matrix<double, 6, 1> dv =
-        Eigen::Map<const Eigen::Matrix<double, 6, 1>>(pool + 55 + 6 * (bl.nc + bl.nr));
+    const ConstMat X(pool + 7 * p + 7 + p, p, bl.nc);
+    VecP de = ConstMat(pool + 7 * p + 7 + p + p * (bl.nc + bl.nr), p, 1);
     const alula_index* C = idx_.data() + bl.idx;
-    for (alula_index j = 0; j < bl.nc; ++j) dv -= X.col(j) * reduced[C[j]];
-    for (int i = 0; i < 6; ++i) x[kb.cols[at(i)]] = dv[i];
+    for (alula_index j = 0; j < bl.nc; ++j) de -= X.col(j) * reduced[C[j]];
+    const alula_index* E = eliminated_of(kb);
+    for (alula_index i = 0; i < p; ++i) x[E[i]] = de[i];
   }
 }
 

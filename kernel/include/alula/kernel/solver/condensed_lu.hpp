@@ -16,13 +16,12 @@
 // buffers are built once: factor() and solve() do not allocate (except KLU's full
 // factorisation, see sparse_lu.hpp).
 //
-// Eliminating the velocities (dynamic layouts, kinematic_elimination.hpp): the
-// condensed S is reduced once more, the nodes' v and w through their kinematic rows,
-// and KLU factors that (7 of each node's 13 unknowns). The private unknowns go first:
-// their groups are found on A's pattern and add no fill, so the kinematic stage sees
-// S with A's pattern on the kept unknowns (a shell's EAS rows are force-like rows on a
-// node's velocities, which the other order would have to carry through); the solve
-// undoes the stages in reverse.
+// Eliminating through the kinematic rows (dynamic layouts, kinematic_elimination.hpp):
+// the condensed S is reduced once more, each node's x and q (or v and w) through its
+// kinematic rows, and KLU factors that (6 or 7 of each node's 13 unknowns). The
+// private unknowns go first: their groups are found on A's pattern and add no fill, so
+// the kinematic stage sees S with A's pattern on the kept unknowns; the solve undoes
+// the stages in reverse.
 //
 // Equilibrating: the matrix KLU factors, S, is factored as Dr S Dc, with Dr and Dc from a
 // few sweeps of Ruiz's scaling (rows and columns divided by the square root of their
@@ -44,9 +43,12 @@
 namespace alula::kernel {
 
 struct CondensedLUOptions {
-  bool condense = true;              // condense the private unknowns' groups
-  bool equilibrate = true;           // Ruiz-scale the (condensed) matrix before KLU
-  bool eliminate_velocities = true;  // through the kinematic blocks given, if any
+  bool condense = true;     // condense the private unknowns' groups
+  bool equilibrate = true;  // Ruiz-scale the (condensed) matrix before KLU
+  // Through the kinematic blocks given, if any: eliminate the positions (x, q: KLU
+  // factors v, w) or the velocities (KLU factors x, q and |q|'s row).
+  bool eliminate_kinematic = true;
+  Eliminated eliminated = Eliminated::Positions;
   alula_index max_group = 64;
 };
 
@@ -84,7 +86,7 @@ class CondensedLU {
   alula_index reduced_nonzeros() const {
     return kin_ ? kin_->nonzeros() : static_cast<alula_index>(s_row_.size());
   }
-  alula_index eliminated_velocities() const {
+  alula_index kinematic_eliminated() const {  // unknowns
     return kin_ ? kin_->eliminated_unknowns() : 0;
   }
   alula_index kinematic_fallbacks() const { return kin_ ? kin_->excluded() : 0; }

@@ -1,37 +1,47 @@
-// Elimination of the nodes' velocity unknowns through their kinematic rows, a stage of
-// CondensedLU between the condensation of the private unknowns and KLU.
+// Elimination of unknowns through the nodes' kinematic rows, a stage of CondensedLU
+// between the condensation of the private unknowns and KLU.
 //
-// In the dynamic layouts each node has 7 kinematic rows (x: c dx - dv, q: (c I -
+// In the dynamic layouts each node has 7 kinematic rows K (x: c dx - dv, q: (c I -
 // 1/2 Omega_L(w)) dq - 1/2 Xi(q) dw, plus GGL's mu terms), indexed as its x and q
-// unknowns, and 6 velocity unknowns v, w. The kinematic rows' block on the velocity
-// columns, M (7 x 6), has full column rank (Xi(q)^T Xi(q) = |q|^2 I): with the
-// Householder QR M = Q [R; 0], the rows Q^T K split into 6 pivot rows [R, Q_1^T N] that
-// give the velocities,
-//   dV = W b_K - X dC,   W = R^-1 Q_1^T (6 x 7),  X = W N,
-// (N: the kinematic rows on the other columns C), and one row q_7^T K free of them up to
-// round-off (exactly (0, q)^T K for the assembler's M: |q|'s equation), which stays.
-// Every other row r with entries on V loses Y_r dV (Schur complement): S = A_rest -
-// Y X on the rows and columns kept, with the pattern's fill (GGL: neighbouring force rows
-// on the node's mu columns) found once, symbolically. Per node 13 unknowns become 7
-// (x, q): KLU factors about 7/13 of them.
+// unknowns. They eliminate p unknowns E of the node, either
+//  - its positions and quaternion (x, q: p = 7; the default): M = K's block on E is
+//    c I - 1/2 Omega_L(w) (+ mu terms), regular for c > 0 (Omega_L is skew); KLU then
+//    factors the velocities v, w (6 a node), or
+//  - its velocities (v, w: p = 6): M = [-I 0; 0 -1/2 Xi(q)] (+ mu terms) has full
+//    column rank (Xi^T Xi = |q|^2 I) and the left null vector (0, q): one kinematic
+//    row, |q|'s equation, stays; KLU factors x, q (7 a node).
+// With the Householder QR M = Q [R; 0], the rows Q^T K give the p pivot rows
+//   dE = W b_K - X dC,   W = R^-1 Q_1^T (p x 7),  X = W N,
+// (N: K on the other columns C), and for p = 6 the kept row q_7^T K (exactly (0, q)^T K
+// for the assembler's M), less its round-off part on dE. Every other row r with
+// entries on E loses Y_r dE (Schur complement: S = A_rest - Y X on the rows and columns
+// kept), with the pattern's fill (GGL: neighbouring force rows on a node's mu columns)
+// found once, symbolically.
+//
+// Which: on the 16x6 flapping plate (1595 unknowns after the EAS condensation) KLU
+// factors 762 (positions eliminated), 881 (velocities) or 1595 (neither), with
+// L + U of 72k, 89k and 116k entries and refactor flops of 3.6e6, 4.8e6 and 3.7e6:
+// KLU's own ordering already pivots on the kinematic rows to eliminate x and q (cheap:
+// their rows hold 2 blocks), so it factors the velocity form without being told, and
+// eliminating the velocities instead leaves it 7 unknowns a node rather than 6.
 //
 // Everything is read from the values (M, N, Y), so the elimination is exact for
-// whatever the assembler writes. A node is eliminated when its velocity columns have
-// entries in its kinematic rows and its kinematic rows and velocity columns do not
-// meet another eliminated node's (then the pivot blocks are independent and the
-// eliminations commute: mechanisms whose GGL blocks couple two nodes' kinematic rows
-// to both nodes' velocities keep one of them). A node whose M turns out rank-deficient
-// at factor() is reported, and the caller rebuilds without it (exclude()).
+// whatever the assembler writes. A node is eliminated when its E columns have entries
+// in its kinematic rows and its kinematic rows and E columns do not meet another
+// eliminated node's (then the pivot blocks are independent and the eliminations
+// commute: mechanisms whose GGL blocks couple two nodes' kinematic rows to both nodes'
+// unknowns keep one of them). A node whose M turns out rank-deficient at factor() is
+// reported, and the caller rebuilds without it (exclude()).
 //
 // Rows and columns of the reduced matrix: the columns are the kept unknowns in order;
-// each kept row keeps its unknown's index, except an eliminated node's 6 force and
-// moment rows (indexed as v, w) and its kept kinematic row, which take the indices of
-// its x and q (so S stays square with a block per node): force rows on x, the kept row
-// on the quaternion's scalar part, the moment rows on its vector part, so that the
-// diagonal holds the entries KLU's diagonal preference pivots on (its ordering is
-// chosen for diagonal pivots: with the moment rows on s, whose entries vanish at
-// small rotations, the 16x6 plate's factor filled up and refactoring took 3 times
-// the run).
+// each kept row keeps its unknown's index (positions eliminated: the force and moment
+// rows stay on v, w). With the velocities eliminated, a node's 6 force and moment rows
+// (indexed as v, w) and its kept kinematic row take the indices of its x and q (so S
+// stays square with a block per node): force rows on x, the kept row on the
+// quaternion's scalar part, the moment rows on its vector part, so that the diagonal
+// holds the entries KLU's diagonal preference pivots on (its ordering is chosen for
+// diagonal pivots: with the moment rows on s, whose entries vanish at small rotations,
+// the 16x6 plate's factor filled up and refactoring took 3 times the run).
 #pragma once
 
 #include <array>
@@ -41,6 +51,10 @@
 #include "alula/kernel/solver/dof_map.hpp"
 
 namespace alula::kernel {
+
+// Which unknowns the kinematic rows eliminate: the velocities (v, w: 6 a node, one
+// kinematic row kept) or the positions (x, q: 7 a node, every kinematic row a pivot).
+enum class Eliminated { Velocities, Positions };
 
 struct KinematicBlock {
   std::array<alula_index, 7> rows{};  // kinematic rows (= the x and q unknowns)
@@ -56,7 +70,7 @@ class KinematicElimination {
   // in its numbering.
   KinematicElimination(alula_index n, const std::vector<alula_index>& col_ptr,
                        const std::vector<alula_index>& row_idx,
-                       std::vector<KinematicBlock> candidates);
+                       std::vector<KinematicBlock> candidates, Eliminated eliminated);
 
   // The reduced matrix's values from A's; false when an eliminated block's M is not of
   // full column rank (failed_candidate() names it: exclude it and rebuild).
@@ -76,7 +90,7 @@ class KinematicElimination {
   alula_index eliminated_blocks() const {
     return static_cast<alula_index>(blocks_.size());
   }
-  alula_index eliminated_unknowns() const { return 6 * eliminated_blocks(); }
+  alula_index eliminated_unknowns() const { return p_ * eliminated_blocks(); }
   alula_index failed_candidate() const { return failed_; }
   alula_index excluded() const { return static_cast<alula_index>(excluded_.size()); }
   // A's unknown of a reduced column.
@@ -87,16 +101,18 @@ class KinematicElimination {
  private:
   struct Block {
     alula_index candidate = 0;
-    alula_index nc = 0, nr = 0;  // |C| (other columns of K), |R| (other rows of V)
-    std::size_t idx = 0;         // offset in idx_: C (nc), then R (nr)
-    std::size_t slots = 0;       // offset in slot_: K x [V, C] (7 (6 + nc)), R x V (6 nr)
+    // E: the p eliminated unknowns; C: the other columns of K; R: the other rows of E.
+    alula_index nc = 0, nr = 0;  // |C|, |R|
+    std::size_t idx = 0;         // offset in idx_: C (nc), then R (nr), reduced indices
+    std::size_t slots = 0;       // offset in slot_: K x [E, C] (7 (p + nc)), R x E (p nr)
     std::size_t targets = 0;     // offset in target_: R x C (nr nc), kept row x C (nc)
-    std::size_t values = 0;      // offset in pool_: W (42), q7 (7), m7 (6), X, Y, z (6)
-    alula_index kept_row = 0;    // reduced row of q7^T K
+    std::size_t values = 0;    // offset in pool_: W (p x 7), q7 (7), m7 (p), X, Y, z (p)
+    alula_index kept_row = 0;  // reduced row of q7^T K (-1: positions eliminated)
   };
   void build();
+  const alula_index* eliminated_of(const KinematicBlock& b) const;
 
-  alula_index n_, n2_ = 0;
+  alula_index n_, p_, n2_ = 0;
   std::vector<alula_index> col_ptr_, row_idx_;
   std::vector<KinematicBlock> candidates_;
   std::vector<alula_index> excluded_;

@@ -11,15 +11,9 @@
 namespace alula::kernel {
 namespace {
 
-using Mat = Eigen::Map<Eigen::MatrixXd>;
 using ConstMat = Eigen::Map<const Eigen::MatrixXd>;
-// The pivot block: 7 kinematic rows on p = 6 (velocities) or 7 (positions) columns;
-// fixed maximum sizes, so no heap allocation.
-using Pivot = Eigen::Matrix<double, 7, Eigen::Dynamic, 0, 7, 7>;
-using Inverse = Eigen::Matrix<double, Eigen::Dynamic, 7, 0, 7, 7>;
 using Mat77 = Eigen::Matrix<double, 7, 7>;
 using Vec7 = Eigen::Matrix<double, 7, 1>;
-using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
 
 // A pivot of R below this fraction of the largest: M is taken as rank-deficient. The
 // assembler's M has singular values 1 and |q|/2, so only a broken block comes near.
@@ -46,7 +40,8 @@ class Slots {
       : ptr_(ptr), entries_(row.size()) {
     for (std::size_t c = 0; c + 1 < ptr.size(); ++c) {
       for (alula_index k = ptr[c]; k < ptr[c + 1]; ++k) entries_[at(k)] = {row[at(k)], k};
-      std::sort(entries_.begin() + ptr[c], entries_.begin() + ptr[c + 1]);
+      const auto b = entries_.begin() + ptr[c], e = entries_.begin() + ptr[c + 1];
+      if (!std::is_sorted(b, e)) std::sort(b, e);  // the assembler's are sorted
     }
   }
   alula_index find(alula_index r, alula_index c) const {
@@ -253,41 +248,77 @@ void KinematicElimination::build() {
   }
   work_.assign(work, 0.0);
 
-  // The reduced pattern, and every entry's slot in it.
-  std::vector<std::size_t> order(entries.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return entries[a] < entries[b]; });
+  // The reduced pattern, and every entry's slot in it: entries bucketed by column,
+  // rows sorted within each, duplicates merged.
+  std::vector<alula_index> start(at(n2_) + 2, 0);
+  for (const auto& e : entries) ++start[at(e.first) + 2];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::pair<alula_index, std::size_t>> by_col(
+      entries.size());  // (row, entry)
+  for (std::size_t k = 0; k < entries.size(); ++k)
+    by_col[at(start[at(entries[k].first) + 1]++)] = {entries[k].second, k};
   std::vector<alula_index> slot_of(entries.size());
   s_ptr_.assign(at(n2_) + 1, 0);
   s_row_.clear();
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const auto& e = entries[order[k]];
-    if (k == 0 || e != entries[order[k - 1]]) {
-      s_row_.push_back(e.second);
-      ++s_ptr_[at(e.first) + 1];
+  for (std::size_t c = 0; c < at(n2_); ++c) {
+    const auto b = by_col.begin() + start[c], e = by_col.begin() + start[c + 1];
+    if (!std::is_sorted(b, e)) std::sort(b, e);
+    for (auto it = b; it != e; ++it) {
+      if (it == b || it->first != (it - 1)->first) {
+        s_row_.push_back(it->first);
+        ++s_ptr_[c + 1];
+      }
+      slot_of[it->second] = static_cast<alula_index>(s_row_.size()) - 1;
     }
-    slot_of[order[k]] = static_cast<alula_index>(s_row_.size()) - 1;
   }
   std::partial_sum(s_ptr_.begin(), s_ptr_.end(), s_ptr_.begin());
   copy_to_.resize(copy_from_.size());
   for (std::size_t k = 0; k < copy_from_.size(); ++k) copy_to_[k] = slot_of[k];
   for (alula_index& t : target_) t = slot_of[at(t)];
+  // The slots no copy writes (fill and kept rows): zeroed before the updates.
+  std::vector<char> copied(s_row_.size(), 0);
+  for (alula_index k : copy_to_) copied[at(k)] = 1;
+  zero_.clear();
+  for (std::size_t k = 0; k < copied.size(); ++k)
+    if (!copied[k]) zero_.push_back(static_cast<alula_index>(k));
 }
 
 bool KinematicElimination::reduce_matrix(const double* a, double* s) {
+  return p_ == 7 ? reduce_matrix<7>(a, s) : reduce_matrix<6>(a, s);
+}
+void KinematicElimination::reduce_rhs(const double* b, double* reduced) {
+  if (p_ == 7)
+    reduce_rhs<7>(b, reduced);
+  else
+    reduce_rhs<6>(b, reduced);
+}
+void KinematicElimination::back_substitute(const double* reduced, double* x) {
+  if (p_ == 7)
+    back_substitute<7>(reduced, x);
+  else
+    back_substitute<6>(reduced, x);
+}
+
+// The per-block work with the pivot block's width P fixed: small fixed-size products
+// (Eigen's general product kernel on these sizes cost as much as the products).
+template <int P>
+bool KinematicElimination::reduce_matrix(const double* a, double* s) {
+  using PivotP = Eigen::Matrix<double, 7, P>;
+  using InverseP = Eigen::Matrix<double, P, 7>;
+  using VecPP = Eigen::Matrix<double, P, 1>;
+  using Cols = Eigen::Map<Eigen::Matrix<double, P, Eigen::Dynamic>>;
+  using Rows = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, P>>;
   failed_ = -1;
-  const alula_index p = p_;
-  std::fill(s, s + s_row_.size(), 0.0);
+  for (alula_index k : zero_) s[k] = 0.0;
   for (std::size_t k = 0; k < copy_from_.size(); ++k) s[copy_to_[k]] = a[copy_from_[k]];
   for (const Block& b : blocks_) {
     const alula_index nc = b.nc, nr = b.nr;
     const alula_index* slot = slot_.data() + b.slots;
     double* g = work_.data();  // K x [E, C]
-    for (alula_index k = 0; k < 7 * (p + nc); ++k) g[k] = slot[k] >= 0 ? a[slot[k]] : 0.0;
-    const Pivot M = ConstMat(g, 7, p);
-    const Eigen::HouseholderQR<Pivot> qr(M);
-    const auto Rd = qr.matrixQR().diagonal().cwiseAbs();
+    for (alula_index k = 0; k < 7 * (P + nc); ++k) g[k] = slot[k] >= 0 ? a[slot[k]] : 0.0;
+    const PivotP M = Eigen::Map<const PivotP>(g);
+    const Eigen::HouseholderQR<PivotP> qr(M);
+    const VecPP Rd = qr.matrixQR().diagonal().cwiseAbs();
     const double rmax = Rd.maxCoeff();
     if (!std::isfinite(rmax) || !(Rd.minCoeff() > kRankTolerance * rmax)) {
       failed_ = b.candidate;
@@ -295,24 +326,29 @@ bool KinematicElimination::reduce_matrix(const double* a, double* s) {
     }
     const Mat77 Q = qr.householderQ();
     double* pool = pool_.data() + b.values;
-    Mat W(pool, p, 7), X(pool + 7 * p + 7 + p, p, nc),
-        Y(pool + 7 * p + 7 + p + p * nc, nr, p);
-    W = Q.leftCols(p).transpose();
-    qr.matrixQR().topLeftCorner(p, p).triangularView<Eigen::Upper>().solveInPlace(W);
-    const ConstMat Nk(g + 7 * p, 7, nc);
-    X.noalias() = W * Nk;
-    const alula_index* yslot = slot + 7 * (p + nc);
-    for (alula_index k = 0; k < p * nr; ++k)
+    Eigen::Map<InverseP> W(pool);
+    Cols X(pool + 7 * P + 7 + P, P, nc);
+    Rows Y(pool + 7 * P + 7 + P + P * nc, nr, P);
+    W = Q.template leftCols<P>().transpose();
+    qr.matrixQR()
+        .template topLeftCorner<P, P>()
+        .template triangularView<Eigen::Upper>()
+        .solveInPlace(W);
+    const ConstMat Nk(g + 7 * P, 7, nc);
+    X.noalias() = W.lazyProduct(Nk);
+    const alula_index* yslot = slot + 7 * (P + nc);
+    for (alula_index k = 0; k < P * nr; ++k)
       Y.data()[k] = yslot[k] >= 0 ? a[yslot[k]] : 0.0;
-    Mat T(g + 7 * (p + nc), nr, nc);
-    T.noalias() = Y * X;
     const alula_index* t = target_.data() + b.targets;
-    for (alula_index k = 0; k < nr * nc; ++k) s[t[k]] -= T.data()[k];
+    for (alula_index j = 0; j < nc; ++j) {  // S_RC -= Y X, column by column
+      const VecPP xj = X.col(j);
+      for (alula_index i = 0; i < nr; ++i) s[t[i + j * nr]] -= Y.row(i).dot(xj);
+    }
     t += nr * nc;
     if (b.kept_row < 0) continue;
     // The kept row q7^T K, less its (round-off) part on the velocities through dV.
-    Eigen::Map<Vec7> q7(pool + 7 * p);
-    Eigen::Map<VecP> m7(pool + 7 * p + 7, p);
+    Eigen::Map<Vec7> q7(pool + 7 * P);
+    Eigen::Map<VecPP> m7(pool + 7 * P + 7);
     q7 = Q.col(6);
     m7.noalias() = M.transpose() * q7;
     for (alula_index j = 0; j < nc; ++j) s[t[j]] += q7.dot(Nk.col(j)) - m7.dot(X.col(j));
@@ -320,38 +356,46 @@ bool KinematicElimination::reduce_matrix(const double* a, double* s) {
   return true;
 }
 
+template <int P>
 void KinematicElimination::reduce_rhs(const double* b, double* reduced) {
-  const alula_index p = p_;
+  using VecPP = Eigen::Matrix<double, P, 1>;
   for (std::size_t r = 0; r < row_of_.size(); ++r)
     if (row_of_[r] >= 0) reduced[row_of_[r]] = b[r];
   for (const Block& bl : blocks_) {
     const KinematicBlock& kb = candidates_[at(bl.candidate)];
     double* pool = pool_.data() + bl.values;
-    const ConstMat W(pool, p, 7), Y(pool + 7 * p + 7 + p + p * bl.nc, bl.nr, p);
-    Mat z(pool + 7 * p + 7 + p + p * (bl.nc + bl.nr), p, 1);
+    const Eigen::Map<const Eigen::Matrix<double, P, 7>> W(pool);
+    const double* Y = pool + 7 * P + 7 + P + P * bl.nc;  // nr x P, column-major
+    Eigen::Map<VecPP> z(pool + 7 * P + 7 + P + P * (bl.nc + bl.nr));
     Vec7 bk;
     for (int i = 0; i < 7; ++i) bk[i] = b[kb.rows[at(i)]];
     z.noalias() = W * bk;
     const alula_index* R = idx_.data() + bl.idx + bl.nc;
-    for (alula_index i = 0; i < bl.nr; ++i) reduced[R[i]] -= Y.row(i).dot(z.col(0));
+    for (int k = 0; k < P; ++k) {
+      const double zk = z[k];
+      const double* yk = Y + k * bl.nr;
+      for (alula_index i = 0; i < bl.nr; ++i) reduced[R[i]] -= yk[i] * zk;
+    }
     if (bl.kept_row >= 0)
-      reduced[bl.kept_row] = Eigen::Map<const Vec7>(pool + 7 * p).dot(bk) -
-                             ConstMat(pool + 7 * p + 7, p, 1).col(0).dot(z.col(0));
+      reduced[bl.kept_row] = Eigen::Map<const Vec7>(pool + 7 * P).dot(bk) -
+                             Eigen::Map<const VecPP>(pool + 7 * P + 7).dot(z);
   }
 }
 
+template <int P>
 void KinematicElimination::back_substitute(const double* reduced, double* x) {
-  const alula_index p = p_;
+  using VecPP = Eigen::Matrix<double, P, 1>;
   for (std::size_t j = 0; j < kept_.size(); ++j) x[kept_[j]] = reduced[j];
   for (const Block& bl : blocks_) {
     const KinematicBlock& kb = candidates_[at(bl.candidate)];
     const double* pool = pool_.data() + bl.values;
-    const ConstMat X(pool + 7 * p + 7 + p, p, bl.nc);
-    VecP de = ConstMat(pool + 7 * p + 7 + p + p * (bl.nc + bl.nr), p, 1);
+    const double* X = pool + 7 * P + 7 + P;  // P x nc, column-major
+    VecPP de = Eigen::Map<const VecPP>(pool + 7 * P + 7 + P + P * (bl.nc + bl.nr));
     const alula_index* C = idx_.data() + bl.idx;
-    for (alula_index j = 0; j < bl.nc; ++j) de -= X.col(j) * reduced[C[j]];
+    for (alula_index j = 0; j < bl.nc; ++j)
+      de -= Eigen::Map<const VecPP>(X + P * j) * reduced[C[j]];
     const alula_index* E = eliminated_of(kb);
-    for (alula_index i = 0; i < p; ++i) x[E[i]] = de[i];
+    for (int i = 0; i < P; ++i) x[E[i]] = de[i];
   }
 }
 

@@ -111,6 +111,12 @@ class KinematicElimination {
   };
   void build();
   const alula_index* eliminated_of(const KinematicBlock& b) const;
+  template <int P>
+  bool reduce_matrix(const double* a, double* s);
+  template <int P>
+  void reduce_rhs(const double* b, double* reduced);
+  template <int P>
+  void back_substitute(const double* reduced, double* x);
 
   alula_index n_, p_, n2_ = 0;
   std::vector<alula_index> col_ptr_, row_idx_;
@@ -123,6 +129,7 @@ class KinematicElimination {
   std::vector<alula_index> kept_;             // reduced column -> A's unknown
   std::vector<alula_index> s_ptr_, s_row_;    // the reduced pattern
   std::vector<alula_index> copy_from_, copy_to_;  // A slot -> reduced slot
+  std::vector<alula_index> zero_;                 // reduced slots no copy writes
   alula_index failed_ = -1;
 };
 

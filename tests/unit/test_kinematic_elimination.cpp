@@ -13,11 +13,12 @@
 // Tolerance: both solves are backward-stable direct solves of the same system, so
 // they agree to about cond(A) eps; observed (printed) 1e-14 .. 1.3e-12. 1e-10 relative
 // (the brief's) leaves a margin of 70 or more. Each planted bug fails: the Schur update
-// or the right-hand side's reduction or the back-substitution's -X dC left out (every
-// case, 2e-6 .. 0.4), the fill left out (the GGL cases, 1.4e-4 .. 1e3 or a singular
-// factor), velocities eliminated without the kept row (a singular factor), the
-// independence of eliminated nodes not checked (the GGL pendulum's structure breaks),
-// no rank check (the fallback case).
+// left out (every case, 0.02 .. 18), the right-hand side's reduction or the
+// back-substitution's -X dC left out (every case, 2e-6 .. 0.4), the fill left out (the
+// GGL cases, 1.4e-4 .. 1e3 or a singular factor), velocities eliminated without the
+// kept row (a singular factor), the independence of eliminated nodes not checked (the
+// GGL pendulum's structure breaks), no rank check (the fallback case), the private
+// unknowns not renumbered through the kinematic stage (out of range: a crash).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -179,6 +180,8 @@ TEST_P(CondensedLUKinematic, PlateSolveMatchesKlu) {
     CondensedLU lu(m.n(), m.A.col_ptr(), m.A.row_idx(),
                    private_unknowns(m.f.model(), m.dofs), options(condense), blocks);
     EXPECT_EQ(lu.kinematic_eliminated(), p() * 20);
+    EXPECT_EQ(lu.condensed_unknowns(), condense ? 8 * 12 : 0);  // one group a shell
+    EXPECT_EQ(lu.groups(), condense ? 12 : 0);
     EXPECT_EQ(lu.reduced_size(), m.n() - (condense ? 8 * 12 : 0) - p() * 20);
     const double d = relative_difference(condensed_solve(lu, m, m.J), ref);
     std::cout << "  plate " << case_name(GetParam())

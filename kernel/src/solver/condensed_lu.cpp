@@ -99,29 +99,83 @@ CondensedLU::CondensedLU(alula_index n, const std::vector<alula_index>& col_ptr,
                          const std::vector<std::vector<alula_index>>& private_sets,
                          const CondensedLUOptions& options,
                          const std::vector<KinematicBlock>& kinematic)
-    : n_(n), col_ptr_(col_ptr), row_idx_(row_idx), opt_(options) {
-  if (opt_.condense) find_groups(private_sets, opt_.max_group);
+    : n_(n),
+      col_ptr_(col_ptr),
+      row_idx_(row_idx),
+      opt_(options),
+      private_sets_(opt_.condense ? private_sets
+                                  : std::vector<std::vector<alula_index>>{}) {
+  if (opt_.eliminate_kinematic && !kinematic.empty()) {
+    kin_ = std::make_unique<KinematicElimination>(n_, col_ptr_, row_idx_, kinematic,
+                                                  opt_.eliminated);
+    if (kin_->eliminated_blocks() == 0) kin_.reset();
+  }
+  build_stages();
+}
+
+// Everything after the kinematic stage, on its reduced matrix (or on A): the groups,
+// S, its scaling and KLU.
+void CondensedLU::build_stages() {
+  groups_.clear();
+  idx_.clear();
+  slot_.clear();
+  s_slot_.clear();
+  piv_.clear();
+  pool_.clear();
+  work_.clear();
+  if (kin_) {
+    en_ = kin_->size();
+    e_ptr_ = &kin_->col_ptr();
+    e_row_ = &kin_->row_idx();
+    k_val_.assign(kin_->row_idx().size(), 0.0);
+    k_rhs_.assign(static_cast<std::size_t>(en_), 0.0);
+  } else {
+    en_ = n_;
+    e_ptr_ = &col_ptr_;
+    e_row_ = &row_idx_;
+  }
+  if (opt_.condense) {
+    std::vector<std::vector<alula_index>> sets;
+    for (const auto& set : private_sets_) {
+      std::vector<alula_index> mapped;
+      for (alula_index u : set) {
+        const alula_index r = kin_ ? kin_->reduced_of(u) : u;
+        if (r >= 0) mapped.push_back(r);
+      }
+      if (!mapped.empty()) sets.push_back(std::move(mapped));
+    }
+    find_groups(sets, opt_.max_group);
+  }
   build_reduced();
-  if (opt_.eliminate_kinematic && !kinematic.empty()) build_kinematic(kinematic);
-  build_factored();
+  const auto nf = static_cast<std::size_t>(nr_);
+  row_scale_.assign(nf, 1.0);
+  col_scale_.assign(nf, 1.0);
+  cf_.assign(nf, 1.0);
+  lu_ = std::make_unique<SparseLU>(nr_, s_ptr_, s_row_);
+}
+
+alula_index CondensedLU::original(alula_index u) const {
+  return kin_ && u >= 0 ? kin_->unknown_of(u) : u;
 }
 
 CondensedLU::~CondensedLU() = default;
 
 void CondensedLU::find_groups(const std::vector<std::vector<alula_index>>& private_sets,
                               alula_index max_group) {
-  const auto N = static_cast<std::size_t>(n_);
-  const SlotFinder finder(col_ptr_, row_idx_);
+  const std::vector<alula_index>& ecp = *e_ptr_;  // the stage's input pattern
+  const std::vector<alula_index>& eri = *e_row_;
+  const auto N = static_cast<std::size_t>(en_);
+  const SlotFinder finder(ecp, eri);
   // Row-wise access (the transpose pattern) for the columns a group's rows touch.
-  std::vector<alula_index> row_ptr(N + 1, 0), row_col(row_idx_.size());
-  for (alula_index r : row_idx_) ++row_ptr[static_cast<std::size_t>(r) + 1];
+  std::vector<alula_index> row_ptr(N + 1, 0), row_col(eri.size());
+  for (alula_index r : eri) ++row_ptr[static_cast<std::size_t>(r) + 1];
   std::partial_sum(row_ptr.begin(), row_ptr.end(), row_ptr.begin());
   {
     std::vector<alula_index> next(row_ptr.begin(), row_ptr.end() - 1);
     for (std::size_t c = 0; c < N; ++c)
-      for (alula_index k = col_ptr_[c]; k < col_ptr_[c + 1]; ++k)
+      for (alula_index k = ecp[c]; k < ecp[c + 1]; ++k)
         row_col[static_cast<std::size_t>(
-            next[static_cast<std::size_t>(row_idx_[static_cast<std::size_t>(k)])]++)] =
+            next[static_cast<std::size_t>(eri[static_cast<std::size_t>(k)])]++)] =
             static_cast<alula_index>(c);
   }
   std::vector<char> candidate(N, 0);
@@ -144,9 +198,9 @@ void CondensedLU::find_groups(const std::vector<std::vector<alula_index>>& priva
     }
     // Connected components of the set's internal-internal pattern.
     for (alula_index c : set)
-      for (alula_index k = col_ptr_[static_cast<std::size_t>(c)];
-           k < col_ptr_[static_cast<std::size_t>(c) + 1]; ++k) {
-        const alula_index r = row_idx_[static_cast<std::size_t>(k)];
+      for (alula_index k = ecp[static_cast<std::size_t>(c)];
+           k < ecp[static_cast<std::size_t>(c) + 1]; ++k) {
+        const alula_index r = eri[static_cast<std::size_t>(k)];
         if (in_set[static_cast<std::size_t>(r)])
           parent[static_cast<std::size_t>(root(r))] = root(c);
       }
@@ -180,9 +234,9 @@ void CondensedLU::find_groups(const std::vector<std::vector<alula_index>>& priva
       // be another group's candidate (the Schur complement would couple two groups).
       std::vector<alula_index> R, C;
       for (alula_index u : I) {
-        for (alula_index k = col_ptr_[static_cast<std::size_t>(u)];
-             ok && k < col_ptr_[static_cast<std::size_t>(u) + 1]; ++k) {
-          const alula_index r = row_idx_[static_cast<std::size_t>(k)];
+        for (alula_index k = ecp[static_cast<std::size_t>(u)];
+             ok && k < ecp[static_cast<std::size_t>(u) + 1]; ++k) {
+          const alula_index r = eri[static_cast<std::size_t>(k)];
           if (in_group(r)) continue;
           if (candidate[static_cast<std::size_t>(r)]) ok = false;
           R.push_back(r);
@@ -241,7 +295,9 @@ void CondensedLU::find_groups(const std::vector<std::vector<alula_index>>& priva
 }
 
 void CondensedLU::build_reduced() {
-  const auto N = static_cast<std::size_t>(n_);
+  const std::vector<alula_index>& ecp = *e_ptr_;  // the stage's input pattern
+  const std::vector<alula_index>& eri = *e_row_;
+  const auto N = static_cast<std::size_t>(en_);
   reduced_of_.assign(N, 0);
   for (const Group& g : groups_)
     for (alula_index k = 0; k < g.m; ++k)
@@ -255,15 +311,15 @@ void CondensedLU::build_reduced() {
     }
   nr_ = static_cast<alula_index>(retained_.size());
   // S's pattern: A's retained rows and columns (the groups add no fill).
-  std::vector<alula_index> s_of_a(row_idx_.size(), -1);
+  std::vector<alula_index> s_of_a(eri.size(), -1);
   s_ptr_.assign(1, 0);
   s_row_.clear();
   s_from_.clear();
   for (alula_index c : retained_) {
-    for (alula_index k = col_ptr_[static_cast<std::size_t>(c)];
-         k < col_ptr_[static_cast<std::size_t>(c) + 1]; ++k) {
+    for (alula_index k = ecp[static_cast<std::size_t>(c)];
+         k < ecp[static_cast<std::size_t>(c) + 1]; ++k) {
       const alula_index r =
-          reduced_of_[static_cast<std::size_t>(row_idx_[static_cast<std::size_t>(k)])];
+          reduced_of_[static_cast<std::size_t>(eri[static_cast<std::size_t>(k)])];
       if (r < 0) continue;
       s_of_a[static_cast<std::size_t>(k)] = static_cast<alula_index>(s_row_.size());
       s_row_.push_back(r);
@@ -274,48 +330,6 @@ void CondensedLU::build_reduced() {
   for (alula_index& s : s_slot_) s = s_of_a[static_cast<std::size_t>(s)];
   s_val_.assign(s_row_.size(), 0.0);
   rhs_.assign(static_cast<std::size_t>(nr_), 0.0);
-}
-
-// The kinematic blocks in S's numbering (those with an unknown condensed, none in
-// practice, are left out).
-void CondensedLU::build_kinematic(const std::vector<KinematicBlock>& kinematic) {
-  std::vector<KinematicBlock> blocks;
-  for (const KinematicBlock& b : kinematic) {
-    KinematicBlock r;
-    bool ok = true;
-    for (std::size_t i = 0; i < 7; ++i) {
-      r.rows[i] = reduced_of_[static_cast<std::size_t>(b.rows[i])];
-      ok = ok && r.rows[i] >= 0;
-    }
-    for (std::size_t i = 0; i < 6; ++i) {
-      r.cols[i] = reduced_of_[static_cast<std::size_t>(b.cols[i])];
-      ok = ok && r.cols[i] >= 0;
-    }
-    if (ok) blocks.push_back(r);
-  }
-  kin_ = std::make_unique<KinematicElimination>(nr_, s_ptr_, s_row_, std::move(blocks),
-                                                opt_.eliminated);
-  if (kin_->eliminated_blocks() == 0) kin_.reset();
-}
-
-// What KLU factors: S, or S with the velocities eliminated; its scaling and KLU.
-void CondensedLU::build_factored() {
-  if (kin_) {
-    f_ptr_ = &kin_->col_ptr();
-    f_row_ = &kin_->row_idx();
-    k_val_.assign(kin_->row_idx().size(), 0.0);
-    k_rhs_.assign(static_cast<std::size_t>(kin_->size()), 0.0);
-    f_val_ = &k_val_;
-  } else {
-    f_ptr_ = &s_ptr_;
-    f_row_ = &s_row_;
-    f_val_ = &s_val_;
-  }
-  const std::size_t nf = f_ptr_->size() - 1;
-  row_scale_.assign(nf, 1.0);
-  col_scale_.assign(nf, 1.0);
-  cf_.assign(nf, 1.0);
-  lu_ = std::make_unique<SparseLU>(static_cast<alula_index>(nf), *f_ptr_, *f_row_);
 }
 
 // S_RC -= A_ni A_ii^-1 A_in for one group, keeping A_ii's factors, X = A_ii^-1 A_in
@@ -352,11 +366,11 @@ void CondensedLU::equilibrate() {
   constexpr int kSweeps = 3;
   std::fill(row_scale_.begin(), row_scale_.end(), 1.0);
   std::fill(col_scale_.begin(), col_scale_.end(), 1.0);
-  const std::vector<alula_index>& ptr = *f_ptr_;
-  const std::vector<alula_index>& row = *f_row_;
-  std::vector<double>& val = *f_val_;
-  const auto nf = static_cast<alula_index>(ptr.size() - 1);
-  std::vector<double>& rf = kin_ ? k_rhs_ : rhs_;  // scratch until solve()
+  const std::vector<alula_index>& ptr = s_ptr_;
+  const std::vector<alula_index>& row = s_row_;
+  std::vector<double>& val = s_val_;
+  const alula_index nf = nr_;
+  std::vector<double>& rf = rhs_;  // scratch until solve()
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     std::fill(rf.begin(), rf.end(), 0.0);
     for (alula_index c = 0; c < nf; ++c) {
@@ -386,32 +400,39 @@ void CondensedLU::equilibrate() {
 
 bool CondensedLU::factor(const double* values) {
   singular_col_ = -1;
-  for (std::size_t k = 0; k < s_from_.size(); ++k)
-    s_val_[k] = values[static_cast<std::size_t>(s_from_[k])];
-  for (const Group& g : groups_)
-    if (!condense(g, values)) {
-      singular_col_ = idx_[g.unknowns];
-      return false;
-    }
-  // A rank-deficient velocity block: that node keeps its velocities (rebuilt without
-  // it, a rare path that allocates), and the stage runs again on the same S.
-  while (kin_ && !kin_->reduce_matrix(s_val_.data(), k_val_.data())) {
+  // The kinematic stage first. A rank-deficient pivot block: that node keeps its
+  // unknowns (the stages rebuilt without it, a rare path that allocates).
+  const double* v = values;
+  while (kin_ && !kin_->reduce_matrix(values, k_val_.data())) {
     kin_->exclude(kin_->failed_candidate());
     if (kin_->eliminated_blocks() == 0) kin_.reset();
-    build_factored();
+    build_stages();
   }
+  if (kin_) v = k_val_.data();
+  for (std::size_t k = 0; k < s_from_.size(); ++k)
+    s_val_[k] = v[static_cast<std::size_t>(s_from_[k])];
+  for (const Group& g : groups_)
+    if (!condense(g, v)) {
+      singular_col_ = original(idx_[g.unknowns]);
+      return false;
+    }
   if (opt_.equilibrate) equilibrate();
-  if (!lu_->factor(f_val_->data())) {
-    alula_index c = lu_->singular_column();
-    const alula_index nf = reduced_size();
-    if (c >= 0 && c < nf && kin_) c = kin_->unknown_of(c);
-    singular_col_ = c >= 0 && c < nr_ ? retained_[static_cast<std::size_t>(c)] : -1;
+  if (!lu_->factor(s_val_.data())) {
+    const alula_index c = lu_->singular_column();
+    singular_col_ =
+        c >= 0 && c < nr_ ? original(retained_[static_cast<std::size_t>(c)]) : -1;
     return false;
   }
   return true;
 }
 
-void CondensedLU::solve(double* b) {
+void CondensedLU::solve(double* x) {
+  // The kinematic stage's reduction (w: its right-hand side, then solution), or x.
+  double* b = x;
+  if (kin_) {
+    kin_->reduce_rhs(x, k_rhs_.data());
+    b = k_rhs_.data();
+  }
   // Reduce: z_I = A_ii^-1 b_I (kept in b_I), b_R -= A_ni z_I.
   for (const Group& g : groups_) {
     const alula_index m = g.m;
@@ -427,28 +448,25 @@ void CondensedLU::solve(double* b) {
       for (alula_index r = 0; r < g.nrow; ++r) b[R[r]] -= ani[r + k * g.nrow] * z[k];
     }
   }
-  // S x_n = b_n: the velocities eliminated (f the reduced system's right-hand side),
-  // then scaled: (Dr S' Dc) y = Dr f, x' = Dc y; the velocities back.
-  for (std::size_t j = 0; j < retained_.size(); ++j) rhs_[j] = b[retained_[j]];
-  std::vector<double>& f = kin_ ? k_rhs_ : rhs_;
-  if (kin_) kin_->reduce_rhs(rhs_.data(), f.data());
-  for (std::size_t j = 0; j < f.size(); ++j) f[j] *= row_scale_[j];
-  lu_->solve(f.data());
-  for (std::size_t j = 0; j < f.size(); ++j) f[j] *= col_scale_[j];
-  if (kin_) kin_->back_substitute(f.data(), rhs_.data());
-  for (std::size_t j = 0; j < retained_.size(); ++j) b[retained_[j]] = rhs_[j];
+  // S x_n = b_n, scaled: (Dr S Dc) y = Dr b_n, x_n = Dc y.
+  for (std::size_t j = 0; j < retained_.size(); ++j)
+    rhs_[j] = b[retained_[j]] * row_scale_[j];
+  lu_->solve(rhs_.data());
+  for (std::size_t j = 0; j < retained_.size(); ++j)
+    b[retained_[j]] = rhs_[j] * col_scale_[j];
   // Back-substitute: x_I = z_I - X x_C.
   for (const Group& g : groups_) {
     const alula_index m = g.m;
     const alula_index* I = idx_.data() + g.unknowns;
     const alula_index* C = I + m + g.nrow;
-    const double* x = pool_.data() + g.values + m * m;
+    const double* xg = pool_.data() + g.values + m * m;
     for (alula_index c = 0; c < g.ncol; ++c) {
       const double xc = b[C[c]];
       if (xc == 0.0) continue;
-      for (alula_index k = 0; k < m; ++k) b[I[k]] -= x[k + c * m] * xc;
+      for (alula_index k = 0; k < m; ++k) b[I[k]] -= xg[k + c * m] * xc;
     }
   }
+  if (kin_) kin_->back_substitute(b, x);
 }
 
 std::vector<std::vector<alula_index>> private_unknowns(const Model& m, const DofMap& d) {

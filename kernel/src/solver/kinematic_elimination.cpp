@@ -307,7 +307,7 @@ bool KinematicElimination::reduce_matrix(const double* a, double* s) {
   using InverseP = Eigen::Matrix<double, P, 7>;
   using VecPP = Eigen::Matrix<double, P, 1>;
   using Cols = Eigen::Map<Eigen::Matrix<double, P, Eigen::Dynamic>>;
-  using Rows = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, P>>;
+  using Rows = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, P, Eigen::RowMajor>>;
   failed_ = -1;
   for (alula_index k : zero_) s[k] = 0.0;
   for (std::size_t k = 0; k < copy_from_.size(); ++k) s[copy_to_[k]] = a[copy_from_[k]];
@@ -336,9 +336,10 @@ bool KinematicElimination::reduce_matrix(const double* a, double* s) {
         .solveInPlace(W);
     const ConstMat Nk(g + 7 * P, 7, nc);
     X.noalias() = W.lazyProduct(Nk);
-    const alula_index* yslot = slot + 7 * (P + nc);
-    for (alula_index k = 0; k < P * nr; ++k)
-      Y.data()[k] = yslot[k] >= 0 ? a[yslot[k]] : 0.0;
+    const alula_index* yslot = slot + 7 * (P + nc);  // column-major
+    for (int e = 0; e < P; ++e)
+      for (alula_index i = 0; i < nr; ++i, ++yslot)
+        Y(i, e) = *yslot >= 0 ? a[*yslot] : 0.0;
     const alula_index* t = target_.data() + b.targets;
     for (alula_index j = 0; j < nc; ++j) {  // S_RC -= Y X, column by column
       const VecPP xj = X.col(j);
@@ -365,17 +366,14 @@ void KinematicElimination::reduce_rhs(const double* b, double* reduced) {
     const KinematicBlock& kb = candidates_[at(bl.candidate)];
     double* pool = pool_.data() + bl.values;
     const Eigen::Map<const Eigen::Matrix<double, P, 7>> W(pool);
-    const double* Y = pool + 7 * P + 7 + P + P * bl.nc;  // nr x P, column-major
+    const double* Y = pool + 7 * P + 7 + P + P * bl.nc;  // nr x P, row-major
     Eigen::Map<VecPP> z(pool + 7 * P + 7 + P + P * (bl.nc + bl.nr));
     Vec7 bk;
     for (int i = 0; i < 7; ++i) bk[i] = b[kb.rows[at(i)]];
     z.noalias() = W * bk;
     const alula_index* R = idx_.data() + bl.idx + bl.nc;
-    for (int k = 0; k < P; ++k) {
-      const double zk = z[k];
-      const double* yk = Y + k * bl.nr;
-      for (alula_index i = 0; i < bl.nr; ++i) reduced[R[i]] -= yk[i] * zk;
-    }
+    for (alula_index i = 0; i < bl.nr; ++i)
+      reduced[R[i]] -= Eigen::Map<const VecPP>(Y + P * i).dot(z);
     if (bl.kept_row >= 0)
       reduced[bl.kept_row] = Eigen::Map<const Vec7>(pool + 7 * P).dot(bk) -
                              Eigen::Map<const VecPP>(pool + 7 * P + 7).dot(z);

@@ -17,11 +17,14 @@
 // factorisation, see sparse_lu.hpp).
 //
 // Eliminating through the kinematic rows (dynamic layouts, kinematic_elimination.hpp):
-// the condensed S is reduced once more, each node's x and q (or v and w) through its
-// kinematic rows, and KLU factors that (6 or 7 of each node's 13 unknowns). The
-// private unknowns go first: their groups are found on A's pattern and add no fill, so
-// the kinematic stage sees S with A's pattern on the kept unknowns; the solve undoes
-// the stages in reverse.
+// before the condensation, each node's x and q (or v and w) are eliminated through
+// its kinematic rows, and the groups are found on that stage's reduced matrix, so KLU
+// factors 6 (or 7) of each node's 13 unknowns. This order because a shell's EAS rows
+// reach every unknown of its nodes (a dense block): condensed first, a group's C holds
+// x, q, v and w of its 4 nodes (52 columns), condensed second only v and w (24), and
+// the groups' Schur products shrink accordingly; the kinematic stage's pivot blocks do
+// not involve private unknowns, so it sees A as it is. The solve undoes the stages in
+// reverse.
 //
 // Equilibrating: the matrix KLU factors, S, is factored as Dr S Dc, with Dr and Dc from a
 // few sweeps of Ruiz's scaling (rows and columns divided by the square root of their
@@ -79,13 +82,11 @@ class CondensedLU {
   long factorisations() const { return lu_->factorisations(); }
   long full_factorisations() const { return lu_->full_factorisations(); }
   long refactorisations() const { return lu_->refactorisations(); }
-  alula_index condensed_unknowns() const { return n_ - nr_; }
+  alula_index condensed_unknowns() const { return en_ - nr_; }  // private ones
   alula_index groups() const { return static_cast<alula_index>(groups_.size()); }
   // What KLU factors (after both stages).
-  alula_index reduced_size() const { return kin_ ? kin_->size() : nr_; }
-  alula_index reduced_nonzeros() const {
-    return kin_ ? kin_->nonzeros() : static_cast<alula_index>(s_row_.size());
-  }
+  alula_index reduced_size() const { return nr_; }
+  alula_index reduced_nonzeros() const { return static_cast<alula_index>(s_row_.size()); }
   alula_index kinematic_eliminated() const {  // unknowns
     return kin_ ? kin_->eliminated_unknowns() : 0;
   }
@@ -102,9 +103,9 @@ class CondensedLU {
   };
   void find_groups(const std::vector<std::vector<alula_index>>& private_sets,
                    alula_index max_group);
+  void build_stages();
   void build_reduced();
-  void build_kinematic(const std::vector<KinematicBlock>& kinematic);
-  void build_factored();
+  alula_index original(alula_index u) const;  // the stages' numbering -> A's
   bool condense(const Group& g, const double* values);
   void equilibrate();
 
@@ -118,12 +119,14 @@ class CondensedLU {
   std::vector<alula_index> retained_;    // S index -> original unknown
   std::vector<alula_index> s_ptr_, s_row_, s_from_;  // S's CSC and source A slots
   std::vector<double> s_val_, row_scale_, col_scale_, cf_, rhs_, work_;
-  // The velocity elimination on S, and what it gives KLU (f_*: S's or these).
+  // The kinematic stage (on A) and what it gives the groups' stage (en_, e_*: its
+  // reduced matrix, or A).
   std::unique_ptr<KinematicElimination> kin_;
   std::vector<double> k_val_, k_rhs_;
-  const std::vector<alula_index>* f_ptr_ = nullptr;
-  const std::vector<alula_index>* f_row_ = nullptr;
-  std::vector<double>* f_val_ = nullptr;
+  alula_index en_ = 0;
+  const std::vector<alula_index>* e_ptr_ = nullptr;
+  const std::vector<alula_index>* e_row_ = nullptr;
+  std::vector<std::vector<alula_index>> private_sets_;
   std::unique_ptr<SparseLU> lu_;
   alula_index singular_col_ = -1;
 };

@@ -93,6 +93,10 @@ class KinematicElimination {
   alula_index eliminated_unknowns() const { return p_ * eliminated_blocks(); }
   alula_index failed_candidate() const { return failed_; }
   alula_index excluded() const { return static_cast<alula_index>(excluded_.size()); }
+  // The reduced column of A's unknown (-1: eliminated).
+  alula_index reduced_of(alula_index u) const {
+    return col_of_[static_cast<std::size_t>(u)];
+  }
   // A's unknown of a reduced column.
   alula_index unknown_of(alula_index reduced_col) const {
     return kept_[static_cast<std::size_t>(reduced_col)];

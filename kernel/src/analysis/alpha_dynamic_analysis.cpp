@@ -207,10 +207,12 @@ class AlphaSolver {
     CondensedLUOptions o;
     o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
     o.equilibrate = s_.linear_solver != LinearSolverChoice::Klu;
-    // condensed: the EAS parameters condensed and the velocities eliminated.
+    // condensed: x, q eliminated through the kinematic rows, the EAS parameters
+    // condensed (condensed_lu.hpp).
     lu_ = std::make_unique<CondensedLU>(
         A_.n(), A_.col_ptr(), A_.row_idx(),
-        o.condense ? private_unknowns(m_, dofs_) : std::vector<std::vector<alula_index>>{},
+        o.condense ? private_unknowns(m_, dofs_)
+                   : std::vector<std::vector<alula_index>>{},
         o, o.condense ? kinematic_blocks(dofs_) : std::vector<KinematicBlock>{});
   }
 

@@ -330,10 +330,12 @@ class DynamicSolver {
     if (s_.linear_solver == LinearSolverChoice::Klu) return SUNLinSol_KLU(y_, J_, sun_);
     CondensedLUOptions o;
     o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
-    // condensed: the EAS parameters condensed and the velocities eliminated.
+    // condensed: x, q eliminated through the kinematic rows, the EAS parameters
+    // condensed (condensed_lu.hpp).
     return make_condensed_linear_solver(
         sun_, A_.n(), A_.col_ptr(), A_.row_idx(),
-        o.condense ? private_unknowns(m_, dofs_) : std::vector<std::vector<alula_index>>{},
+        o.condense ? private_unknowns(m_, dofs_)
+                   : std::vector<std::vector<alula_index>>{},
         o, o.condense ? kinematic_blocks(dofs_) : std::vector<KinematicBlock>{});
   }
 

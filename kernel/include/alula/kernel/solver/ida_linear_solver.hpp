@@ -1,5 +1,6 @@
 // A SUNDIALS linear solver (a direct, matrix-based SUNLinearSolver for IDA) that
-// factors the Newton matrix with CondensedLU: the private unknowns condensed, the rest
+// factors the Newton matrix with CondensedLU: the nodes' positions eliminated through
+// their kinematic rows (if blocks are given), the private unknowns condensed, the rest
 // equilibrated and factored by KLU. IDA's Newton iteration sees the exact solution of
 // J x = b, as with SUNLinSol_KLU.
 #pragma once

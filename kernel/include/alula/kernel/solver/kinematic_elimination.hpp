@@ -1,5 +1,5 @@
-// Elimination of unknowns through the nodes' kinematic rows, a stage of CondensedLU
-// between the condensation of the private unknowns and KLU.
+// Elimination of unknowns through the nodes' kinematic rows: CondensedLU's first stage,
+// before the condensation of the private unknowns and KLU.
 //
 // In the dynamic layouts each node has 7 kinematic rows K (x: c dx - dv, q: (c I -
 // 1/2 Omega_L(w)) dq - 1/2 Xi(q) dw, plus GGL's mu terms), indexed as its x and q

@@ -14,6 +14,8 @@ nlohmann::json initial_conditions_json(const InitialConditionReport& ic) {
 }
 
 void add_condensed_lu_statistics(const CondensedLU& lu, nlohmann::json& j) {
+  j["kinematic_eliminated_unknowns"] = lu.kinematic_eliminated();
+  j["kinematic_fallback_nodes"] = lu.kinematic_fallbacks();
   j["condensed_unknowns"] = lu.condensed_unknowns();
   j["groups"] = lu.groups();
   j["factored_unknowns"] = lu.reduced_size();

@@ -16,10 +16,10 @@ TEST(FlapPlate, FiveHertz16x6FollowsTheReferenceAndBalancesEnergy) {
   // (test_flap_plate_full.cpp), not by this one: its clamp patch is 5 x 4.5 mm instead
   // of 5 x 6 mm and its first frequency 25.66 Hz instead of 26.29 Hz, so its
   // first-mode ripple drifts in phase over the two reference cycles. Measured with
-  // generalized-alpha (the config's integrator, 200 steps a cycle): 0.0077 and 0.0210
+  // generalized-alpha (the config's integrator, 200 steps a cycle): 0.0077 and 0.0209
   // (IDA's BDF2: 0.0084 and 0.0219). The limits hold the RMS below 0.8 of the rigid
   // plate's, which an inelastic or wrongly tuned response does not reach. Energy: the
-  // model dissipates nothing, so the balance measures the integrator: 0.004 of the
+  // model dissipates nothing, so the balance measures the integrator: 0.0022 of the
   // largest clamp work measured (BDF2 0.093); the limit is 0.02.
   expect_five_hertz(run("case4_5hz_16x6"), 0.009, 0.022, 0.02);
 }

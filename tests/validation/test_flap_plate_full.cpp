@@ -10,7 +10,7 @@ using namespace alula::test::flap_plate;
 
 TEST(FlapPlateFull, FiveHertz32x9FollowsTheReferenceAndBalancesEnergy) {
   // The limits: 0.005 RMS and 0.012 largest (a rigid plate: 0.0112, 0.0234),
-  // energy balance 0.02. Measured with generalized-alpha: 0.0037, 0.0099, 0.0031.
+  // energy balance 0.02. Measured with generalized-alpha: 0.0037, 0.0099, 0.0017.
   expect_five_hertz(run("case4_5hz", "--threads 2"), 0.005, 0.012, 0.02);
 }
 

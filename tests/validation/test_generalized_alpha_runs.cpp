@@ -133,6 +133,39 @@ TEST(GeneralizedAlphaRuns, StepsLandOnEveryOutputTime) {
   EXPECT_EQ(r.summary["statistics"]["steps"], 300 * 15);
 }
 
+TEST(GeneralizedAlphaRuns, NewtonStepControlHalvesTheFailuresOfATooLargeStep) {
+  // The flapping plate (16x6, one cycle) at 50 steps a cycle, a step Newton often
+  // cannot take from the predictor: fixed, 33 of its 161 steps failed and were halved
+  // (measured); with step_control "newton" the step shrinks where Newton labours
+  // (16 of 194 measured). Both balance the clamp work (no dissipation in the model) to
+  // well within the 5 Hz test's 0.02.
+  const std::string common =
+      "--set /constants/cycles=1 --set /output/vtu=false --set '/analysis/step=1/(50*f)' "
+      "--set '/output/interval=1/(50*f)' --set /analysis/step_control=";
+  AlphaRun fixed = run("flap_plate/case4_5hz_16x6.json", "plate_fixed", common + "fixed");
+  AlphaRun newton =
+      run("flap_plate/case4_5hz_16x6.json", "plate_newton", common + "newton");
+  ASSERT_EQ(fixed.result.exit_code, 0) << fixed.result.err;
+  ASSERT_EQ(newton.result.exit_code, 0) << newton.result.err;
+  const auto failures = [](const AlphaRun& r) {
+    return r.summary["statistics"]["convergence_failures"].get<double>() /
+           r.summary["statistics"]["steps"].get<double>();
+  };
+  EXPECT_LT(failures(newton), 0.5 * failures(fixed))
+      << "failed steps: " << failures(newton) << " against " << failures(fixed);
+  for (const AlphaRun* r : {&fixed, &newton}) {
+    const auto& W = r->probes.at("clamp_work");
+    const auto& K = r->probes.at("kinetic");
+    const auto& U = r->probes.at("strain");
+    double largest = 0.0, worst = 0.0;
+    for (std::size_t i = 0; i < W.size(); ++i) {
+      largest = std::max(largest, std::abs(W[i]));
+      worst = std::max(worst, std::abs(W[i] - (K[i] - K[0] + U[i] - U[0])));
+    }
+    EXPECT_LT(worst, 0.01 * largest);  // measured 0.0034 and 0.0043
+  }
+}
+
 TEST(GeneralizedAlphaRuns, WithoutAStepTheConfigIsRefused) {
   const auto out = scratch_dir("alpha") / "no_step";
   const RunResult r = run_alula("run " + config_path("mechanisms/pendulum.json") +

@@ -26,6 +26,17 @@ void DynamicSettings::declare(ParamSpec& p) {
          "weighed by rtol and atol_*, is below this (IDA's own test uses 0.33)")
       .defaults(d.newton_tolerance)
       .positive();
+  p.choice("step_control", "fixed|newton",
+           "generalized_alpha: fixed (\"step\", shortened only to land on output and "
+           "event times and halved on Newton failures) or newton (each step from the "
+           "last one's Newton iterations, towards target_newton_iterations, at most "
+           "\"step\")")
+      .defaults(kStepControlNames[static_cast<int>(d.step_control)]);
+  p.integer(
+       "target_newton_iterations",
+       "generalized_alpha, step_control newton: the Newton iterations a step aims at")
+      .defaults(static_cast<double>(d.target_newton_iterations))
+      .range(1, 100);
   p.choice("formulation", "ggl|index3",
            "constraints: stabilised index 2 (GGL) or direct index 3 (rows scaled "
            "by cj)")
@@ -85,6 +96,8 @@ DynamicSettings DynamicSettings::from(const Params& p, const std::string& file,
   s.step = p.real("step");
   s.rho_infinity = p.real("rho_infinity");
   s.newton_tolerance = p.real("newton_tolerance");
+  s.step_control = static_cast<StepControl>(p.choice_index("step_control"));
+  s.target_newton_iterations = static_cast<int>(p.integer("target_newton_iterations"));
   if (s.integrator == Integrator::GeneralizedAlpha && !(s.step > 0.0))
     throw config::ConfigError(file, pointer + "/step",
                               "\"integrator\": \"generalized_alpha\" needs a time "

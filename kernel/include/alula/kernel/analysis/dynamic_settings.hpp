@@ -17,6 +17,10 @@ struct DynamicSettings {
   // IDA's variable-step BDF, or fixed steps of generalized-alpha (generalized_alpha.hpp).
   enum class Integrator { Ida, GeneralizedAlpha };
   static constexpr const char* kIntegratorNames[] = {"ida", "generalized_alpha"};
+  // generalized_alpha: the step fixed (shortened only to land and on failures), or
+  // controlled by Newton's iteration count.
+  enum class StepControl { Fixed, Newton };
+  static constexpr const char* kStepControlNames[] = {"fixed", "newton"};
   enum class Formulation { GGL, Index3 };
   static constexpr const char* kFormulationNames[] = {"ggl", "index3"};
   // Which rates IDA's error test checks besides positions and rotations (GGL).
@@ -28,6 +32,8 @@ struct DynamicSettings {
   double step = 0.0;               // s, generalized_alpha: the step (required there)
   double rho_infinity = 0.8;       // generalized_alpha: spectral radius at h omega -> inf
   double newton_tolerance = 0.33;  // generalized_alpha: Newton's test, in tolerances
+  StepControl step_control = StepControl::Fixed;  // generalized_alpha
+  int target_newton_iterations = 5;  // generalized_alpha, step_control newton
   Formulation formulation = Formulation::GGL;
   double rtol = 1e-6;
   double atol_position = 1e-8;          // m

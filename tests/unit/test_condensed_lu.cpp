@@ -26,6 +26,7 @@
 #include "alula/kernel/solver/state_io.hpp"
 #include "clamped_plate_model.hpp"
 #include "model_fixture.hpp"
+#include "relative_difference.hpp"
 
 namespace {
 
@@ -54,15 +55,6 @@ Csc to_csc(const Eigen::MatrixXd& A, const Eigen::Matrix<bool, -1, -1>& pattern)
     c.ptr.push_back(static_cast<Index>(c.row.size()));
   }
   return c;
-}
-
-double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0.0, s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    d = std::max(d, std::abs(a[i] - b[i]));
-    s = std::max(s, std::abs(b[i]));
-  }
-  return d / s;
 }
 
 // x from the plain KLU path, and from CondensedLU.

@@ -35,6 +35,7 @@
 #include "alula/kernel/solver/state_io.hpp"
 #include "clamped_plate_model.hpp"
 #include "model_fixture.hpp"
+#include "relative_difference.hpp"
 
 namespace {
 
@@ -111,15 +112,6 @@ struct NewtonMatrix {
     return -1;
   }
 };
-
-double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0.0, s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    d = std::max(d, std::abs(a[i] - b[i]));
-    s = std::max(s, std::abs(b[i]));
-  }
-  return d / s;
-}
 
 std::vector<double> klu_solve(const NewtonMatrix& m, const std::vector<double>& J) {
   SparseLU lu(m.n(), m.A.col_ptr(), m.A.row_idx());

@@ -17,23 +17,9 @@
 #include "alula/rotation.hpp"
 #include "model_fixture.hpp"
 #include "plugin_checks.hpp"
+#include "warped_element.hpp"
 
 namespace {
-
-// One element, warped (node 3 is 0.08 off the plane of the others), non-rectangular.
-std::string element_config(const std::string& extra) {
-  return R"({"alula": 1,
-    "nodes": [
-      {"label": "a", "position": [0, 0, 0]},
-      {"label": "b", "position": [1.2, 0.1, 0.02]},
-      {"label": "c", "position": [1.0, 0.9, 0.08],
-       "orientation": {"axis": [1, 2, 3], "angle": 0.7}},
-      {"label": "d", "position": [-0.1, 1.1, -0.03]}],
-    "contributions": [{"type": "shell4", "label": "s", "nodes": ["a", "b", "c", "d"],
-      "thickness": 0.05, "young_modulus": 2.0e5, "poisson_ratio": 0.3)" +
-         extra + R"(}],
-    "analysis": {"type": "check"}})";
-}
 
 // A deformed state: every node moved and turned (relative rotations up to ~0.5 rad),
 // then the whole element turned by 2.8 rad; velocities and rates non-zero; q random.
@@ -73,15 +59,15 @@ class Formulations : public ::testing::TestWithParam<std::string> {};
 // Tolerance: expect_jacobian_matches' 1e-7 of the largest entry (its comment derives
 // it from h = 1e-6 central differences).
 TEST_P(Formulations, JacobianMatchesCentralDifferencesAtADeformedState) {
-  ModelFixture f({"shell4"}, element_config(R"(, "formulation": ")" + GetParam() +
-                                            R"(", "density": 900)"));
+  ModelFixture f({"shell4"}, warped_element_config(R"(, "formulation": ")" + GetParam() +
+                                                   R"(", "density": 900)"));
   expect_jacobian_matches(f, "s", deformed(f));
 }
 
 TEST_P(Formulations, ConsistentMassJacobianMatchesCentralDifferences) {
   ModelFixture f({"shell4"},
-                 element_config(R"(, "formulation": ")" + GetParam() +
-                                R"(", "density": 900, "mass": "consistent")"));
+                 warped_element_config(R"(, "formulation": ")" + GetParam() +
+                                       R"(", "density": 900, "mass": "consistent")"));
   expect_jacobian_matches(f, "s", deformed(f));
 }
 
@@ -92,7 +78,7 @@ INSTANTIATE_TEST_SUITE_P(Shell4, Formulations,
 // bound is rounding: forces of a 1e-3 strain are ~1e-3 E h = 10, so 1e-9 absolute is
 // 1e-10 of a small deformation's forces.
 TEST(Shell4, RigidMotionOfTheUnstrainedElementGivesNoForces) {
-  ModelFixture f({"shell4"}, element_config(""));
+  ModelFixture f({"shell4"}, warped_element_config(""));
   InstanceEvalInput in = f.input("s");
   const Matrix3d Q = rot(Vector3d(0.4, -0.8, 0.3).normalized() * 3.9);
   for (auto& s : in.nodes) {
@@ -105,7 +91,7 @@ TEST(Shell4, RigidMotionOfTheUnstrainedElementGivesNoForces) {
 // Objectivity: the nodal forces of a deformed element turn with a superposed rigid
 // rotation, unchanged in magnitude (the EAS rows are scalars and do not change).
 TEST(Shell4, ForcesOfADeformedElementRotateWithIt) {
-  ModelFixture f({"shell4"}, element_config(""));
+  ModelFixture f({"shell4"}, warped_element_config(""));
   const InstanceEvalInput in = at_rest_copy(deformed(f));
   const Matrix3d Q = rot(Vector3d(1.1, -2.3, 1.7));  // 3.1 rad
   const VectorXd r = f.residual("s", in), rq = f.residual("s", rotated(in, Q));

@@ -13,6 +13,7 @@
 #include "../shell_variation.hpp"
 #include "alula/rotation.hpp"
 #include "model_fixture.hpp"
+#include "warped_element.hpp"
 // make_geometry() and point_data() are defined in the plugin's source, which the test
 // executable does not link: compile that one file in.
 #include "../shell_geometry.cpp"
@@ -249,18 +250,9 @@ TEST_P(Variation, ElementStiffnessIsTheReferenceTangent) {
   using S = Dual<kNodalDirections>;
   static const char* names[] = {"eas_ans", "eas", "ans", "displacement"};
   const double E = 2.0e5, nu = 0.3, h = 0.05;
-  alula::test::ModelFixture f({"shell4"}, std::string(R"({"alula": 1,
-    "nodes": [
-      {"label": "a", "position": [0, 0, 0]},
-      {"label": "b", "position": [1.2, 0.1, 0.02]},
-      {"label": "c", "position": [1.0, 0.9, 0.08],
-       "orientation": {"axis": [1, 2, 3], "angle": 0.7}},
-      {"label": "d", "position": [-0.1, 1.1, -0.03]}],
-    "contributions": [{"type": "shell4", "label": "s", "nodes": ["a", "b", "c", "d"],
-      "thickness": 0.05, "young_modulus": 2.0e5, "poisson_ratio": 0.3,
-      "formulation": ")") + names[GetParam()] +
-                                              R"("}],
-    "analysis": {"type": "check"}})");
+  alula::test::ModelFixture f(
+      {"shell4"}, warped_element_config(R"(, "formulation": ")" +
+                                        std::string(names[GetParam()]) + R"(")"));
   const shell4::Mat12 D = shell4::isotropic_plate(E, nu, h, 5.0 / 6.0, 1.0, 1.0);
   const int ne = form().eas ? kEasParameters : 0;
   for (int seed = 0; seed < 3; ++seed) {

@@ -1,0 +1,16 @@
+// max |a - b| over max |b|: how far a solution is from a reference one.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+inline double relative_difference(const std::vector<double>& a,
+                                  const std::vector<double>& b) {
+  double d = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    d = std::max(d, std::abs(a[i] - b[i]));
+    s = std::max(s, std::abs(b[i]));
+  }
+  return d / s;
+}

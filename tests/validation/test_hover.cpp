@@ -147,12 +147,13 @@ TEST(Hover, RigidCycleThrustShapeAndHingeWork) {
 }
 
 // The flexible wing, strongly coupled (the loads at the Newton iterate, uvlm's added-
-// mass Jacobian), at the real mass ratio, over the down-stroke (t f from 0 to 1/2: 1027
-// IDA steps, 87 s of one core; the whole cycle takes 4,319 steps and 365 s, because the
-// film snaps through after the stroke's end). The energy balance of the whole wing as for
-// the drag cycle: hinge work + aerodynamic work + pitch-spring work = kinetic + strain
-// energy. The thrust is reported, not asserted: a first cycle from rest is not the
-// converged cycle the seed's Fig. 10 shows (docs/validation/hover.md).
+// mass Jacobian within the coupling's jacobian_radius), at the real mass ratio, over the
+// down-stroke (t f from 0 to 1/2), with the config's generalized-alpha integrator (210
+// steps, 5 halved after a Newton failure, 6.6 s of one core; IDA took 1027 steps and
+// 87 s). The energy balance of the whole wing as for the drag cycle: hinge work +
+// aerodynamic work + pitch-spring work = kinetic + strain energy. The thrust is
+// reported, not asserted: a first cycle from rest is not the converged cycle the seed's
+// Fig. 10 shows (docs/validation/hover.md).
 TEST(Hover, FlexibleDownStrokeRunsAndBalances) {
   const Probes p =
       run_coarse("mav_wing/hover_uvlm.json", "flexible", " --set /analysis/t_end=0.5/f");
@@ -174,10 +175,13 @@ TEST(Hover, FlexibleDownStrokeRunsAndBalances) {
             << " of it; passive pitch " << pitch_lo * 180 / kPi << " .. "
             << pitch_hi * 180 / kPi << " deg\n";
   RecordProperty("energy_imbalance", std::to_string(imbalance / largest_work));
-  // The drag cycle's 1.1% is BDF2's damping of the film's fast modes; measured 2.9%
-  // over this down-stroke (2.2% with a fixed wake core: the growing core changes the
-  // loads the film's fast modes see), 3% as for the drag cycle.
-  EXPECT_LT(imbalance, 0.03 * largest_work);
+  // What the integrator's damping of the film's fast modes takes: measured 0.22% with
+  // the config's generalized-alpha (rho_inf 0.4), 0.63% at rho_inf 0 (the scheme's
+  // strongest damping) and 0.17% with IDA (rtol 1e-4, the rates out of the error test,
+  // the same reduced coupling Jacobian: 784 steps, 42 Newton failures, 5.4%, over the
+  // bound above; 2.9% when this test was written, on an earlier kernel with the dense
+  // Jacobian); 1% bounds the scheme's whole range (was 3%).
+  EXPECT_LT(imbalance, 0.01 * largest_work);
   // The air takes energy from the wing over the stroke.
   EXPECT_LT(p.at("aero_work").back(), 0.0);
   double mean = 0.0;

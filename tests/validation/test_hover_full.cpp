@@ -52,7 +52,7 @@ TEST(HoverFull, FlexibleConvergedCycleHasTheSeedsThrustShape) {
   ASSERT_GE(cycles, 3);
   std::cout << "  " << st["steps"] << " steps, " << st["convergence_failures"]
             << " convergence failures\n";
-  // The bound on IDA's recoverable failures.
+  // The bound on recoverable (Newton) failures: halved steps here.
   EXPECT_LT(st["convergence_failures"].get<double>(), 0.05 * st["steps"].get<double>());
   std::vector<double> mean;
   for (int k = 1; k <= cycles; ++k) mean.push_back(cycle_mean(p, "y", kF, k));
@@ -85,8 +85,9 @@ TEST(HoverFull, FlexibleConvergedCycleHasTheSeedsThrustShape) {
   RecordProperty("mean_thrust_N", std::to_string(mean[cycles - 1]));
   // The interface's virtual work (as in test_hover.cpp) and the whole wing's energy
   // balance over the run: hinge + aerodynamic + pitch-spring work = kinetic + strain
-  // energy, within 3% of the largest hinge work (BDF2's damping of the film's fast
-  // modes: 2.0% over the first cycle).
+  // energy, within 3% of the largest hinge work (the integrator's damping of the film's
+  // fast modes: 0.71% over the first cycle with the config's generalized-alpha, 2.0%
+  // with IDA's BDF2).
   double largest_power = 0.0, power_mismatch = 0.0, largest_work = 0.0, imbalance = 0.0;
   for (std::size_t i = 0; i < p.at("t").size(); ++i) {
     largest_power = std::max(largest_power, std::abs(p.at("air_power")[i]));

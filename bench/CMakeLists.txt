@@ -9,12 +9,18 @@ function(alula_add_bench name) # plugins the benchmark loads follow
   target_include_directories(bench_${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   target_compile_definitions(bench_${name} PRIVATE
     ALULA_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
-    ALULA_PLUGIN_BUILD_DIR="${ALULA_PLUGIN_OUTPUT_DIR}")
+    ALULA_PLUGIN_BUILD_DIR="${ALULA_PLUGIN_OUTPUT_DIR}"
+    ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_options(bench_${name} PRIVATE ${ALULA_WARNINGS})
   add_dependencies(bench_${name} ${ARGN})
 endfunction()
 
 alula_add_bench(shell4 shell4)
+alula_add_bench(beam3 beam3)
+# Sze 3.6 48x48 (configs/sze2004/sze36_40x40.json, overridden): shell4, its supports
+# and symmetry planes (total_joint) and the pinch (nodal_force); the assembler and the
+# CondensedLU are kernel internals, linked as the unit tests link them.
+alula_add_bench(assembly shell4 total_joint nodal_force)
 # The Biot-Savart kernels compiled in (as in the plugin), and uvlm loaded for the cost
 # of a loads evaluation and a wake advance.
 alula_add_bench(biot_savart uvlm)

@@ -291,8 +291,11 @@ void Solve(benchmark::State& st, bool condensed) {
 
 BENCHMARK(Residual)->Unit(benchmark::kMillisecond);
 BENCHMARK(Jacobian)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Refactor, condensed, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Refactor, klu, false)->Unit(benchmark::kMillisecond);
+// A refactorisation takes about half a second: at the default 0.5 s a repetition would
+// time one, which on the shared machine varied by 15% between repetitions; 2 s times
+// three or four.
+BENCHMARK_CAPTURE(Refactor, condensed, true)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(Refactor, klu, false)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(Solve, condensed, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Solve, klu, false)->Unit(benchmark::kMillisecond);
 

@@ -16,6 +16,10 @@ alula_add_plugin(test_wrong_jacobian SOURCES wrong_jacobian.cpp OUTPUT_DIR ${TES
 alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Reports the OpenMP team size its hook sees (test_parallel_assembly: a serial pass is
+# serial for the plugins' own regions too).
+alula_add_plugin(test_thread_probe SOURCES thread_probe.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+target_link_libraries(test_thread_probe PRIVATE OpenMP::OpenMP_CXX)
 # A spring whose Jacobian is deliberately scaled (declared approximate): Newton converges
 # linearly, so the static residual tolerance, not the increment test, ends it.
 alula_add_plugin(test_scaled_jacobian SOURCES scaled_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

@@ -100,6 +100,39 @@ TEST(ParallelAssembly, ResidualAndJacobianDoNotDependOnTheThreadCount) {
   omp_set_num_threads(1);
 }
 
+// The clock's choice holds for the whole pass: a pass it runs serially gives the hooks
+// one OpenMP thread, so a plugin's own parallel loops (uvlm's, inside the coupling's
+// residual) do not open a team the clock judged slower; a pass on the team leaves the
+// hooks the team's size. The probe (tests/plugins/thread_probe.cpp) reports what its
+// hook sees as its residual. A measured choice starts with a serial warm-up pass, then
+// times a serial pass and a team pass (parallel_choice.cpp).
+// Planted: the serial branch without its one-thread scope: the serial passes saw 3, failed.
+TEST(ParallelAssembly, ASerialPassGivesTheHooksOneThread) {
+  const std::string config = R"json({"alula": 1,
+    "meshes": {"plate": {"type": "rectangle", "origin": [0, 0, 0], "size": [0.3, 0.2], "divisions": [6, 4]}},
+    "contributions": [
+      {"type": "shell4", "elements": "plate", "thickness": 0.002, "young_modulus": 7e10,
+       "poisson_ratio": 0.3, "density": 2700},
+      {"type": "thread_probe", "label": "probe", "node": "plate.6.4"}],
+    "constraints": [{"type": "clamp", "for_each_node": "plate.x0"}],
+    "analysis": {"type": "static"}})json";
+  alula::test::ModelFixture f({"shell4", "clamp", "test_thread_probe"}, config);
+  omp_set_num_threads(3);
+  const DofMap dofs = DofMap::build(f.model(), Layout::Static);
+  Assembler a(f.model(), dofs);  // the default, measured choice
+  const auto probe_node = static_cast<std::size_t>(f.instance("probe").info.nodes[0]);
+  const auto probe_row = static_cast<std::size_t>(dofs.nodes[probe_node].x);
+  std::vector<double> F(static_cast<std::size_t>(a.n()));
+  a.residual(f.state, EvalContext{}, F.data());
+  EXPECT_EQ(F[probe_row], 1.0);  // the warm-up pass: serial
+  a.residual(f.state, EvalContext{}, F.data());
+  EXPECT_EQ(F[probe_row], 1.0);  // the first timed serial pass
+  a.residual(f.state, EvalContext{}, F.data());
+  EXPECT_EQ(F[probe_row], 3.0);         // the first timed team pass
+  EXPECT_EQ(omp_get_max_threads(), 3);  // restored after the serial pass
+  omp_set_num_threads(1);
+}
+
 TEST(ParallelAssembly, AFailureOnAWorkerThreadNamesTheInstance) {
   alula::test::ModelFixture f({"shell4", "clamp", "test_nan_residual"}, kConfig);
   // A NaN position makes the shells at that node non-finite; they run in parallel.

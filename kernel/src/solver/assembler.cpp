@@ -66,6 +66,23 @@ Assembler::Assembler(const Model& m, const DofMap& d, BlockFilter filter)
   errors_.resize(parallel_.size());
 }
 
+namespace {
+
+// Sets the calling thread's OpenMP team size to one for its lifetime (the regions a hook
+// opens from this thread then run serially) and restores the previous size.
+class OneThreadScope {
+ public:
+  OneThreadScope() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  OneThreadScope(const OneThreadScope&) = delete;
+  OneThreadScope& operator=(const OneThreadScope&) = delete;
+  ~OneThreadScope() { omp_set_num_threads(previous_); }
+
+ private:
+  int previous_;
+};
+
+}  // namespace
+
 template <class Work>
 void Assembler::for_each_block(ParallelChoice& choice, Work&& work) {
   const auto n = static_cast<long>(parallel_.size());
@@ -76,6 +93,13 @@ void Assembler::for_each_block(ParallelChoice& choice, Work&& work) {
   const bool parallel = choice.parallel_next();
   const ParallelTimer timer(choice, parallel);
   if (!parallel) {
+    // The whole pass on one thread, the plugins' own OpenMP regions included (uvlm's
+    // velocity loops inside the coupling's residual): with the team's count left in
+    // place they opened a team the clock had not timed. The hover down-stroke at two
+    // threads with the other core busy: 42.5 s wall before, 30.8 s after (26.1 s at one
+    // thread; uvlm's loops outside the passes, at the aerodynamic steps, still use the
+    // team).
+    const OneThreadScope one_thread;
     for (Block& b : blocks_) work(b);
     return;
   }

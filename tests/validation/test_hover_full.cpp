@@ -5,10 +5,11 @@
 //   40 aerodynamic steps per cycle, two kept cycles, strong coupling) over the default
 //   number of cycles, output every 1/200 cycle: a converged cycle (its mean thrust
 //   within 1% of the previous cycle's) with the seed's thrust shape, the interface
-//   power and the whole wing's energy balance. It fails today on the 1%: the cycle
-//   means move -8.1%, +1.9%, +8.0% over four cycles while the passive pitch builds up
-//   (the film's 9.2 Hz twist mode near the 10 Hz stroke); the shape, power and energy
-//   checks pass on every cycle (docs/validation/hover.md, "What is left").
+//   power and the whole wing's energy balance. It fails today on the 1%: over 13
+//   cycles the means stay in an irregular band (standard deviation 1.6% from the
+//   third cycle, changes of 0.05 to 4.2%), and with three kept cycles of wake they
+//   swing by 15 to 60%; the shape, power and energy checks pass on every cycle
+//   (docs/validation/hover.md, "over many cycles" and "What is left").
 // - The rigid wing's cycle-mean thrust against the discretisation: halving the
 //   aerodynamic step, refining the lattice once, doubling the kept wake (cycles; the
 //   core radius a fixed length growing with the vortex's age by the configs' nu_wake),

@@ -5,9 +5,9 @@
 //   40 aerodynamic steps per cycle, two kept cycles, strong coupling) over the default
 //   number of cycles, output every 1/200 cycle: a converged cycle (its mean thrust
 //   within 1% of the previous cycle's) with the seed's thrust shape, the interface
-//   power and the whole wing's energy balance. It fails today on the 1%: over 13
-//   cycles the means stay in an irregular band (standard deviation 1.6% from the
-//   third cycle, changes of 0.05 to 4.2%), and with three kept cycles of wake they
+//   power and the whole wing's energy balance. It fails today on the 1%: over 19
+//   cycles the means stay in an irregular band (standard deviation 1.7% from the
+//   third cycle, changes of 0.05 to 5.2%), and with three kept cycles of wake they
 //   swing by 15 to 60%; the shape, power and energy checks pass on every cycle
 //   (docs/validation/hover.md, "over many cycles" and "What is left").
 // - The rigid wing's cycle-mean thrust against the discretisation: halving the

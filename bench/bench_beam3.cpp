@@ -21,7 +21,9 @@
 #include <string>
 
 #include "alula/rotation.hpp"
+#include "block_jacobian.hpp"
 #include "model_fixture.hpp"
+#include "relative_difference.hpp"
 
 namespace {
 
@@ -50,11 +52,6 @@ alula::kernel::InstanceEvalInput deformed(alula::test::ModelFixture& f) {
         alula::so3::exp(Eigen::Vector3d(0.1 * k, -0.05 * k, 0.02));
   }
   return in;
-}
-
-// max |a - b| / max |b|.
-double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
 // The input moved by h along a fixed generic direction: positions by h L d_x, rotations
@@ -125,46 +122,21 @@ void Jacobian(benchmark::State& st, const char* section) {
   }
 }
 
-// The assembler's local writer (kernel/src/solver/assembler.cpp): range test, add.
-struct LocalWriter {
-  Eigen::MatrixXd* J;
-  static void add(void* ctx, alula_index r, alula_index c, alula_real v) {
-    auto* w = static_cast<LocalWriter*>(ctx);
-    if (r < 0 || c < 0 || r >= w->J->rows() || c >= w->J->cols()) return;
-    (*w->J)(r, c) += v;
-  }
-  static void add_block(void* ctx, alula_index r0, alula_index c0, alula_index nr,
-                        alula_index nc, const alula_real* values, alula_index ld) {
-    auto* w = static_cast<LocalWriter*>(ctx);
-    if (r0 < 0 || c0 < 0 || r0 + nr > w->J->rows() || c0 + nc > w->J->cols()) return;
-    for (alula_index j = 0; j < nc; ++j)
-      for (alula_index i = 0; i < nr; ++i) (*w->J)(r0 + i, c0 + j) += values[i + j * ld];
-  }
-};
-
 void JacobianIntoBlock(benchmark::State& st, const char* section) {
   alula::test::ModelFixture f({"beam3"}, element(section));
   const auto in = deformed(f);
   if (!residual_matches_jacobian(f, in, st)) return;
-  const auto& inst = f.instance("s");
-  const alula_eval ev = in.eval(0.0, 1.0, ALULA_ANALYSIS_DYNAMIC, 0);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(inst.n_rows(), inst.n_cols());
-  LocalWriter w{&J};
-  const alula_jacobian_writer jw{&w, &LocalWriter::add, &LocalWriter::add_block};
-  const auto fill = [&] {
-    J.setZero();
-    alula_message msg{};
-    return inst.vt().jacobian(inst.self, &ev, 1.0, 0.0, &jw, &msg) == ALULA_OK;
-  };
+  alula::bench::BlockJacobian block(f.instance("s"), in);
   // The same hook as the checking path, so the same matrix to rounding (1e-14 of the
   // largest entry leaves room for a different order of the sums, nothing more).
-  if (!fill() || !(relative(J, f.jacobian("s", in, 1.0, 0.0)) < 1e-14)) {
+  if (!block.fill() ||
+      !(relative_difference(block.J, f.jacobian("s", in, 1.0, 0.0)) < 1e-14)) {
     st.SkipWithError("the block writer's Jacobian differs from instance_jacobian's");
     return;
   }
   for (auto _ : st) {
-    if (!fill()) st.SkipWithError("jacobian failed");
-    benchmark::DoNotOptimize(J.data());
+    if (!block.fill()) st.SkipWithError("jacobian failed");
+    benchmark::DoNotOptimize(block.J.data());
   }
 }
 

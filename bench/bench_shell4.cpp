@@ -11,6 +11,7 @@
 #include <string>
 
 #include "alula/rotation.hpp"
+#include "block_jacobian.hpp"
 #include "model_fixture.hpp"
 
 namespace {
@@ -57,37 +58,13 @@ void Jacobian(benchmark::State& st, const char* formulation) {
   }
 }
 
-// The assembler's local writer (kernel/src/solver/assembler.cpp): range test, add.
-struct LocalWriter {
-  Eigen::MatrixXd* J;
-  static void add(void* ctx, alula_index r, alula_index c, alula_real v) {
-    auto* w = static_cast<LocalWriter*>(ctx);
-    if (r < 0 || c < 0 || r >= w->J->rows() || c >= w->J->cols()) return;
-    (*w->J)(r, c) += v;
-  }
-  static void add_block(void* ctx, alula_index r0, alula_index c0, alula_index nr,
-                        alula_index nc, const alula_real* values, alula_index ld) {
-    auto* w = static_cast<LocalWriter*>(ctx);
-    if (r0 < 0 || c0 < 0 || r0 + nr > w->J->rows() || c0 + nc > w->J->cols()) return;
-    for (alula_index j = 0; j < nc; ++j)
-      for (alula_index i = 0; i < nr; ++i) (*w->J)(r0 + i, c0 + j) += values[i + j * ld];
-  }
-};
-
 void JacobianIntoBlock(benchmark::State& st, const char* formulation) {
   alula::test::ModelFixture f({"shell4"}, element(formulation));
   const auto in = deformed(f);
-  const auto& inst = f.instance("s");
-  const alula_eval ev = in.eval(0.0, 1.0, ALULA_ANALYSIS_DYNAMIC, 0);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(inst.n_rows(), inst.n_cols());
-  LocalWriter w{&J};
-  const alula_jacobian_writer jw{&w, &LocalWriter::add, &LocalWriter::add_block};
+  alula::bench::BlockJacobian block(f.instance("s"), in);
   for (auto _ : st) {
-    J.setZero();
-    alula_message msg{};
-    if (inst.vt().jacobian(inst.self, &ev, 1.0, 0.0, &jw, &msg) != ALULA_OK)
-      st.SkipWithError("jacobian failed");
-    benchmark::DoNotOptimize(J.data());
+    if (!block.fill()) st.SkipWithError("jacobian failed");
+    benchmark::DoNotOptimize(block.J.data());
   }
 }
 

@@ -1,6 +1,7 @@
 // max |a - b| over max |b|: how far a solution is from a reference one.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -13,4 +14,8 @@ inline double relative_difference(const std::vector<double>& a,
     s = std::max(s, std::abs(b[i]));
   }
   return d / s;
+}
+
+inline double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }

@@ -62,7 +62,20 @@ target_compile_definitions(test_conformance PRIVATE
   ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
   ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(test_conformance alula alula_all_plugins)
-gtest_discover_tests(test_conformance PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+# Its test plugins crash their child on purpose and the harness must see the signal:
+# under AddressSanitizer (ALULA_SANITIZE) the child keeps the default SIGSEGV action.
+set(_conformance_env)
+if(ALULA_SANITIZE)
+  set(_conformance_env ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::handle_segv=0")
+endif()
+gtest_discover_tests(test_conformance PROPERTIES LABELS unit ${ALULA_TEST_ENV}
+  ${_conformance_env} DISCOVERY_TIMEOUT 60)
+
+# What `ctest -L "unit|conformance"` needs, without the validation tests (the sanitizer
+# build, .ci/sanitize, builds this target only).
+add_custom_target(alula_unit_tests)
+add_dependencies(alula_unit_tests ${_test_executables} test_cli test_conformance alula
+  alula_all_plugins)
 
 # Conformance: the same harness third parties run, on every in-tree plugin (one test
 # each; the test_* plugins break rules on purpose and are exercised above).

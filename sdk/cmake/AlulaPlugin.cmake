@@ -11,7 +11,11 @@ function(alula_add_plugin name)
     OUTPUT_NAME "alula_${name}"
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  target_link_options(${name} PRIVATE "LINKER:--no-undefined")
+  # Sanitized builds (ALULA_SANITIZE) leave the sanitizer runtime's symbols to the
+  # executable that loads the plugin, so --no-undefined cannot hold there.
+  if(NOT ALULA_SANITIZE)
+    target_link_options(${name} PRIVATE "LINKER:--no-undefined")
+  endif()
   if(DEFINED ALULA_WARNINGS)
     target_compile_options(${name} PRIVATE ${ALULA_WARNINGS})
   endif()

@@ -87,10 +87,14 @@ struct CapturedLog {
   CapturedLog(const CapturedLog&) = delete;
   CapturedLog& operator=(const CapturedLog&) = delete;
   std::vector<std::string> lines() const { return sink->last_formatted(); }
+  // The warnings, less the loader's toolchain notes ("... (reported only)": a plugin
+  // built by another compiler, as in the sanitizer build's copies of the Release
+  // plugins), which say nothing about the plugin's own run.
   std::vector<std::string> warnings() const {
     std::vector<std::string> w;
     for (const auto& l : lines())
-      if (l.rfind("warning|", 0) == 0) w.push_back(l);
+      if (l.rfind("warning|", 0) == 0 && l.find("(reported only)") == std::string::npos)
+        w.push_back(l);
     return w;
   }
 };

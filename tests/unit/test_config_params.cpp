@@ -33,12 +33,13 @@ ConfigError error_of(F&& f) {
   return ConfigError("", "", "");
 }
 
-alula_param_decl make(const char* name, alula_param_type type, int32_t required,
-                      const char* unit, const char* doc,
-                      const char* default_json = nullptr, double min = -HUGE_VAL,
-                      double max = HUGE_VAL, int32_t min_exclusive = 0,
-                      int32_t max_exclusive = 0, alula_index length = 0,
-                      const char* choices = nullptr) {
+// type is the ABI field's int32_t, not alula_param_type: a test passes an unknown value
+// (99), which the enum cannot hold (UBSan: invalid enum load).
+alula_param_decl make(const char* name, int32_t type, int32_t required, const char* unit,
+                      const char* doc, const char* default_json = nullptr,
+                      double min = -HUGE_VAL, double max = HUGE_VAL,
+                      int32_t min_exclusive = 0, int32_t max_exclusive = 0,
+                      alula_index length = 0, const char* choices = nullptr) {
   return alula_param_decl{name, type, required,      unit,          doc,    default_json,
                           min,  max,  min_exclusive, max_exclusive, length, choices};
 }
@@ -461,8 +462,7 @@ TEST(CheckDeclarations, ReservedName) {
 }
 
 TEST(CheckDeclarations, TypeChoicesRangeDefault) {
-  const alula_param_decl type[] = {
-      make("k", static_cast<alula_param_type>(99), 1, "", "")};
+  const alula_param_decl type[] = {make("k", 99, 1, "", "")};
   EXPECT_EQ(error_of([&] { check_declarations(type, 1, "s"); }).message(),
             "parameter 'k' has unknown type 99");
   const alula_param_decl no_choices[] = {make("m", ALULA_PARAM_ENUM, 1, "-", "")};

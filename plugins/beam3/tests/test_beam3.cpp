@@ -333,7 +333,10 @@ TEST(Beam3, ForcesAreTheEnergyGradient) {
   }
   const std::pair<const char*, InstanceEvalInput*> cases[] = {{"straight", &stretched},
                                                               {"curved", &generic}};
-  for (const auto& [label, in] : cases) {
+  for (const auto& c_ : cases) {
+    // Not a structured binding: clang 14 (the sanitizer build) cannot capture one.
+    const char* const label = c_.first;
+    const InstanceEvalInput* const in = c_.second;
     SCOPED_TRACE(label);
     const VectorXd r = f.residual(label, *in);
     const double h = 1e-6;

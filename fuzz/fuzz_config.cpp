@@ -8,6 +8,7 @@
 // copies from ALULA_PREBUILT_PLUGINS).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -17,6 +18,7 @@
 #include "alula/kernel/loader.hpp"
 #include "alula/kernel/log.hpp"
 #include "fuzz_input.hpp"
+#include "json_mutator.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,8 +57,31 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const auto outcome =
-      alula::fuzz::validate_input(alula::fuzz::split_input(text), work_dir());
+  // ALULA_FUZZ_REPORT=1: one line per input on stderr, the outcome and, for an error,
+  // its class and text (to see which inputs end in something else than ConfigError or
+  // KernelError, e.g. replaying a corpus: fuzz_config -runs=0 DIR).
+  static const bool report = std::getenv("ALULA_FUZZ_REPORT") != nullptr;
+  std::string what, kind;
+  const auto outcome = alula::fuzz::validate_input(alula::fuzz::split_input(text),
+                                                   work_dir(), &what, &kind);
+  if (report) {
+    const char* names[] = {"valid", "refused", "skipped"};
+    std::fprintf(stderr, "fuzz_config: %s %s %s\n", names[static_cast<int>(outcome)],
+                 kind.c_str(), what.c_str());
+  }
   // -1: libFuzzer does not add an input the harness leaves out to the corpus.
   return outcome == alula::fuzz::Outcome::skipped ? -1 : 0;
+}
+
+extern "C" std::size_t LLVMFuzzerMutate(std::uint8_t* data, std::size_t size,
+                                        std::size_t max_size);
+
+// Half of the mutations structure-aware (fuzz/json_mutator.hpp), half libFuzzer's.
+extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size,
+                                               std::size_t max_size, unsigned seed) {
+  if (seed % 2 == 0) {
+    const std::size_t n = alula::fuzz::mutate_structure(data, size, max_size, seed / 2);
+    if (n > 0) return n;
+  }
+  return LLVMFuzzerMutate(data, size, max_size);
 }

@@ -33,6 +33,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <typeinfo>
 #include <vector>
 
 #include "alula/config/error.hpp"
@@ -130,9 +131,10 @@ inline bool within_harness_limits(const nlohmann::json& root) {
 // Runs one input as `alula validate` would, the config named dir/fuzz.json (dir holds
 // fuzz.msh when the input has one; any earlier fuzz.msh is removed otherwise).
 // std::bad_alloc is not caught: running out of memory on a bounded model is a finding.
-// what, if given, receives the error's text (Outcome::refused).
+// what, if given, receives the error's text (Outcome::refused), and kind its class:
+// "ConfigError", "KernelError" or the mangled name of any other std::exception.
 inline Outcome validate_input(const Input& in, const std::filesystem::path& dir,
-                              std::string* what = nullptr) {
+                              std::string* what = nullptr, std::string* kind = nullptr) {
   const std::filesystem::path msh = dir / "fuzz.msh";
   if (in.msh) {
     std::ofstream(msh, std::ios::binary | std::ios::trunc) << *in.msh;
@@ -154,6 +156,14 @@ inline Outcome validate_input(const Input& in, const std::filesystem::path& dir,
   } catch (const std::exception& e) {
     // ConfigError, KernelError and any other std::exception: what the command prints.
     if (what != nullptr) *what = e.what();
+    if (kind != nullptr) {
+      if (dynamic_cast<const config::ConfigError*>(&e) != nullptr)
+        *kind = "ConfigError";
+      else if (dynamic_cast<const kernel::KernelError*>(&e) != nullptr)
+        *kind = "KernelError";
+      else
+        *kind = typeid(e).name();
+    }
   }
   return Outcome::refused;
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../../fuzz/fuzz_input.hpp"
+#include "../../fuzz/json_mutator.hpp"
 
 namespace fs = std::filesystem;
 using alula::fuzz::Outcome;
@@ -89,6 +90,24 @@ TEST(FuzzHarness, EverySeedValidates) {
     ++n;
   }
   EXPECT_GT(n, 0);
+}
+
+TEST(FuzzHarness, StructureMutationsKeepTheConfigJson) {
+  const std::string seed = read(kSource / "fuzz" / "seeds" / "tour_overrides");
+  int changed = 0;
+  for (unsigned k = 0; k < 300; ++k) {
+    std::string buf = seed;
+    buf.resize(65536);
+    auto* data = reinterpret_cast<std::uint8_t*>(buf.data());
+    const std::size_t n = alula::fuzz::mutate_structure(data, seed.size(), buf.size(), k);
+    if (n == 0) continue;
+    buf.resize(n);
+    const auto in = alula::fuzz::split_input(buf);
+    EXPECT_NO_THROW((void)nlohmann::json::parse(in.config)) << k;
+    EXPECT_GE(in.overrides.size(), 3u) << k;  // the seed's overrides are kept
+    changed += buf != seed;
+  }
+  EXPECT_GT(changed, 200);
 }
 
 TEST(FuzzRegressions, EveryFoundInputIsReportedOrValid) {

@@ -121,6 +121,12 @@ class Uvlm {
         .defaults(200.0)
         .min(1.0)
         .max(100000.0);
+    p.integer("wake_fade_rows",
+              "number of the oldest ring rows of a full wake whose circulation fades "
+              "(half cosine, by age) to zero before they are dropped; 0: dropped whole")
+        .defaults(0.0)
+        .min(0.0)
+        .max(100000.0);
     p.choice("core", "vatistas|lamb_oseen", "regularised core of the wake rings")
         .defaults("vatistas");
     p.real("core_radius", "m", "core radius r_0 of the wake rings")
@@ -406,8 +412,10 @@ class Uvlm {
           const std::size_t q = s.te0 + static_cast<std::size_t>(j);
           const std::size_t b = n_points_;
           const double g =
-              k == 0 ? rec_gamma_[s.panel(s.nc - 1, j)]
-                     : rec_g_[(k - 1) * n_ter_ + s.ter0 + static_cast<std::size_t>(j)];
+              k == 0
+                  ? rec_gamma_[s.panel(s.nc - 1, j)]
+                  : ring_weight(k) *
+                        rec_g_[(k - 1) * n_ter_ + s.ter0 + static_cast<std::size_t>(j)];
           quad(b + k * n_te_ + q, b + k * n_te_ + q + 1, b + (k + 1) * n_te_ + q + 1,
                b + (k + 1) * n_te_ + q, g, 0.0, std::sqrt(rec_core2_[k]), 0.0, 0.0);
         }
@@ -481,6 +489,11 @@ class Uvlm {
                  : w == "prescribed" ? WakeMode::prescribed
                                      : WakeMode::frozen;
     wake_rows_ = p.integer("wake_rows");
+    fade_rows_ = p.integer("wake_fade_rows");
+    if (fade_rows_ >= wake_rows_)
+      throw alula::Error("wake_fade_rows: must be below wake_rows (" +
+                         std::to_string(wake_rows_) + "), got " +
+                         std::to_string(fade_rows_));
     shed_fraction_ = p.real("shed_fraction");
     core_ =
         p.choice("core") == "vatistas" ? uvlm::Core::vatistas : uvlm::Core::lamb_oseen;
@@ -752,6 +765,17 @@ class Uvlm {
 
   std::size_t active_rows() const { return initialised_ ? m_ : 1; }
 
+  // Weight of wake ring k (1-based, its age k steps): 1, but on the oldest
+  // wake_fade_rows rings a full wake holds it falls as a half cosine towards 0, so the
+  // truncated end of the wake does not carry the whole circulation of the last ring as
+  // one concentrated vortex dropped at the next event (in hover it lies under the wing).
+  double ring_weight(std::size_t k) const {
+    const auto start = static_cast<std::size_t>(wake_rows_ - 1 - fade_rows_);
+    if (k <= start) return 1.0;
+    const double s = static_cast<double>(k - start) / static_cast<double>(fade_rows_ + 1);
+    return 0.5 * (1.0 + std::cos(M_PI * s));
+  }
+
   double core2_of_row(std::size_t k, double t) const {
     if (k == 0) return r0_ * r0_;
     return r0_ * r0_ + 4.0 * kLambAlpha * nu_ * (age_[k - 1] + (t - t_n_));
@@ -860,7 +884,8 @@ class Uvlm {
       for (const auto& s : blocks_)
         for (int j = 0; j < s.ns; ++j) {
           const std::size_t q = s.te0 + static_cast<std::size_t>(j);
-          const double g = g_[(k - 1) * n_ter_ + s.ter0 + static_cast<std::size_t>(j)];
+          const double g = ring_weight(k) *
+                           g_[(k - 1) * n_ter_ + s.ter0 + static_cast<std::size_t>(j)];
           auto W = [&](std::size_t r, std::size_t c) {
             return &wt_[3 * (r * n_te_ + c)];
           };
@@ -1201,6 +1226,7 @@ class Uvlm {
   JacobianMode jacobian_ = JacobianMode::full;
   uvlm::Core core_ = uvlm::Core::vatistas;
   long long wake_rows_ = 1;
+  long long fade_rows_ = 0;     // oldest rings fading out (README: Wake)
   double shed_fraction_ = 1.0;  // first-step speed of the newest row (README: Wake)
   int symmetry_ = -1;
   // layout

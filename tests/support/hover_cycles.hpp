@@ -42,20 +42,23 @@ inline double cycle_mean(const HoverProbes& p, const std::string& axis, double f
 struct Harmonic {
   double amplitude = 0.0, peak_tf = 0.0;
 };
+// Over cycles k .. last (last > k): the harmonic of the phase average of those cycles
+// (the coefficients are linear in y, so this is the mean of each cycle's).
 inline Harmonic harmonic(const HoverProbes& p, const std::string& col, double f, int k,
-                         int n) {
+                         int n, int last = 0) {
+  if (last < k) last = k;
   const auto& t = p.at("t");
   const auto& y = p.at(col);
   constexpr double pi = 3.14159265358979323846;
   double c = 0.0, s = 0.0;
   for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i - 1] < (k - 1) / f - 1e-12 || t[i] > k / f + 1e-12) continue;
+    if (t[i - 1] < (k - 1) / f - 1e-12 || t[i] > last / f + 1e-12) continue;
     const double w = 2 * pi * n * f, h = t[i] - t[i - 1];
     c += 0.5 * h * (y[i] * std::cos(w * t[i]) + y[i - 1] * std::cos(w * t[i - 1]));
     s += 0.5 * h * (y[i] * std::sin(w * t[i]) + y[i - 1] * std::sin(w * t[i - 1]));
   }
-  c *= 2 * f;
-  s *= 2 * f;
+  c *= 2 * f / (last - k + 1);
+  s *= 2 * f / (last - k + 1);
   Harmonic h;
   h.amplitude = std::hypot(c, s);
   const double phase = std::atan2(s, c);  // y_n = a cos(2 pi n f t - phase)

@@ -307,6 +307,55 @@ TEST(UvlmSteady, ZeroLiftAtZeroIncidence) {
   EXPECT_LT(std::abs(o[kLift]) + std::abs(o[kDrag]) + std::abs(o[kSide]), 1e-12);
 }
 
+// ------------------------------------------------------------------ the wake's end
+
+// wake_fade_rows F: the oldest F rings of a full wake of M rows carry their circulation
+// times w(k) = (1 + cos(pi s)) / 2, s = (k - (M - 1 - F)) / (F + 1), before they are
+// dropped. In a steady state every ring was shed with the same circulation, so the
+// drawn ring circulations (the weighted ones) divided by the newest ring's are w(k).
+// 100 steps of a 20-row wake: the rings were shed after 60 steps of a full-length wake,
+// when the trailing-edge circulation had settled to 1e-9 of itself (measured
+// differences of 1e-11).
+TEST(UvlmWake, FadedEndWeighsTheOldestRingsByAHalfCosine) {
+  const int rows = 20, fade = 6, ns = 4;
+  Aero w(R"("surfaces": [)" + rectangle(1.0, 4.0, 2, ns, 0.1) +
+         R"(], "free_stream": [10, 0, 0], "dt": 0.05, "wake_rows": 20, )"
+         R"("wake_fade_rows": 6)");
+  steady(w, 0.05, 100);
+  const Vec g = w.cell_field(kCellGamma);
+  const std::size_t panels = 2 * ns;
+  ASSERT_EQ(g.size(), panels + static_cast<std::size_t>(rows * ns));
+  for (int k = 1; k < rows; ++k) {
+    const double s = static_cast<double>(k - (rows - 1 - fade)) / (fade + 1);
+    const double weight = k <= rows - 1 - fade ? 1.0 : 0.5 * (1.0 + std::cos(M_PI * s));
+    for (int j = 0; j < ns; ++j) {
+      const double ring = g[panels + static_cast<std::size_t>(k * ns + j)];
+      const double newest = g[panels + static_cast<std::size_t>(ns + j)];
+      EXPECT_NEAR(ring / newest, weight, 1e-9) << "ring " << k << " column " << j;
+    }
+  }
+}
+
+// The faded wake is, to first order in its influence, a mixture of wakes truncated
+// between M - F and M rows with the positive weights w(k) - w(k + 1): its steady lift
+// lies between theirs. The lift grows with the wake's length here (the end's starting
+// vortex induces a downwash that fades with distance), so fading must not give more
+// lift than keeping the F rings whole, nor less than dropping them.
+TEST(UvlmWake, FadedEndLiesBetweenTheTruncatedWakes) {
+  auto lift = [](int rows, int fade) {
+    Aero w(R"("surfaces": [)" + rectangle(1.0, 4.0, 2, 4, 0.1) +
+           R"(], "free_stream": [10, 0, 0], "dt": 0.05, "wake_rows": )" +
+           std::to_string(rows) + R"(, "wake_fade_rows": )" + std::to_string(fade));
+    return steady(w, 0.05, 60)[kLift];
+  };
+  const double shorter = lift(6, 0), faded = lift(10, 4), whole = lift(10, 0);
+  std::printf("lift: 6 rows %.6f N, 10 rows fading the last 4 %.6f N, 10 rows %.6f N\n",
+              shorter, faded, whole);
+  EXPECT_LT(shorter, whole);
+  EXPECT_GT(faded, shorter);
+  EXPECT_LT(faded, whole);
+}
+
 // ------------------------------------------------------------------ invariances
 
 // Galilean invariance: the wing at rest in a stream U against the same wing flying at
@@ -527,6 +576,11 @@ TEST(UvlmState, RefusesBadParameters) {
                 .find("surfaces[0]: missing field 'nc'"),
             std::string::npos);
   EXPECT_NE(message(R"("surfaces": [)" + rectangle(1, 2, 2, 2, 0) + "]").find("'dt'"),
+            std::string::npos);
+  // The fade must leave at least one ring whole-weighted or dropped: F < wake_rows.
+  EXPECT_NE(message(R"("surfaces": [)" + rectangle(1, 2, 2, 2, 0) +
+                    R"(], "dt": 0.1, "wake_rows": 5, "wake_fade_rows": 5)")
+                .find("wake_fade_rows: must be below wake_rows (5)"),
             std::string::npos);
   EXPECT_NE(message(R"("surfaces": [)" + rectangle(1, 2, 2, 2, 0) +
                     R"(], "dt": 0.1, "inflow_radii": [0.5, 0.2])")

@@ -51,6 +51,18 @@ target_compile_definitions(test_cli PRIVATE
 add_dependencies(test_cli alula alula_all_plugins)
 gtest_discover_tests(test_cli PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
+# Run-time faults: full disk, signals, the watchdog, the output volume, reruns.
+add_executable(test_cli_reliability cli/test_cli_reliability.cpp)
+target_compile_options(test_cli_reliability PRIVATE ${ALULA_WARNINGS})
+target_link_libraries(test_cli_reliability PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_cli_reliability PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_cli_reliability PRIVATE
+  ALULA_BIN="$<TARGET_FILE:alula>"
+  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
+  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_cli_reliability alula alula_all_plugins)
+gtest_discover_tests(test_cli_reliability PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+
 # The conformance harness itself, on the example and on test plugins that each break
 # one rule.
 add_executable(test_conformance cli/test_conformance.cpp)

@@ -12,6 +12,7 @@
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/conformance.hpp"
 #include "alula/kernel/error.hpp"
+#include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/output.hpp"
 #include "alula/kernel/schema_document.hpp"
@@ -58,18 +59,44 @@ int command_run(const RunOptions& o) {
     const fs::path dir =
         o.output_dir.empty() ? fs::path("out") / fs::path(o.config).stem() : o.output_dir;
     prepare_output_directory(dir);
+    if (const std::size_t n = remove_previous_run(dir); n > 0)
+      log().info("removed {} files of an earlier run from {}", n, dir.string());
+    install_interrupt_handlers();
 
     json summary;
     summary["alula_version"] = ALULA_SDK_VERSION;
     summary["config"] = o.config;
     summary["config_hash"] = fnv1a_hex(src.root.dump());
     summary["overrides"] = applied;
+    // Written now as "running", so a run killed outright (SIGKILL, a crash) leaves a
+    // summary that says it never ended.
     summary["status"] = "running";
+    write_summary(dir, summary);
+    bool summary_writable = true;
     auto finish = [&](const std::string& status) {
       summary["status"] = status;
       summary["wall_time_s"] =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      write_summary(dir, summary);
+      try {
+        write_summary(dir, summary);
+      } catch (...) {
+        summary_writable = false;  // not tried again for the failure it causes
+        throw;
+      }
+    };
+    // A failure's reason goes to stderr first, then into summary.json if it can still
+    // be written (a full disk may refuse that too: its error follows on stderr).
+    auto failed = [&](const std::string& reason) {
+      log().error("{}", reason);
+      summary["reason"] = reason;
+      if (summary_writable) {
+        try {
+          finish("failed");
+        } catch (const std::exception& e) {
+          log().error("{}", e.what());
+        }
+      }
+      return 1;
     };
     try {
       Loader loader;
@@ -92,20 +119,23 @@ int command_run(const RunOptions& o) {
       summary["statistics"] = r.statistics;
       summary["probes"] = r.final_probes;
       if (!r.details.is_null()) summary[b.analysis.type] = r.details;
-      if (!r.ok) {
+      if (r.interrupted != 0) {
+        log().error("{}; the outputs in {} hold every row up to it", r.reason,
+                    dir.string());
         summary["reason"] = r.reason;
         summary["where"] = r.where;
-        finish("failed");
-        log().error("{}", r.reason);
-        return 1;
+        finish("interrupted");
+        return 128 + r.interrupted;  // the shell's convention for a signal's end
+      }
+      if (!r.ok) {
+        summary["where"] = r.where;
+        return failed(r.reason);
       }
       finish("ok");
       log().info("{} analysis finished; output in {}", b.analysis.type, dir.string());
       return 0;
     } catch (const std::exception& e) {
-      summary["reason"] = e.what();
-      finish("failed");
-      throw;
+      return failed(e.what());
     }
   });
 }

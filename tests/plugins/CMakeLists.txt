@@ -15,6 +15,8 @@ set_target_properties(test_not_a_plugin PROPERTIES PREFIX "lib" OUTPUT_NAME "alu
 alula_add_plugin(test_wrong_jacobian SOURCES wrong_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Raises a signal at a given time (test_cli_reliability: what a killed run keeps).
+alula_add_plugin(test_signal_at SOURCES signal_at.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Reports the OpenMP team size its hook sees (test_parallel_assembly: a serial pass is
 # serial for the plugins' own regions too).

@@ -44,6 +44,7 @@
 #include "alula/kernel/analysis/event_schedule.hpp"
 #include "alula/kernel/analysis/generalized_alpha.hpp"
 #include "alula/kernel/analysis/tangent_norm.hpp"
+#include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/assembler.hpp"
@@ -104,6 +105,11 @@ class AlphaSolver {
         const double stop = next_stop();
         const double h = step_towards(t, stop);
         const double t1 = (stop - t <= h * (1.0 + 1e-9)) ? stop : t + h;
+        if (!(t1 > t))  // the watchdog: a step that no longer moves t
+          return fail(r,
+                      "the time step h = " + fmt::format("{:.3g}", h) +
+                          " s no longer advances t (below its resolution)",
+                      t);
         if (!advance(t, t1)) {
           log().debug("generalized-alpha: step {:.6e} -> {:.6e} failed: {}", t, t1,
                       last_failure_);
@@ -120,6 +126,7 @@ class AlphaSolver {
         last_h_ = h;
         accepted(t);
         if (s_.step_control == DynamicSettings::StepControl::Newton) control_step(h);
+        if (const int sig = interrupt_signal()) return interrupted(r, sig, t);
       }
       rec_.done();
       if (rec_.rows() == 0 || last_output_ < s_.t_end - events_.tolerance()) {
@@ -139,6 +146,16 @@ class AlphaSolver {
   }
 
  private:
+  // Stopped by SIGINT or SIGTERM after the step that ended at t: every row up to t is
+  // written; the run ends "interrupted" (run.cpp).
+  AnalysisResult& interrupted(AnalysisResult& r, int sig, double t) {
+    fail(r, "interrupted", t);
+    r.interrupted = sig;
+    r.reason = fmt::format("interrupted by {} after the step to t = {:.9g} ({} steps)",
+                           signal_name(sig), t, steps_);
+    return r;
+  }
+
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
     r.ok = false;
     r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;

@@ -60,7 +60,6 @@ AnalysisResult run_check(BuiltModel& b, const std::filesystem::path& dir) {
                    {"jacobian_norm", J.norm()}});
   }
   const std::vector<double>& vals = probes.row(st.lambda, m, st);
-  probes.flush();
   r.statistics = {{"residual_evaluations", residual_calls},
                   {"jacobian_evaluations", jacobian_calls}};
   const auto cols = probe_columns(b.output.probes);

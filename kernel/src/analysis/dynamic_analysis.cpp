@@ -33,6 +33,7 @@
 #include "alula/kernel/analysis/error_test.hpp"
 #include "alula/kernel/analysis/event_schedule.hpp"
 #include "alula/kernel/analysis/tangent_norm.hpp"
+#include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/aged_newton.hpp"
@@ -102,6 +103,14 @@ class DynamicSolver {
           return fail(r, std::string("IDA ") + IDAGetReturnFlagName(flag) + ": " + why,
                       t);
         }
+        if (stalled(flag, t))
+          return fail(r,
+                      "the time step fell below the resolution of t: the last " +
+                          std::to_string(kStallSteps) + " steps were each under " +
+                          std::to_string(kStallUlps) +
+                          " ulps of t (a drive or load that becomes singular, or a "
+                          "model whose time scale is far below t?)",
+                      t);
         note_error_test_failures_after_event();
         output_until(t);
         note_largest_local_error();
@@ -113,6 +122,7 @@ class DynamicSolver {
             events_.reached(m_, state_) > 0)
           IDAGetNumErrTestFails(ida_, &netf_at_event_);
         rec_.progress(t, steps);
+        if (const int sig = interrupt_signal()) return interrupted(r, sig, t, steps);
       }
       rec_.done();
       if (rec_.rows() == 0 || last_output_ < t_end - 1e-12 * (1.0 + t_end)) {
@@ -133,6 +143,33 @@ class DynamicSolver {
   }
 
  private:
+  // Stopped by SIGINT or SIGTERM after the step that ended at t: every row up to t is
+  // written; the run ends "interrupted" (run.cpp).
+  AnalysisResult& interrupted(AnalysisResult& r, int sig, double t, long steps) {
+    fail(r, "interrupted", t);
+    r.interrupted = sig;
+    r.reason = fmt::format("interrupted by {} after the step to t = {:.9g} ({} steps)",
+                           signal_name(sig), t, steps);
+    return r;
+  }
+
+  // The watchdog: IDA takes steps h with t + h == t (or nearly) when the solution's
+  // time scale collapses (a drive with an infinite slope, an absurd stiffness); it
+  // would step on until max_steps without advancing. Steps IDA shortened to land on a
+  // stop time (an event or output time) do not count.
+  static constexpr int kStallSteps = 10;
+  static constexpr int kStallUlps = 16;
+  bool stalled(int flag, double t) {
+    double h = 0.0;
+    IDAGetLastStep(ida_, &h);
+    const double ulp = std::nextafter(std::abs(t), HUGE_VAL) - std::abs(t);
+    if (flag != IDA_TSTOP_RETURN && std::abs(h) <= kStallUlps * ulp)
+      ++stalled_steps_;
+    else
+      stalled_steps_ = 0;
+    return stalled_steps_ >= kStallSteps;
+  }
+
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
     r.ok = false;
     r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;
@@ -462,6 +499,7 @@ class DynamicSolver {
   DofMap dofs_;
   Assembler A_;
   TangentNorm norm_;
+  int stalled_steps_ = 0;  // consecutive steps below kStallUlps of t
   Recorder rec_;
   EventSchedule events_;
   const bool refresh_outputs_;  // an aerodynamic model is present

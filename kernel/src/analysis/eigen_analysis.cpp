@@ -17,13 +17,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <numbers>
 
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
+#include "alula/kernel/row_file.hpp"
 #include "alula/kernel/solver/assembler.hpp"
 #include "alula/kernel/solver/dof_map.hpp"
 #include "alula/kernel/solver/state_io.hpp"
@@ -149,15 +150,15 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
   Recorder rec(dir, b, "mode", 1.0, std::max(1.0, static_cast<double>(modes)));
   const double L = m.reference_size();
   nlohmann::json freqs = nlohmann::json::array();
-  std::ofstream csv(dir / "eigen.csv");
-  csv << "mode,frequency_hz,omega2\n";
-  csv.precision(12);
+  std::string csv = "mode,frequency_hz,omega2\n";
   const auto found = static_cast<int>(em.omega2.size());
   for (int k = 0; k < found; ++k) {
     const double w2 = em.omega2[k].real();
     const double f = std::sqrt(std::max(0.0, w2)) / (2.0 * std::numbers::pi);
     freqs.push_back(f);
-    csv << k + 1 << "," << f << "," << w2 << "\n";
+    char line[96];
+    std::snprintf(line, sizeof line, "%d,%.12g,%.12g\n", k + 1, f, w2);
+    csv += line;
     const Eigen::VectorXd u = em.shapes.col(k);
     double xmax = 0.0, tmax = 0.0;
     for (Eigen::Index i = 0; i < nu; ++i) {
@@ -174,6 +175,7 @@ AnalysisResult run_eigen(BuiltModel& b, const std::filesystem::path& dir) {
     rec.write(shape, static_cast<double>(k + 1));
   }
   rec.done();
+  write_file_atomically(dir / "eigen.csv", csv);  // a full disk fails the run
   r.details["frequencies_hz"] = freqs;
   r.details["stiffness_asymmetry"] = em.asymmetry;
   r.details["about"] = prestressed ? "static" : "reference";

@@ -25,7 +25,6 @@ void Recorder::write(const State& s, double x, double tol) {
     if (vi > 0.0)
       while (vtu_next_ <= x + 1e-12 * (1.0 + std::abs(x))) vtu_next_ += vi;
   }
-  if (probes_.rows() % 64 == 0) probes_.flush();
   if (interval_ > 0.0) {
     while (next_ <= x + tol) next_ += interval_;
   }

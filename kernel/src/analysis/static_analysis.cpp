@@ -18,6 +18,7 @@
 #include <string>
 
 #include "alula/kernel/analysis.hpp"
+#include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/assembler.hpp"
@@ -91,6 +92,8 @@ class StaticSolver {
           accept(lambda);
           ++steps_done_;
           rec_.progress(lambda, steps_done_);
+          if (const int sig = interrupt_signal(); sig != 0 && lambda < 1.0)
+            return interrupted(r, sig, lambda);
           if (cutbacks_in_row_ == 0 && last_iterations_ <= 4)
             dl = std::min(2.0 * dl, dl_max);
           cutbacks_in_row_ = 0;
@@ -100,6 +103,8 @@ class StaticSolver {
           ++cutbacks;
           ++cutbacks_in_row_;
           dl *= 0.5;
+          if (dl < kStalledIncrement / s_.steps)
+            return fail(r, stopped_moving("load", dl * s_.steps), lambda);
           log().debug("static: no convergence from lambda {} to {}; cut back to {}",
                       lambda, target, dl);
           if (cutbacks_in_row_ > s_.max_cutbacks)
@@ -127,6 +132,27 @@ class StaticSolver {
     r.where["lambda"] = lambda;
     return r;
   }
+  // Stopped by SIGINT or SIGTERM after the step that reached lambda: every output row
+  // up to it is written; the run ends "interrupted" (run.cpp).
+  AnalysisResult& interrupted(AnalysisResult& r, int sig, double lambda) {
+    fail(r, "interrupted", lambda);
+    r.interrupted = sig;
+    r.reason =
+        fmt::format("interrupted by {} after the step to lambda = {:.9g} ({} steps)",
+                    signal_name(sig), lambda, steps_done_);
+    return r;
+  }
+  // The watchdog: a path whose increment has fallen to this fraction of the first
+  // (step by step, each converging with many iterations, or cut back after every other
+  // step) no longer moves; it would run on to max_steps.
+  static constexpr double kStalledIncrement = 1e-10;
+  static std::string stopped_moving(const char* path, double fraction) {
+    return fmt::format(
+        "the {} path stopped moving: its increment fell to {:.2g} of the first (a limit "
+        "point or bifurcation the path cannot pass, or a load beyond the structure's?)",
+        path, fraction);
+  }
+
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double lambda) {
     r.ok = false;
     r.reason =
@@ -305,6 +331,7 @@ class StaticSolver {
     }
     // Arc length: a bound against runaway growth (default), or a sampling density.
     const double ds_max = (arc ? s_.max_increment : 1000.0) * std::abs(ds);
+    const double ds_first = std::abs(ds);
     double control_done = 0.0;
     int cutbacks = 0;
     while (steps_done_ < s_.max_steps) {
@@ -339,6 +366,8 @@ class StaticSolver {
         ds *= 0.5;
         log().debug("static {}: step from lambda {} failed ({}); increment halved to {}",
                     s_.path_name(), lambda0, last_failure_, ds);
+        if (std::abs(ds) < kStalledIncrement * ds_first)
+          return fail(r, stopped_moving(s_.path_name(), std::abs(ds) / ds_first), lambda);
         if (cutbacks_in_row_ > s_.max_cutbacks)
           return fail(r,
                       std::string(s_.path_name()) + " step failed after " +
@@ -353,6 +382,7 @@ class StaticSolver {
       rec_.progress(std::min(lambda, 1.0), steps_done_);
       cutbacks_in_row_ = 0;
       if (arc && lambda >= 1.0) break;
+      if (const int sig = interrupt_signal()) return interrupted(r, sig, lambda);
       if (!arc) {
         control_done += ds;
         if (std::abs(control_done) >= std::abs(s_.control_value) * (1.0 - 1e-12)) break;
@@ -365,6 +395,8 @@ class StaticSolver {
       const double f = std::sqrt(static_cast<double>(s_.target_iterations) /
                                  std::max(1, last_iterations_));
       ds = std::min(ds_max, ds * std::clamp(f, 0.5, 2.0));
+      if (ds < kStalledIncrement * ds_first)
+        return fail(r, stopped_moving(s_.path_name(), ds / ds_first), lambda);
     }
     if (steps_done_ >= s_.max_steps && lambda < 1.0 && arc)
       return fail(r, "max_steps reached before lambda = 1", lambda);

@@ -115,6 +115,34 @@ void load_plugins(const config::Source& src, Loader& loader, Registry& registry)
   for (const auto& p : loader.plugins()) registry.add(*p);
 }
 
+namespace {
+
+// An output interval that would write more rows (or VTU frames) than anyone can use
+// fills the disk (1e-12 s wrote 680 MB a minute) or, with events, stops the run at
+// every output time; refused here, with the count, before anything runs.
+constexpr double kMaxOutputRows = 1e7;
+constexpr double kMaxVtuFrames = 1e5;
+
+void check_output_volume(const BuiltModel& b, const std::string& file) {
+  double span = 0.0;  // of the abscissa: t in dynamics, lambda in statics
+  if (b.analysis.type == "dynamic") span = b.analysis.get<DynamicSettings>().t_end;
+  if (b.analysis.type == "static") span = 1.0;
+  auto check = [&](double interval, double cap, const char* pointer, const char* what) {
+    if (!(interval > 0.0) || !(span > 0.0)) return;
+    const double n = span / interval;
+    if (n > cap)
+      fail(file, pointer,
+           fmt::format("{} = {:.3g} would write {:.3g} {} over the analysis (at most "
+                          "{:.0e}); raise it, or use 0 for every step",
+                          what, interval, n, what[0] == 'v' ? "frames" : "rows", cap));
+  };
+  check(b.output.interval, kMaxOutputRows, "/output/interval", "interval");
+  const double vtu = b.output.vtu_interval > 0.0 ? b.output.vtu_interval : b.output.interval;
+  if (b.output.vtu) check(vtu, kMaxVtuFrames, "/output/vtu_interval", "vtu_interval");
+}
+
+}  // namespace
+
 BuiltModel build_model(const config::Source& src, const Registry& registry) {
   BuiltModel b;
   b.model = std::make_unique<Model>();
@@ -148,6 +176,7 @@ BuiltModel build_model(const config::Source& src, const Registry& registry) {
   read_instances(root, m, registry);
   b.analysis = read_analysis(root, m, resolver);
   b.output = read_output(root, m, resolver, b.analysis.type);
+  check_output_volume(b, m.file);
   return b;
 }
 

@@ -602,9 +602,13 @@ void VtuSeries::write_vtu(Part& p, const fs::path& file, double abscissa) {
   h += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
        "  <AppendedData encoding=\"raw\">\n   _";
 
-  std::FILE* f = std::fopen(file.c_str(), "wb");
+  // Through file.tmp and a rename, so a frame on disk is always whole (a killed run
+  // leaves its finished frames readable, never half of the last).
+  fs::path tmp = file;
+  tmp += ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr)
-    throw KernelError("cannot write " + file.string() + ": " + std::strerror(errno));
+    throw KernelError("cannot write " + tmp.string() + ": " + std::strerror(errno));
   std::setvbuf(f, io_buf_.data(), _IOFBF, io_buf_.size());
   bool ok = std::fwrite(h.data(), 1, h.size(), f) == h.size();
   for (const Array& a : arrays) {
@@ -614,7 +618,10 @@ void VtuSeries::write_vtu(Part& p, const fs::path& file, double abscissa) {
   }
   static constexpr char kTail[] = "\n  </AppendedData>\n</VTKFile>\n";
   ok = ok && std::fwrite(kTail, 1, sizeof kTail - 1, f) == sizeof kTail - 1;
-  finish_file(f, ok, file);
+  finish_file(f, ok, tmp);
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec) throw KernelError("cannot write " + file.string() + ": " + ec.message());
 }
 
 void VtuSeries::write_pvd(Part& p, double abscissa, const std::string& vtu_name) {

@@ -11,7 +11,8 @@ namespace alula::kernel {
 
 struct AnalysisResult {
   bool ok = true;
-  std::string reason;    // why it failed
+  int interrupted = 0;   // the signal (SIGINT, SIGTERM) that stopped it after a step
+  std::string reason;    // why it failed, or where it was interrupted
   nlohmann::json where;  // when and where (time, lambda, instance)
   nlohmann::json statistics = nlohmann::json::object();
   nlohmann::json final_probes = nlohmann::json::object();

@@ -1,0 +1,48 @@
+// Test plugin: sends its own process a signal at the first accepted step that reaches
+// a given time, so a test kills or interrupts a run at a known point (issue 19: what a
+// run keeps when it is killed or interrupted). Adds nothing to the equations.
+#include <alula/sdk.hpp>
+#include <csignal>
+
+namespace {
+
+class SignalAt {
+ public:
+  static constexpr const char* doc =
+      "Raises a signal (9 SIGKILL, 15 SIGTERM, 2 SIGINT) at the first accepted step with "
+      "t >= time; no force (tests only).";
+  static constexpr const char* example = R"({"node": "n0", "time": 1e9, "signal": 15})";
+  static void declare(alula::ParamSpec& p) {
+    p.node("node", "any node (the instance needs one)");
+    p.real("time", "s", "the step at or after which the signal is raised");
+    p.integer("signal", "the signal number").defaults(15.0).min(1.0).max(64.0);
+  }
+  SignalAt(const alula::Params& p, const alula::Host&)
+      : node_(p.node("node")),
+        time_(p.real("time")),
+        signal_(static_cast<int>(p.integer("signal"))) {}
+  alula::InstanceInfo info() const {
+    alula::InstanceInfo i;
+    i.nodes = {node_};
+    return i;
+  }
+  void residual(const alula::Eval&, std::span<double>) const {}
+  void jacobian(const alula::Eval&, double, double, const alula::JacobianWriter&) const {}
+  void commit(const alula::Eval& e) {
+    if (!raised_ && e.t >= time_) {
+      raised_ = true;
+      std::raise(signal_);
+    }
+  }
+
+ private:
+  alula_index node_;
+  double time_;
+  int signal_;
+  bool raised_ = false;
+};
+
+}  // namespace
+
+ALULA_REGISTER_CONTRIBUTION(SignalAt, "signal_at")
+ALULA_PLUGIN("test_signal_at", "0.0.1")

@@ -27,9 +27,13 @@ void install_interrupt_handlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-int interrupt_signal() { return static_cast<int>(g_signal); }
+int interrupt_signal() {
+  return static_cast<int>(g_signal);
+}
 
-void request_interrupt(int sig) { g_signal = sig; }
+void request_interrupt(int sig) {
+  g_signal = sig;
+}
 
 const char* signal_name(int sig) {
   switch (sig) {

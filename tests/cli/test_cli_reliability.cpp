@@ -69,9 +69,11 @@ std::vector<std::vector<std::string>> whole_rows(const fs::path& f) {
 fs::path pendulum_signalled_at(const fs::path& dir, int sig) {
   std::ifstream in(config("mechanisms/pendulum.json"));
   nlohmann::json j = nlohmann::json::parse(in);
-  j["contributions"].push_back(
-      {{"type", "signal_at"}, {"label", "stop"}, {"node", "pivot"}, {"time", 0.0405},
-       {"signal", sig}});
+  j["contributions"].push_back({{"type", "signal_at"},
+                                {"label", "stop"},
+                                {"node", "pivot"},
+                                {"time", 0.0405},
+                                {"signal", sig}});
   j["output"]["vtu"] = false;
   const fs::path f = dir / "pendulum_signalled.json";
   std::ofstream(f) << j.dump(2);
@@ -88,7 +90,8 @@ TEST(Reliability, AFullDiskFailsTheRunWithTheReason) {
   const auto r = run_alula("run " + config("mechanisms/driven_spin_up.json") + " -o " +
                            dir.string());
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("probes.csv: No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("probes.csv: No space left on device"), std::string::npos)
+      << r.err;
   const auto s = summary(dir);
   EXPECT_EQ(s["status"], "failed");
   EXPECT_NE(s["reason"].get<std::string>().find("No space left"), std::string::npos);
@@ -98,9 +101,9 @@ TEST(Reliability, AFullDiskFailsTheRunWithTheReason) {
 // "interrupted" and exits 128 + 15.
 TEST(Reliability, SigtermStopsAfterAStepWithEveryRowAndTheStatus) {
   const fs::path dir = scratch("term");
-  const auto r = run_alula("run " + pendulum_signalled_at(dir, SIGTERM).string() + " -o " +
-                               dir.string(),
-                           std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
+  const auto r = run_alula(
+      "run " + pendulum_signalled_at(dir, SIGTERM).string() + " -o " + dir.string(),
+      std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
   EXPECT_NE(r.err.find("interrupted by SIGTERM"), std::string::npos) << r.err;
   const auto s = summary(dir);
@@ -123,9 +126,9 @@ TEST(Reliability, SigtermStopsAfterAStepWithEveryRowAndTheStatus) {
 // summary says the run never ended and every row computed is there, whole.
 TEST(Reliability, SigkillLeavesEveryRowWholeAndARunningSummary) {
   const fs::path dir = scratch("kill");
-  const auto r = run_alula("run " + pendulum_signalled_at(dir, SIGKILL).string() + " -o " +
-                               dir.string(),
-                           std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
+  const auto r = run_alula(
+      "run " + pendulum_signalled_at(dir, SIGKILL).string() + " -o " + dir.string(),
+      std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   EXPECT_TRUE(r.signalled || r.exit_code == 128 + SIGKILL) << r.exit_code;
   EXPECT_EQ(summary(dir)["status"], "running");
   const auto rows = whole_rows(dir / "probes.csv");

@@ -133,11 +133,12 @@ void check_output_volume(const BuiltModel& b, const std::string& file) {
     if (n > cap)
       fail(file, pointer,
            fmt::format("{} = {:.3g} would write {:.3g} {} over the analysis (at most "
-                          "{:.0e}); raise it, or use 0 for every step",
-                          what, interval, n, what[0] == 'v' ? "frames" : "rows", cap));
+                       "{:.0e}); raise it, or use 0 for every step",
+                       what, interval, n, what[0] == 'v' ? "frames" : "rows", cap));
   };
   check(b.output.interval, kMaxOutputRows, "/output/interval", "interval");
-  const double vtu = b.output.vtu_interval > 0.0 ? b.output.vtu_interval : b.output.interval;
+  const double vtu =
+      b.output.vtu_interval > 0.0 ? b.output.vtu_interval : b.output.interval;
   if (b.output.vtu) check(vtu, kMaxVtuFrames, "/output/vtu_interval", "vtu_interval");
 }
 

@@ -39,7 +39,8 @@ int write_all(int fd, std::string_view text) {
 }  // namespace
 
 RowFile::RowFile(const fs::path& file, Mode mode) : file_(file) {
-  const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (mode == Mode::append ? O_APPEND : O_TRUNC);
+  const int flags =
+      O_WRONLY | O_CREAT | O_CLOEXEC | (mode == Mode::append ? O_APPEND : O_TRUNC);
   fd_ = ::open(file.c_str(), flags, 0644);
   if (fd_ < 0) fail(file_, errno);
   struct stat st {};
@@ -74,7 +75,8 @@ void write_file_atomically(const fs::path& file, std::string_view text, bool dur
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail(tmp, errno);
   int err = write_all(fd, text);
-  if (err == 0 && durable && ::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) err = errno;
+  if (err == 0 && durable && ::fsync(fd) != 0 && errno != EINVAL && errno != EROFS)
+    err = errno;
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err == 0 && ::rename(tmp.c_str(), file.c_str()) != 0) err = errno;
   if (err != 0) {

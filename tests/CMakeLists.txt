@@ -63,6 +63,16 @@ target_compile_definitions(test_cli_reliability PRIVATE
 add_dependencies(test_cli_reliability alula alula_all_plugins)
 gtest_discover_tests(test_cli_reliability PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
+# The soak test: memory and open files over 1e5 steps (labels soak and full: not in CI).
+add_executable(test_soak cli/test_soak.cpp)
+target_compile_options(test_soak PRIVATE ${ALULA_WARNINGS})
+target_link_libraries(test_soak PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_soak PRIVATE
+  ALULA_BIN="$<TARGET_FILE:alula>"
+  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_soak alula alula_all_plugins)
+gtest_discover_tests(test_soak PROPERTIES LABELS "soak;full" ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+
 # The conformance harness itself, on the example and on test plugins that each break
 # one rule.
 add_executable(test_conformance cli/test_conformance.cpp)

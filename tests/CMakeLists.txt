@@ -63,6 +63,18 @@ target_compile_definitions(test_cli_reliability PRIVATE
 add_dependencies(test_cli_reliability alula alula_all_plugins)
 gtest_discover_tests(test_cli_reliability PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
+# Checkpoints and resume through `alula run` (SIGTERM, SIGKILL, the restarted run).
+add_executable(test_checkpoints cli/test_checkpoints.cpp)
+target_compile_options(test_checkpoints PRIVATE ${ALULA_WARNINGS})
+target_link_libraries(test_checkpoints PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_checkpoints PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_checkpoints PRIVATE
+  ALULA_BIN="$<TARGET_FILE:alula>"
+  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
+  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_checkpoints alula alula_all_plugins)
+gtest_discover_tests(test_checkpoints PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+
 # The soak test: memory and open files over 1e5 steps (labels soak and full: not in CI).
 add_executable(test_soak cli/test_soak.cpp)
 target_compile_options(test_soak PRIVATE ${ALULA_WARNINGS})

@@ -23,10 +23,19 @@ int main(int argc, char** argv) {
   RunOptions ro;
   std::string outdir;
   auto* run = app.add_subcommand("run", "run the analysis of a config");
-  run->add_option("config", ro.config, "config file (JSON)")->required();
+  run->add_option("config", ro.config, "config file (JSON; not with --resume)");
   run->add_option("-o,--output", outdir, "output directory (default out/<config stem>)");
   run->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
       ->take_all();
+  run->add_option("--checkpoint-every", ro.checkpoint_every,
+                  "write a checkpoint every X of simulated time (or Nsteps steps): "
+                  "resume with --resume OUTDIR (docs/output.md)");
+  run->add_flag("--restart-at-checkpoints", ro.restart_at_checkpoints,
+                "restart the integrator at each checkpoint as a resumed run does (to "
+                "compare the two exactly)");
+  std::string resume_dir;
+  run->add_option("--resume", resume_dir,
+                  "continue the run in this output directory from its last checkpoint");
   run->add_option("--threads", ro.threads,
                   "assembly threads (default: OMP_NUM_THREADS, else automatic: docs/cli.md)")
       ->check(CLI::PositiveNumber);
@@ -72,7 +81,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   ro.output_dir = outdir;
-  if (*run) return command_run(ro);
+  if (*run) {
+    ro.resume = resume_dir;
+    if (resume_dir.empty() == ro.config.empty()) {
+      std::cerr << "alula run: give a CONFIG, or --resume OUTDIR (not both)\n";
+      return 2;
+    }
+    return command_run(ro);
+  }
   if (*validate) return command_validate(ro);
   if (*plugins) return command_plugins();
   if (*describe) return command_describe(type);

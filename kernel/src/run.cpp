@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 #include "alula/config/error.hpp"
@@ -51,23 +52,96 @@ int guarded(Fn&& fn) {
 
 }  // namespace
 
-int command_run(const RunOptions& o) {
+CheckpointPolicy parse_checkpoint_every(const std::string& text, bool restart) {
+  CheckpointPolicy p;
+  p.restart = restart;
+  if (text.empty()) return p;
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  unit.erase(0, unit.find_first_not_of(' '));
+  if (used == 0 || !(v > 0.0) || !std::isfinite(v) || (unit != "" && unit != "steps"))
+    throw KernelError("--checkpoint-every '" + text +
+                      "': expected a positive simulated time (or load parameter), e.g. "
+                      "0.05, or a step count, e.g. 200steps");
+  if (unit == "steps") {
+    if (v != std::floor(v) || v > 1e15)
+      throw KernelError("--checkpoint-every '" + text + "': a step count is a whole number");
+    p.every_steps = static_cast<long long>(v);
+  } else {
+    p.every = v;
+  }
+  return p;
+}
+
+namespace {
+
+// The run `alula run --resume DIR` continues: its config (absolute path) and overrides
+// from DIR/summary.json, and the checkpoint policy it ran with unless given again.
+RunOptions resumed_options(const RunOptions& o) {
+  const fs::path summary = o.resume / "summary.json";
+  std::ifstream in(summary);
+  if (!in) throw KernelError("cannot resume " + o.resume.string() + ": no summary.json there");
+  const json s = json::parse(in, nullptr, false);
+  if (!s.is_object() || !s.contains("config_file") || !s["config_file"].is_string())
+    throw KernelError("cannot resume " + o.resume.string() + ": " + summary.string() +
+                      " is not an Alula run's (no config_file)");
+  RunOptions r = o;
+  r.config = s["config_file"].get<std::string>();
+  r.overrides.clear();
+  for (const auto& v : s.value("overrides", json::array())) r.overrides.push_back(v);
+  r.output_dir = o.resume;
+  if (r.checkpoint_every.empty()) r.checkpoint_every = s.value("checkpoint_every", "");
+  if (!r.restart_at_checkpoints)
+    r.restart_at_checkpoints = s.value("restart_at_checkpoints", false);
+  return r;
+}
+
+// The checkpoint's analysis name: the kind of state it holds.
+std::string checkpoint_kind(const BuiltModel& b) {
+  if (b.analysis.type == "dynamic")
+    return b.analysis.get<DynamicSettings>().integrator ==
+                   DynamicSettings::Integrator::GeneralizedAlpha
+               ? "dynamic/generalized_alpha"
+               : "dynamic/ida";
+  return b.analysis.type;
+}
+
+}  // namespace
+
+int command_run(const RunOptions& given) {
   return guarded([&] {
+    const RunOptions o = given.resume.empty() ? given : resumed_options(given);
+    const bool resuming = !given.resume.empty();
     const auto t0 = std::chrono::steady_clock::now();
+    const CheckpointPolicy policy =
+        parse_checkpoint_every(o.checkpoint_every, o.restart_at_checkpoints);
     std::vector<std::string> applied;
     config::Source src = load_config(o, applied);
     const fs::path dir =
         o.output_dir.empty() ? fs::path("out") / fs::path(o.config).stem() : o.output_dir;
     prepare_output_directory(dir);
-    if (const std::size_t n = remove_previous_run(dir); n > 0)
-      log().info("removed {} files of an earlier run from {}", n, dir.string());
+    if (!resuming)
+      if (const std::size_t n = remove_previous_run(dir); n > 0)
+        log().info("removed {} files of an earlier run from {}", n, dir.string());
     install_interrupt_handlers();
 
     json summary;
     summary["alula_version"] = ALULA_SDK_VERSION;
     summary["config"] = o.config;
+    summary["config_file"] = fs::absolute(o.config).lexically_normal().string();
     summary["config_hash"] = fnv1a_hex(src.root.dump());
     summary["overrides"] = applied;
+    if (policy.on()) {
+      summary["checkpoint_every"] = o.checkpoint_every;
+      summary["restart_at_checkpoints"] = policy.restart;
+    }
+    if (resuming) summary["resumed"] = true;
     // Written now as "running", so a run killed outright (SIGKILL, a crash) leaves a
     // summary that says it never ended.
     summary["status"] = "running";
@@ -109,6 +183,13 @@ int command_run(const RunOptions& o) {
                            {"path", p->path}});
       summary["plugins"] = plugins;
       BuiltModel b = build_model(src, registry);
+      b.control.checkpoints = policy;
+      b.control.config_hash = summary["config_hash"];
+      if (policy.on() && b.analysis.type != "dynamic")
+        throw KernelError("--checkpoint-every: checkpoints are written by dynamic analyses "
+                          "(this config's is " + b.analysis.type + ")");
+      if (resuming)
+        b.control.resume = read_checkpoint(dir, b.control.config_hash, checkpoint_kind(b));
       const ThreadCount threads = choose_thread_count(o.threads, *b.model);
       summary["threads"] = threads.threads;
       summary["threads_source"] = threads.source;
@@ -120,8 +201,12 @@ int command_run(const RunOptions& o) {
       summary["probes"] = r.final_probes;
       if (!r.details.is_null()) summary[b.analysis.type] = r.details;
       if (r.interrupted != 0) {
-        log().error("{}; the outputs in {} hold every row up to it", r.reason,
-                    dir.string());
+        if (policy.on())
+          log().error("{}; continue with: alula run --resume {} (from its last checkpoint)",
+                      r.reason, dir.string());
+        else
+          log().error("{}; the outputs in {} hold every row up to it", r.reason,
+                      dir.string());
         summary["reason"] = r.reason;
         summary["where"] = r.where;
         finish("interrupted");

@@ -3,6 +3,7 @@
 // run keeps when it is killed or interrupted). Adds nothing to the equations.
 #include <alula/sdk.hpp>
 #include <csignal>
+#include <cstdlib>
 
 namespace {
 
@@ -10,7 +11,8 @@ class SignalAt {
  public:
   static constexpr const char* doc =
       "Raises a signal (9 SIGKILL, 15 SIGTERM, 2 SIGINT) at the first accepted step with "
-      "t >= time; no force (tests only).";
+      "t >= time, in a process whose environment has ALULA_TEST_SIGNAL_AT; no force "
+      "(tests only).";
   static constexpr const char* example = R"({"node": "n0", "time": 1e9, "signal": 15})";
   static void declare(alula::ParamSpec& p) {
     p.node("node", "any node (the instance needs one)");
@@ -28,8 +30,14 @@ class SignalAt {
   }
   void residual(const alula::Eval&, std::span<double>) const {}
   void jacobian(const alula::Eval&, double, double, const alula::JacobianWriter&) const {}
+  // Saved in checkpoints, so a run resumed after its signal does not raise it again.
+  std::size_t state_size() const { return 1; }
+  void save(std::span<std::byte> b) const {
+    b[0] = raised_ ? std::byte{1} : std::byte{0};
+  }
+  void load(std::span<const std::byte> b) { raised_ = b[0] != std::byte{0}; }
   void commit(const alula::Eval& e) {
-    if (!raised_ && e.t >= time_) {
+    if (!raised_ && armed_ && e.t >= time_) {
       raised_ = true;
       std::raise(signal_);
     }
@@ -40,6 +48,9 @@ class SignalAt {
   double time_;
   int signal_;
   bool raised_ = false;
+  // Only a process started with ALULA_TEST_SIGNAL_AT in its environment raises: the
+  // same config then runs uninterrupted, or resumes past the time, without it.
+  bool armed_ = std::getenv("ALULA_TEST_SIGNAL_AT") != nullptr;
 };
 
 }  // namespace

@@ -79,6 +79,7 @@ class AlphaSolver {
         dofs_(DofMap::build(m_, layout_)),
         A_(m_, dofs_),
         norm_(dofs_),
+        dir_(dir),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
         refresh_outputs_(rows_need_a_residual(m_)) {}
@@ -90,13 +91,19 @@ class AlphaSolver {
     state_.lambda = 1.0;
     iterate_ = state_;
     try {
-      initial_conditions();
-      setup();
-      events_.start(m_, state_);
-      rec_.start_time_integrals(state_);
-      refresh(state_, y_.data(), yp_.data());
-      rec_.write(state_, 0.0);
       double t = 0.0;
+      if (b_.control.resume) {
+        setup();
+        t = resume();
+      } else {
+        initial_conditions();
+        setup();
+        events_.start(m_, state_);
+        rec_.start_time_integrals(state_);
+        refresh(state_, y_.data(), yp_.data());
+        rec_.write(state_, 0.0);
+      }
+      next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
       while (t < s_.t_end - events_.tolerance()) {
         if (steps_ >= s_.max_steps)
           return fail(
@@ -126,6 +133,8 @@ class AlphaSolver {
         last_h_ = h;
         accepted(t);
         if (s_.step_control == DynamicSettings::StepControl::Newton) control_step(h);
+        // After the step controller: the checkpoint holds the next step's size.
+        if (checkpoint_due(t, at_event_)) checkpoint(t);
         if (const int sig = interrupt_signal()) return interrupted(r, sig, t);
       }
       rec_.done();
@@ -201,7 +210,8 @@ class AlphaSolver {
             {"linear_solver", lin},
             {"last_step", last_h_},
             {"unknowns", A_.n()},
-            {"nonzeros", A_.nnz()}};
+            {"nonzeros", A_.nnz()},
+            {"checkpoints", checkpoints_}};
   }
 
   void initial_conditions() {
@@ -227,6 +237,10 @@ class AlphaSolver {
     }
     w_ = yp_;  // w_0 = y'_0 (Arnold and Bruls' start)
     error_test_vectors(dofs_, s_, id_.data(), atol_.data());
+    make_lu();
+  }
+
+  void make_lu() {
     CondensedLUOptions o;
     o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
     o.equilibrate = s_.linear_solver != LinearSolverChoice::Klu;
@@ -487,8 +501,92 @@ class AlphaSolver {
     }
     commit_instances(m_, state_, ALULA_ANALYSIS_DYNAMIC);
     rec_.commit_step(state_);
-    if (!events_.empty()) events_.reached(m_, state_);
+    at_event_ = !events_.empty() && events_.reached(m_, state_) > 0;
     rec_.progress(t, steps_);
+  }
+
+  // A checkpoint is due at the first accepted step at or past the scheduled time (or
+  // step count) that ends on an aerodynamic event when the model has events (the wake
+  // then stands at the step's end).
+  bool checkpoint_due(double t, bool at_event) const {
+    const CheckpointPolicy& p = b_.control.checkpoints;
+    if (!p.on() || (!events_.empty() && !at_event)) return false;
+    if (t >= next_checkpoint_ - events_.tolerance()) return true;
+    return p.every_steps > 0 && steps_ - steps_at_checkpoint_ >= p.every_steps;
+  }
+
+  // The whole state after the step to t, in the order resume() reads it: the outputs
+  // (the recorder), the events, the instances, then the method's own vectors and
+  // counters. With restart, the integrator then starts again from it as a resumed run
+  // does: a new matrix and a new factorisation at the next step.
+  void checkpoint(double t) {
+    CheckpointData d;
+    rec_.save(d);
+    events_.save(d);
+    save_instance_states(m_, d);
+    d.put(t);
+    for (const auto* v : {&y_, &yp_, &y_prev_, &yp_prev_, &w_}) d.put(*v);
+    d.put(h_);
+    d.put(last_h_);
+    d.put(last_output_);
+    for (long long v : {static_cast<long long>(halvings_),
+                        static_cast<long long>(good_steps_), static_cast<long long>(its_before_),
+                        static_cast<long long>(kept_backoff_),
+                        static_cast<long long>(keep_again_at_), static_cast<long long>(steps_),
+                        static_cast<long long>(newton_iterations_),
+                        static_cast<long long>(convergence_failures_),
+                        static_cast<long long>(halvings_total_),
+                        static_cast<long long>(factorisations_),
+                        static_cast<long long>(recoverable_failures_)})
+      d.put(v);
+    d.put(ic_.dump());
+    write_checkpoint(dir_, b_.control.config_hash, "dynamic/generalized_alpha", d);
+    ++checkpoints_;
+    steps_at_checkpoint_ = steps_;
+    next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+    if (b_.control.checkpoints.restart) restart_solver();
+  }
+
+  // What a resumed process starts with: no kept matrix, a fresh factorisation object.
+  void restart_solver() {
+    have_factor_ = false;
+    age_ = 0;
+    make_lu();
+  }
+
+  // Reads the checkpoint in checkpoint()'s order (the recorder has read its part);
+  // returns its t.
+  double resume() {
+    CheckpointData& d = *b_.control.resume;
+    events_.load(d);
+    load_instance_states(m_, d);
+    const double t = d.get_double();
+    for (auto* v : {&y_, &yp_, &y_prev_, &yp_prev_, &w_}) {
+      std::vector<double> x = d.get_doubles();
+      if (x.size() != v->size())
+        throw KernelError("checkpoint " + d.source + ": its unknowns are not the model's");
+      *v = std::move(x);
+    }
+    h_ = d.get_double();
+    last_h_ = d.get_double();
+    last_output_ = d.get_double();
+    halvings_ = static_cast<int>(d.get_long());
+    good_steps_ = static_cast<int>(d.get_long());
+    its_before_ = static_cast<long>(d.get_long());
+    kept_backoff_ = static_cast<long>(d.get_long());
+    keep_again_at_ = static_cast<long>(d.get_long());
+    steps_ = static_cast<long>(d.get_long());
+    newton_iterations_ = static_cast<long>(d.get_long());
+    convergence_failures_ = static_cast<long>(d.get_long());
+    halvings_total_ = static_cast<long>(d.get_long());
+    factorisations_ = static_cast<long>(d.get_long());
+    recoverable_failures_ = static_cast<long>(d.get_long());
+    ic_ = nlohmann::json::parse(d.get_string());
+    steps_at_checkpoint_ = steps_;
+    load_dynamic(dofs_, m_, t, y_.data(), yp_.data(), state_);
+    state_.t = t;
+    log().info("resumed at t = {:.9g} ({} steps) from {}", t, steps_, d.source);
+    return t;
   }
 
   // An aerodynamic model reports its most recent loads evaluation in its output fields,
@@ -517,6 +615,7 @@ class AlphaSolver {
   DofMap dofs_;
   Assembler A_;
   TangentNorm norm_;
+  std::filesystem::path dir_;
   Recorder rec_;
   EventSchedule events_;
   const bool refresh_outputs_;
@@ -535,6 +634,9 @@ class AlphaSolver {
   long steps_ = 0, newton_iterations_ = 0, convergence_failures_ = 0, halvings_total_ = 0,
        factorisations_ = 0, recoverable_failures_ = 0;
   double rcond_min_ = 1.0, rcond_max_ = -1.0;
+  double next_checkpoint_ = 0.0;
+  bool at_event_ = false;  // the last accepted step ended on an aerodynamic event
+  long steps_at_checkpoint_ = 0, checkpoints_ = 0;
   State state_, iterate_;
   std::string last_failure_;
   nlohmann::json where_;

@@ -58,6 +58,7 @@ class DynamicSolver {
         dofs_(DofMap::build(m_, layout_)),
         A_(m_, dofs_),
         norm_(dofs_),
+        dir_(dir),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
         refresh_outputs_(rows_need_a_residual(m_)) {}
@@ -80,17 +81,23 @@ class DynamicSolver {
     state_.lambda = 1.0;
     iterate_ = out_ = state_;  // sized once: the callbacks unpack into them
     try {
-      const InitialConditionReport ic =
-          consistent_initial_conditions(m_, state_, m_.reference_size());
-      ic_ = initial_conditions_json(ic);
-      setup(t_end);
-      events_.start(m_, state_);
-      rec_.start_time_integrals(state_);
-      refresh(state_, NV_DATA_S(y_), NV_DATA_S(yp_));
-      rec_.write(state_, 0.0);
       double t = 0.0;
-      const long max_steps = s_.max_steps;
       long steps = 0;
+      if (b_.control.resume) {
+        setup(t_end);
+        t = resume(steps);
+      } else {
+        const InitialConditionReport ic =
+            consistent_initial_conditions(m_, state_, m_.reference_size());
+        ic_ = initial_conditions_json(ic);
+        setup(t_end);
+        events_.start(m_, state_);
+        rec_.start_time_integrals(state_);
+        refresh(state_, NV_DATA_S(y_), NV_DATA_S(yp_));
+        rec_.write(state_, 0.0);
+      }
+      next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+      const long max_steps = s_.max_steps;
       while (t < t_end) {
         if (steps >= max_steps)
           return fail(
@@ -118,10 +125,11 @@ class DynamicSolver {
         load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), state_);
         commit_instances(m_, state_, ALULA_ANALYSIS_DYNAMIC);
         rec_.commit_step(state_);
-        if (!events_.empty() && flag == IDA_TSTOP_RETURN &&
-            events_.reached(m_, state_) > 0)
-          IDAGetNumErrTestFails(ida_, &netf_at_event_);
+        const bool at_event = !events_.empty() && flag == IDA_TSTOP_RETURN &&
+                              events_.reached(m_, state_) > 0;
+        if (at_event) IDAGetNumErrTestFails(ida_, &netf_at_event_);
         rec_.progress(t, steps);
+        if (checkpoint_due(t, steps, at_event)) checkpoint(t, steps);
         if (const int sig = interrupt_signal()) return interrupted(r, sig, t, steps);
       }
       rec_.done();
@@ -181,17 +189,27 @@ class DynamicSolver {
     return r;
   }
 
+  // IDA's counters since it was (re)started: steps, Jacobians, Newton iterations,
+  // error-test failures, convergence failures, linear solver setups.
+  std::array<long, 6> ida_counters() const {
+    std::array<long, 6> c{};
+    if (ida_ == nullptr) return c;
+    IDAGetNumSteps(ida_, &c[0]);
+    IDAGetNumJacEvals(ida_, &c[1]);
+    IDAGetNumNonlinSolvIters(ida_, &c[2]);
+    IDAGetNumErrTestFails(ida_, &c[3]);
+    IDAGetNumNonlinSolvConvFails(ida_, &c[4]);
+    IDAGetNumLinSolvSetups(ida_, &c[5]);
+    return c;
+  }
+
   nlohmann::json statistics() const {
-    long nst = 0, nre = 0, nje = 0, nni = 0, netf = 0, ncfn = 0, nsetups = 0;
+    std::array<long, 6> c = ida_counters();
+    for (std::size_t k = 0; k < c.size(); ++k) c[k] += counters_before_[k];
+    const long nst = c[0], nje = c[1], nni = c[2], netf = c[3], ncfn = c[4],
+               nsetups = c[5];
     int order = 0;
     double h = 0.0;
-    IDAGetNumSteps(ida_, &nst);
-    IDAGetNumResEvals(ida_, &nre);
-    IDAGetNumJacEvals(ida_, &nje);
-    IDAGetNumNonlinSolvIters(ida_, &nni);
-    IDAGetNumErrTestFails(ida_, &netf);
-    IDAGetNumNonlinSolvConvFails(ida_, &ncfn);
-    IDAGetNumLinSolvSetups(ida_, &nsetups);
     IDAGetLastOrder(ida_, &order);
     IDAGetLastStep(ida_, &h);
     return {{"steps", nst},
@@ -211,7 +229,8 @@ class DynamicSolver {
             {"last_order", order},
             {"last_step", h},
             {"unknowns", A_.n()},
-            {"nonzeros", A_.nnz()}};
+            {"nonzeros", A_.nnz()},
+            {"checkpoints", checkpoints_}};
   }
 
   // Which kind of unknown had the largest weighted local error estimate of the step
@@ -310,7 +329,7 @@ class DynamicSolver {
     if (flag < 0) throw KernelError(std::string("IDA setup failed in ") + what);
   }
 
-  void setup(double t_end) {
+  void setup(double /*t_end: create_integrator sets the stop*/) {
     if (SUNContext_Create(nullptr, &sun_) != 0)
       throw KernelError("SUNContext_Create failed");
     const sunindextype n = A_.n();
@@ -328,18 +347,27 @@ class DynamicSolver {
     error_test_vectors(dofs_, s_, NV_DATA_S(id_), NV_DATA_S(atol_));
 
     norm_.install(y_);  // before IDAInit, which clones y_
+    create_integrator(0.0, s_.initial_step);
+  }
+
+  // IDA, its matrix, linear and nonlinear solvers, started at (t0, y_, yp_) with the
+  // first step h0 (0: IDA's own estimate). A checkpoint restart and a resumed run both
+  // start here, with nothing kept from before (history, factorisation, pivots).
+  void create_integrator(double t0, double h0) {
+    const sunindextype n = A_.n();
+    const double t_end = s_.t_end;
     ida_ = IDACreate(sun_);
     if (ida_ == nullptr) throw KernelError("IDACreate failed");
     check(IDASetErrHandlerFn(ida_, &DynamicSolver::on_ida_error, this),
           "IDASetErrHandlerFn");
-    check(IDAInit(ida_, &DynamicSolver::residual, 0.0, y_, yp_), "IDAInit");
+    check(IDAInit(ida_, &DynamicSolver::residual, t0, y_, yp_), "IDAInit");
     check(IDASetUserData(ida_, this), "IDASetUserData");
     check(IDAWFtolerances(ida_, &DynamicSolver::weights), "IDAWFtolerances");
     check(IDASetId(ida_, id_), "IDASetId");
     check(IDASetSuppressAlg(ida_, SUNTRUE), "IDASetSuppressAlg");
     check(IDASetMaxOrd(ida_, s_.max_order), "IDASetMaxOrd");
     check(IDASetStopTime(ida_, t_end), "IDASetStopTime");
-    const double h0 = s_.initial_step, hmax = s_.max_step;
+    const double hmax = s_.max_step;
     if (h0 > 0.0) check(IDASetInitStep(ida_, h0), "IDASetInitStep");
     if (hmax > 0.0) check(IDASetMaxStep(ida_, hmax), "IDASetMaxStep");
     check(IDASetDeltaCjLSetup(ida_, s_.jacobian_cj_change), "IDASetDeltaCjLSetup");
@@ -360,6 +388,93 @@ class DynamicSolver {
     if (nls_ == nullptr) throw KernelError("SUNNonlinSol_Newton failed");
     check(IDASetNonlinearSolver(ida_, nls_), "IDASetNonlinearSolver");
     check(IDASetMaxNonlinIters(ida_, s_.max_newton_iterations), "IDASetMaxNonlinIters");
+    armed_stop_ = std::numeric_limits<double>::quiet_NaN();
+  }
+
+  void destroy_integrator() {
+    // The counters carry over (summary.json counts the whole run); the ones compared
+    // step by step start again with the new integrator.
+    const std::array<long, 6> c = ida_counters();
+    for (std::size_t k = 0; k < c.size(); ++k) counters_before_[k] += c[k];
+    last_setups_ = 0;
+    netf_at_event_ = -1;
+    if (ida_ != nullptr) IDAFree(&ida_);
+    if (ls_ != nullptr) SUNLinSolFree(ls_);
+    if (nls_ != nullptr) SUNNonlinSolFree(nls_);
+    if (J_ != nullptr) SUNMatDestroy(J_);
+    ida_ = nullptr;
+    ls_ = nullptr;
+    nls_ = nullptr;
+    J_ = nullptr;
+  }
+
+  // A checkpoint is due at the first accepted step at or past the scheduled time (or
+  // step count), one that ends on an aerodynamic event when the model has events (the
+  // wake then stands at the step's end).
+  bool checkpoint_due(double t, long steps, bool at_event) const {
+    const CheckpointPolicy& p = b_.control.checkpoints;
+    if (!p.on() || (!events_.empty() && !at_event)) return false;
+    if (t >= next_checkpoint_ - events_.tolerance()) return true;
+    return p.every_steps > 0 && steps - steps_at_checkpoint_ >= p.every_steps;
+  }
+
+  // The whole state after the step to t, in the order resume() reads it: the outputs
+  // (the recorder), the events, the instances, then IDA's y, y' and last step. IDA's
+  // history cannot be saved: a resumed run starts IDA again at t (order 1, the last
+  // step as its first), and with restart an uninterrupted run does the same here.
+  void checkpoint(double t, long steps) {
+    double h = 0.0;
+    IDAGetLastStep(ida_, &h);
+    CheckpointData d;
+    rec_.save(d);
+    events_.save(d);
+    save_instance_states(m_, d);
+    d.put(t);
+    const auto n = static_cast<std::size_t>(A_.n());
+    d.put(std::vector<double>(NV_DATA_S(y_), NV_DATA_S(y_) + n));
+    d.put(std::vector<double>(NV_DATA_S(yp_), NV_DATA_S(yp_) + n));
+    d.put(h);
+    d.put(static_cast<long long>(steps));
+    d.put(ic_.dump());
+    write_checkpoint(dir_, b_.control.config_hash, "dynamic/ida", d);
+    ++checkpoints_;
+    steps_at_checkpoint_ = steps;
+    next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+    if (b_.control.checkpoints.restart) {
+      destroy_integrator();
+      create_integrator(t, restart_step(h));
+    }
+  }
+
+  // The first step of IDA started again at a checkpoint: at order 1 the last step
+  // (sized for up to order max_order) is too long for the accuracy asked (measured on
+  // the double pendulum: a restart with it moved the run by twice what rtol / 10 does);
+  // IDA's own estimate from y' and the tolerances, as at t = 0, unless the config sets
+  // initial_step. The saved last step stays in the checkpoint (statistics).
+  double restart_step(double /*last*/) const { return s_.initial_step; }
+
+  // Reads the checkpoint in checkpoint()'s order (the recorder has read its part) and
+  // starts IDA at its t; returns t, and the steps so far in steps.
+  double resume(long& steps) {
+    CheckpointData& d = *b_.control.resume;
+    events_.load(d);
+    load_instance_states(m_, d);
+    const double t = d.get_double();
+    const auto n = static_cast<std::size_t>(A_.n());
+    const std::vector<double> y = d.get_doubles(), yp = d.get_doubles();
+    if (y.size() != n || yp.size() != n)
+      throw KernelError("checkpoint " + d.source + ": its unknowns are not the model's");
+    std::copy(y.begin(), y.end(), NV_DATA_S(y_));
+    std::copy(yp.begin(), yp.end(), NV_DATA_S(yp_));
+    const double h = d.get_double();
+    steps = static_cast<long>(d.get_long());
+    ic_ = nlohmann::json::parse(d.get_string());
+    steps_at_checkpoint_ = steps;
+    destroy_integrator();
+    create_integrator(t, restart_step(h));
+    load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), state_);
+    log().info("resumed at t = {:.9g} ({} steps) from {}", t, steps, d.source);
+    return t;
   }
 
   // analysis.linear_solver: SUNDIALS' KLU solver, or CondensedLU (ida_linear_solver.hpp).
@@ -500,11 +615,15 @@ class DynamicSolver {
   Assembler A_;
   TangentNorm norm_;
   int stalled_steps_ = 0;  // consecutive steps below kStallUlps of t
+  std::filesystem::path dir_;
   Recorder rec_;
   EventSchedule events_;
   const bool refresh_outputs_;  // an aerodynamic model is present
   std::vector<double> scratch_;
   double armed_stop_ = std::numeric_limits<double>::quiet_NaN();
+  double next_checkpoint_ = 0.0;
+  long steps_at_checkpoint_ = 0, checkpoints_ = 0;
+  std::array<long, 6> counters_before_{};  // of integrators before a restart
   long netf_at_event_ = -1, netf_after_events_ = 0;
   SUNContext sun_ = nullptr;
   N_Vector y_ = nullptr, yp_ = nullptr, id_ = nullptr, atol_ = nullptr, ytmp_ = nullptr,

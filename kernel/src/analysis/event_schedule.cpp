@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "alula/kernel/error.hpp"
 #include "alula/kernel/evaluate.hpp"
 
 namespace alula::kernel {
@@ -64,6 +65,19 @@ int EventSchedule::reached(const Model& m, const State& s) {
   }
   if (called > 0) ++reached_;
   return called;
+}
+
+void EventSchedule::save(CheckpointData& d) const {
+  d.put(next_);
+  d.put(static_cast<long long>(reached_));
+}
+
+void EventSchedule::load(CheckpointData& d) {
+  std::vector<double> next = d.get_doubles();
+  if (next.size() != next_.size())
+    throw KernelError("checkpoint " + d.source + ": its event instances are not the model's");
+  next_ = std::move(next);
+  reached_ = static_cast<long>(d.get_long());
 }
 
 }  // namespace alula::kernel

@@ -91,6 +91,24 @@ ProbeWriter::ProbeWriter(const fs::path& file, const std::string& abscissa,
 }
 
 namespace {
+RowFile::Mode cut_back(const fs::path& file, std::uint64_t bytes) {
+  std::error_code ec;
+  fs::resize_file(file, bytes, ec);
+  if (ec)
+    throw KernelError("cannot resume " + file.string() + ": " + ec.message() +
+                      " (it must be the file the checkpointed run wrote)");
+  return RowFile::Mode::append;
+}
+}  // namespace
+
+ProbeWriter::ProbeWriter(const fs::path& file, const std::vector<Probe>& probes,
+                         std::uint64_t bytes, std::size_t rows, std::vector<double> last)
+    : file_(file, cut_back(file, bytes)),
+      probes_(&probes),
+      rows_(rows),
+      last_(std::move(last)) {}
+
+namespace {
 // 12 significant digits, as the stream's setprecision(12) wrote them before.
 void append_value(std::string& s, double v) {
   char b[32];

@@ -56,4 +56,22 @@ std::vector<double> ProbeIntegrals::value(std::size_t k, const Model& m,
   return v;
 }
 
+void ProbeIntegrals::save(CheckpointData& d) const {
+  d.put(static_cast<long long>(integrals_.size()));
+  for (const auto& i : integrals_) {
+    d.put(i.sum);
+    d.put(i.integrand);
+    d.put(i.time);
+  }
+}
+
+void ProbeIntegrals::load(CheckpointData& d) {
+  integrals_.resize(static_cast<std::size_t>(d.get_long()));
+  for (auto& i : integrals_) {
+    i.sum = d.get_doubles();
+    i.integrand = d.get_doubles();
+    i.time = d.get_double();
+  }
+}
+
 }  // namespace alula::kernel

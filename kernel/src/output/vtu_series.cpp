@@ -630,7 +630,10 @@ void VtuSeries::write_pvd(Part& p, double abscissa, const std::string& vtu_name)
   p.pvd_body += "\" group=\"\" part=\"0\" file=\"vtu/";
   p.pvd_body += vtu_name;
   p.pvd_body += "\"/>\n";
+  write_pvd_file(p);
+}
 
+void VtuSeries::write_pvd_file(Part& p) {
   const fs::path file = dir_ / (p.name + ".pvd");
   const fs::path tmp = dir_ / (p.name + ".pvd.tmp");
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -653,6 +656,34 @@ void VtuSeries::write_pvd(Part& p, double abscissa, const std::string& vtu_name)
   std::error_code ec;
   fs::rename(tmp, file, ec);
   if (ec) throw KernelError("cannot write " + file.string() + ": " + ec.message());
+}
+
+void VtuSeries::save(CheckpointData& d) const {
+  d.put(static_cast<long long>(steps_));
+  d.put(static_cast<long long>(parts_.size()));
+  for (const auto& p : parts_) d.put(p->pvd_body);
+}
+
+void VtuSeries::load(CheckpointData& d) {
+  steps_ = static_cast<std::size_t>(d.get_long());
+  if (d.get_long() != static_cast<long long>(parts_.size()))
+    throw KernelError("checkpoint " + d.source + ": its VTU parts are not the model's");
+  for (auto& p : parts_) {
+    p->pvd_body = d.get_string();
+    write_pvd_file(*p);
+  }
+  // Frames numbered from steps_ on were written after the checkpoint: the resumed run
+  // writes them again.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_ / "vtu", ec)) {
+    const std::string n = e.path().filename().string();
+    const std::size_t us = n.rfind('_'), dot = n.find(".vtu", us == std::string::npos ? 0 : us);
+    if (us == std::string::npos || dot == std::string::npos) continue;
+    const std::string digits = n.substr(us + 1, dot - us - 1);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    if (std::stoull(digits) >= steps_) fs::remove(e.path(), ec);
+  }
 }
 
 }  // namespace alula::kernel

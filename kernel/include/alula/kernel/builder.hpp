@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "alula/config/source.hpp"
+#include "alula/kernel/checkpoint.hpp"
 #include "alula/kernel/loader.hpp"
 #include "alula/kernel/model.hpp"
 #include "alula/kernel/registry.hpp"
@@ -41,6 +42,7 @@ struct BuiltModel {
   std::unique_ptr<Model> model;
   AnalysisSettings analysis;
   OutputSettings output;
+  RunControl control;  // checkpoints, and the one to resume from (`alula run`)
 };
 
 // Validates an instance object against its type's declaration and creates it; the

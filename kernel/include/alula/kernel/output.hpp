@@ -37,12 +37,17 @@ class ProbeWriter {
  public:
   ProbeWriter(const std::filesystem::path& file, const std::string& abscissa,
               const std::vector<Probe>& probes);
+  // Resuming: the file cut back to `bytes` (its size at the checkpoint, rows whole),
+  // then appended to; rows and the last row's values as they were then.
+  ProbeWriter(const std::filesystem::path& file, const std::vector<Probe>& probes,
+              std::uint64_t bytes, std::size_t rows, std::vector<double> last);
   // Writes the probes' values at state s as one row; returns them.
   const std::vector<double>& row(double abscissa, const Model& m, const State& s,
                                  const ProbeIntegrals* work = nullptr);
   // The rows so far made durable (fsync: checkpoints).
   void sync() { file_.sync(); }
   std::size_t rows() const { return rows_; }
+  std::uint64_t bytes() const { return file_.size(); }
   // The values of the last row written (empty before the first).
   const std::vector<double>& last() const { return last_; }
 

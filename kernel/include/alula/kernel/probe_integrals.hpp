@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "alula/kernel/checkpoint.hpp"
 #include "alula/kernel/model.hpp"
 #include "alula/kernel/probes.hpp"
 
@@ -39,6 +40,9 @@ class ProbeIntegrals {
   // The integrals of probe k (a "work" probe: one value; an integral probe: one per
   // column) at state s, at or after the last committed step; zeros before start.
   std::vector<double> value(std::size_t k, const Model& m, const State& s) const;
+  // Checkpoints: the integrals and integrands so far.
+  void save(CheckpointData& d) const;
+  void load(CheckpointData& d);
 
  private:
   struct Integral {

@@ -17,8 +17,14 @@ namespace alula::kernel {
 
 class Recorder {
  public:
+  // Resuming (b.control.resume set): the recorder's part of the checkpoint is read here
+  // (it comes first), probes.csv is cut back to the checkpoint's rows and appended to,
+  // and the VTU series continues its collections.
   Recorder(const std::filesystem::path& dir, BuiltModel& b, const std::string& abscissa,
            double start, double end);
+  // Checkpoints: where the outputs stand (written before the rest of the analysis's
+  // state); the rows so far are made durable (fsync).
+  void save(CheckpointData& d);
   // Next abscissa at which output is due (interval 0: every call is due).
   double next() const { return next_; }
   bool due(double x) const {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "alula/kernel/checkpoint.hpp"
+
 namespace alula::kernel {
 
 struct RunOptions {
@@ -13,7 +15,18 @@ struct RunOptions {
   std::filesystem::path output_dir;    // empty: ./out/<config stem>
   std::vector<std::string> overrides;  // "/json/pointer=value"
   int threads = 0;                     // assembly threads; 0: OpenMP's default
+  // Checkpoints (docs/output.md): "X" every X of simulated time (or lambda), "Nsteps"
+  // every N accepted steps; empty: none.
+  std::string checkpoint_every;
+  bool restart_at_checkpoints = false;
+  // `alula run --resume DIR`: continue the run in DIR from its checkpoint (the config
+  // and overrides are the ones its summary.json records).
+  std::filesystem::path resume;
 };
+
+// "0.05" -> every 0.05 of the abscissa, "200steps" -> every 200 steps; KernelError
+// naming the option otherwise.
+CheckpointPolicy parse_checkpoint_every(const std::string& text, bool restart);
 
 int command_run(const RunOptions& o);
 int command_validate(const RunOptions& o);

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "alula/kernel/checkpoint.hpp"
 #include "alula/kernel/model.hpp"
 
 namespace alula::kernel {
@@ -44,6 +45,11 @@ class VtuSeries {
   // KernelError naming the instance; a file that cannot be written names the file.
   void write(const Model& m, const State& st, double abscissa);
 
+  // Checkpoints: the frame count and each part's collection; load() also rewrites the
+  // PVDs and removes the frames a run wrote after the checkpoint.
+  void save(CheckpointData& d) const;
+  void load(CheckpointData& d);
+
   // Part names (file stems), structural parts first, in model order.
   std::vector<std::string> part_names() const;
   std::size_t steps() const { return steps_; }
@@ -56,6 +62,7 @@ class VtuSeries {
   void fill_visual(Part& p, const Model& m, const State& st);
   void write_vtu(Part& p, const std::filesystem::path& file, double abscissa);
   void write_pvd(Part& p, double abscissa, const std::string& vtu_name);
+  void write_pvd_file(Part& p);
 
   std::filesystem::path dir_;
   std::string abscissa_;

@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "alula/kernel/checkpoint.hpp"
 #include "alula/kernel/model.hpp"
 
 namespace alula::kernel {
@@ -33,6 +34,9 @@ class EventSchedule {
   // Returns how many hooks it called.
   int reached(const Model& m, const State& s);
   long events_reached() const { return reached_; }
+  // Checkpoints: the instances' next event times (resume does not call start()).
+  void save(CheckpointData& d) const;
+  void load(CheckpointData& d);
 
  private:
   double ask(const Model& m, std::size_t k, const State& s) const;

@@ -50,10 +50,74 @@ std::vector<std::string> split_pointer(std::string_view pointer, const std::stri
   return tokens;
 }
 
+// A value text that starts like JSON structure or a JSON string is meant as JSON: if it
+// does not parse, the parse error is the message (as a string fallback it would only
+// meet "expected an object, got a string" later). Anything else that does not parse is
+// the text itself (/analysis/type=check needs no quotes).
+bool looks_like_json(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t\n\r");
+  return first != std::string_view::npos &&
+         (text[first] == '{' || text[first] == '[' || text[first] == '"');
+}
+
+// The override's value as JSON, refusing nesting the config file would refuse: the
+// value lands `levels` containers deep (the root and each object or array the pointer
+// passes through), and the whole config keeps within kMaxNesting levels, so that every
+// later recursion over it (the summary's dump, validation) stays bounded.
+json parse_value(std::string_view value_text, std::size_t levels, const std::string& file,
+                 const std::string& where, const std::string& intro) {
+  const auto too_deep = [&] {
+    return ConfigError(file, where,
+                       intro + "objects and arrays are nested deeper than " +
+                           std::to_string(kMaxNesting) +
+                           " levels, the limit of config files (the pointer's path "
+                           "counts for " +
+                           std::to_string(levels) +
+                           (levels == 1 ? " level)" : " levels)"));
+  };
+  if (levels > static_cast<std::size_t>(kMaxNesting)) throw too_deep();
+  const auto depth_check = [&](int depth, json::parse_event_t event, json&) {
+    const bool opens = event == json::parse_event_t::object_start ||
+                       event == json::parse_event_t::array_start;
+    if (opens &&
+        levels + static_cast<std::size_t>(depth) >= static_cast<std::size_t>(kMaxNesting))
+      throw too_deep();
+    return true;
+  };
+  try {
+    return json::parse(value_text.begin(), value_text.end(), depth_check);
+  } catch (const json::parse_error& e) {
+    if (!looks_like_json(value_text)) return json(std::string(value_text));
+    throw ConfigError(file, where,
+                      intro + "the value is not valid JSON (at byte " +
+                          std::to_string(e.byte) +
+                          " of the value): " + json_error_reason(e.what()));
+  }
+}
+
+std::string pointer_of(const std::vector<std::string>& tokens) {
+  std::string out;
+  for (const auto& t : tokens) out += "/" + escape_pointer_token(t);
+  return out;
+}
+
 }  // namespace
 
 void apply_override(Source& source, std::string_view override_text) {
-  const std::string intro = "override " + quote(override_text) + ": ";
+  // Invalid UTF-8 would reach the summary and every message; quote it replaced.
+  const std::size_t bad = first_invalid_utf8(override_text);
+  const std::string intro =
+      "override " +
+      quote(bad == std::string_view::npos ? std::string(override_text)
+                                          : replace_invalid_utf8(override_text)) +
+      ": ";
+  if (bad != std::string_view::npos) {
+    throw ConfigError(source.file, "",
+                      intro + "invalid UTF-8: byte " +
+                          hex_byte(static_cast<unsigned char>(override_text[bad])) +
+                          " at byte offset " + std::to_string(bad) +
+                          " of the override (values must be UTF-8 text)");
+  }
   const auto equal = override_text.find('=');
   if (equal == std::string_view::npos) {
     throw ConfigError(source.file, "",
@@ -63,8 +127,8 @@ void apply_override(Source& source, std::string_view override_text) {
   const std::string_view value_text = override_text.substr(equal + 1);
   const std::vector<std::string> tokens = split_pointer(pointer, source.file, intro);
 
-  json value = json::parse(value_text.begin(), value_text.end(), nullptr, false);
-  if (value.is_discarded()) value = std::string(value_text);
+  json value =
+      parse_value(value_text, tokens.size(), source.file, pointer_of(tokens), intro);
 
   // Work on a copy so that a failed override leaves the source as it was.
   json root = source.root;

@@ -16,21 +16,6 @@ namespace {
 
 using json = nlohmann::json;
 
-// nlohmann's message without "[json.exception.parse_error.N] " and without its own
-// "parse error at line L, column C: " (the position is reported in front instead).
-std::string parse_reason(const std::string& what) {
-  std::string text = what;
-  if (text.starts_with("[json.exception.")) {
-    const auto close = text.find("] ");
-    if (close != std::string::npos) text.erase(0, close + 2);
-  }
-  if (text.starts_with("parse error")) {
-    const auto colon = text.find(": ");
-    if (colon != std::string::npos) text.erase(0, colon + 2);
-  }
-  return text;
-}
-
 // Line and column (1-based, column in bytes) of the byte at 1-based offset `byte`.
 void line_column(std::string_view text, std::size_t byte, std::size_t& line,
                  std::size_t& column) {
@@ -110,9 +95,25 @@ class Tracker {
   std::vector<Frame> frames_;
 };
 
+// nlohmann refuses ill-formed UTF-8 inside strings only, with a message that quotes
+// the raw bytes, and elsewhere as an "invalid literal"; every later dump of such a
+// string would throw (type_error.316). One check up front names the first bad byte.
+void refuse_invalid_utf8(std::string_view text, const std::string& name) {
+  const std::size_t bad = first_invalid_utf8(text);
+  if (bad == std::string_view::npos) return;
+  std::size_t line = 0;
+  std::size_t column = 0;
+  line_column(text, bad + 1, line, column);
+  throw ConfigError(
+      name, line, column,
+      "invalid UTF-8: byte " + hex_byte(static_cast<unsigned char>(text[bad])) +
+          " at byte offset " + std::to_string(bad) + " (a config must be UTF-8 text)");
+}
+
 }  // namespace
 
 Source parse_text(std::string_view text, const std::string& name) {
+  refuse_invalid_utf8(text, name);
   Source source;
   source.file = name;
   Tracker tracker(name);
@@ -126,9 +127,9 @@ Source parse_text(std::string_view text, const std::string& name) {
     std::size_t line = 0;
     std::size_t column = 0;
     line_column(text, e.byte, line, column);
-    throw ConfigError(name, line, column, parse_reason(e.what()));
+    throw ConfigError(name, line, column, json_error_reason(e.what()));
   } catch (const json::exception& e) {
-    throw ConfigError(name, "", parse_reason(e.what()));
+    throw ConfigError(name, "", json_error_reason(e.what()));
   }
   if (!source.root.is_object()) {
     throw ConfigError(name, "",
@@ -151,10 +152,18 @@ Source load_file(const std::string& path) {
                       std::string("cannot open the file: ") +
                           (error != 0 ? std::strerror(error) : "unknown error"));
   }
+  // Read in chunks up to the cap: a special file (/dev/zero, a pipe) has no size to ask
+  // for, and a huge file must be refused before it fills the memory.
   std::string text;
   char buffer[1 << 16];
   for (;;) {
     const std::size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
+    if (text.size() + n > kMaxConfigBytes) {
+      throw ConfigError(path, "",
+                        "cannot read the file: it is larger than " +
+                            std::to_string(kMaxConfigBytes >> 20) +
+                            " MiB, the limit for a config file");
+    }
     text.append(buffer, n);
     if (n < sizeof buffer) {
       if (std::ferror(file.get()) != 0) {

@@ -145,3 +145,80 @@ TEST(Overrides, ApplyManyInOrder) {
   EXPECT_EQ(s.root["n"], 5);
   EXPECT_EQ(s.overrides, (std::vector<std::string>{"/n=4", "/n=5"}));
 }
+
+// Issue 19: a value nested 60000 deep overflowed the stack in the summary's dump. The
+// file limit (256 levels in all) holds for overrides: /title is one level (the root),
+// so 255 levels of value fit and 256 do not.
+TEST(Overrides, NestingLimitOfFilesHolds) {
+  Source s = sample();
+  const auto nested = [](std::size_t n) {
+    return std::string(n, '[') + std::string(n, ']');
+  };
+  apply_override(s, "/title=" + nested(255));
+  EXPECT_TRUE(s.root["title"].is_array());
+  const ConfigError e = error_of([&] { apply_override(s, "/title=" + nested(256)); });
+  EXPECT_EQ(e.pointer(), "/title");
+  EXPECT_EQ(e.message().rfind("override '/title=[[[", 0), 0u) << e.what();
+  EXPECT_NE(e.message().find("nested deeper than 256 levels, the limit of config files "
+                             "(the pointer's path counts for 1 level)"),
+            std::string::npos)
+      << e.what();
+  const ConfigError huge =
+      error_of([&] { apply_override(s, "/title=" + nested(60000)); });
+  EXPECT_NE(huge.message().find("nested deeper than 256"), std::string::npos);
+  // The message quotes at most 80 bytes of the override, not 120000.
+  EXPECT_LT(std::string(huge.what()).size(), 400u);
+  EXPECT_EQ(s.root["title"].size(), 1u);  // a refused override changes nothing
+}
+
+TEST(Overrides, DeepPointerCountsItsLevels) {
+  Source s = sample();
+  std::string pointer;
+  for (int k = 0; k < 256; ++k) pointer += "/a";
+  apply_override(s, pointer + "=1");  // 256 containers: the root and 255 objects
+  const ConfigError e = error_of([&] { apply_override(s, pointer + "/a=1"); });
+  EXPECT_NE(e.message().find("(the pointer's path counts for 257 levels)"),
+            std::string::npos)
+      << e.what();
+}
+
+// Issue 19: a broken JSON value fell back to a string and met "expected an object, got
+// a string" later. A value that starts like JSON is JSON or an error.
+TEST(Overrides, BrokenJsonValueIsAParseError) {
+  Source s = sample();
+  const ConfigError e =
+      error_of([&] { apply_override(s, R"(/solver={"method": newton})"); });
+  EXPECT_EQ(e.pointer(), "/solver");
+  EXPECT_NE(e.message().find("the value is not valid JSON (at byte 13 of the value): "
+                             "syntax error while parsing value - invalid literal"),
+            std::string::npos)
+      << e.what();
+  for (const char* bad : {"/x=[1, 2", "/x=\"open", "/x=  {"}) {
+    const ConfigError b = error_of([&] { apply_override(s, bad); });
+    EXPECT_NE(b.message().find("not valid JSON"), std::string::npos) << b.what();
+  }
+  EXPECT_EQ(s.root["solver"]["method"], "newton");
+  // Plain text is still a string.
+  apply_override(s, "/analysis/type=check");
+  EXPECT_EQ(s.root["analysis"]["type"], "check");
+  apply_override(s, "/x=1 2");
+  EXPECT_EQ(s.root["x"], "1 2");
+}
+
+// Issue 19: an invalid byte reached nlohmann's dump (type_error.316, no location).
+TEST(Overrides, InvalidUtf8IsRefusedWithItsOffset) {
+  Source s = sample();
+  const ConfigError e = error_of([&] {
+    apply_override(s,
+                   "/solver/method=ab\xff"
+                   "c");
+  });
+  EXPECT_EQ(e.message(),
+            "override '/solver/method=ab?c': invalid UTF-8: byte 0xFF at byte offset 17 "
+            "of the override (values must be UTF-8 text)");
+  const ConfigError key = error_of([&] { apply_override(s, "/\xc3(=1"); });
+  EXPECT_NE(key.message().find("byte 0xC3 at byte offset 1"), std::string::npos)
+      << key.what();
+  apply_override(s, "/solver/method=Newton–Raphson");  // an en dash: valid UTF-8
+  EXPECT_EQ(s.root["solver"]["method"], "Newton–Raphson");
+}

@@ -170,3 +170,37 @@ TEST(LoadFile, ReadsAndReportsPositionsInTheFile) {
   std::remove(good.c_str());
   std::remove(bad.c_str());
 }
+
+// Issue 19: ill-formed UTF-8 is refused with the line, column and offset of the first
+// bad byte, wherever it is (nlohmann quoted the raw bytes, or said "invalid literal").
+TEST(ParseText, InvalidUtf8GivesTheFirstBadByte) {
+  const ConfigError e =
+      error_of([] { parse_text("{\"a\": 1,\n \"t\": \"x\xff\"}", "u.json"); });
+  EXPECT_EQ(e.line(), 2u);
+  EXPECT_EQ(e.column(), 9u);  // line 2: ' "t": "x', then the byte
+  EXPECT_EQ(e.message(),
+            "invalid UTF-8: byte 0xFF at byte offset 17 (a config must be "
+            "UTF-8 text)");
+  // Overlong '/' (C0 AF), a UTF-16 surrogate (ED A0 80), past U+10FFFF (F4 90 80 80), a
+  // lone continuation byte, a truncated sequence: each refused at its first byte.
+  for (const std::string bad :
+       {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\x80", "\xe2\x82"}) {
+    const ConfigError b =
+        error_of([&] { parse_text("{\"t\": \"" + bad + "\"}", "u.json"); });
+    EXPECT_EQ(b.column(), 8u) << b.what();
+    EXPECT_NE(b.message().find("invalid UTF-8"), std::string::npos) << b.what();
+  }
+  // Two-, three- and four-byte characters are fine.
+  const auto s = parse_text("{\"t\": \"é – 𝜔\"}", "u.json");
+  EXPECT_EQ(s.root["t"], "é – 𝜔");
+}
+
+// Issue 19: /dev/zero was read forever. Reading stops at kMaxConfigBytes.
+TEST(LoadFile, SizeIsCapped) {
+  const ConfigError e = error_of([] { load_file("/dev/zero"); });
+  EXPECT_EQ(
+      std::string(e.what()),
+      "/dev/zero:/: cannot read the file: it is larger than 64 MiB, the limit for a "
+      "config file");
+  EXPECT_EQ(alula::config::kMaxConfigBytes, std::size_t{64} << 20);
+}

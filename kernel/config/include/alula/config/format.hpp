@@ -22,4 +22,21 @@ std::string describe(const nlohmann::json& value);
 // JSON text of a value that never throws (invalid UTF-8 is replaced).
 std::string dump_json(const nlohmann::json& value);
 
+// The 0-based offset of the first byte of text that does not start (or continue) a
+// well-formed UTF-8 sequence (RFC 3629: no overlong forms, surrogates or code points
+// past U+10FFFF, the same bytes nlohmann's parser refuses in strings); npos if every
+// byte is valid.
+std::size_t first_invalid_utf8(std::string_view text);
+
+// text with each byte of an ill-formed UTF-8 sequence replaced by '?', so that a
+// message quoting hostile input stays valid UTF-8 (it may end up in summary.json).
+std::string replace_invalid_utf8(std::string_view text);
+
+// "0xFF": one byte in hex, for messages about bytes.
+std::string hex_byte(unsigned char byte);
+
+// nlohmann's exception text without "[json.exception.<kind>.N] " and without its
+// "parse error at line L, column C: " (callers report the position themselves).
+std::string json_error_reason(const std::string& what);
+
 }  // namespace alula::config

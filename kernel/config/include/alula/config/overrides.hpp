@@ -11,7 +11,11 @@ namespace alula::config {
 
 // Applies one override "pointer=value" (split at the first '='; a pointer holding '='
 // cannot be overridden). The value is JSON if it parses as JSON, otherwise the text
-// itself as a string (so /solver/method=newton needs no quotes). Missing object members
+// itself as a string (so /solver/method=newton needs no quotes); a value starting with
+// '{', '[' or '"' is meant as JSON, and one that does not parse is a ConfigError with
+// the parse error. Ill-formed UTF-8 anywhere in the text, and nesting that would take
+// the config past kMaxNesting levels (the pointer's containers plus the value's), are
+// ConfigErrors too. Missing object members
 // on the way are created (as objects); in an array a token is an index <= size (== size
 // appends) or "-" (appends). Descending into a number, string, bool or null already in
 // the config, a malformed pointer, an index past the end or a leading zero are

@@ -2,6 +2,7 @@
 add_subdirectory(config)
 
 add_library(alula_kernel STATIC
+  src/crash_report.cpp
   src/log.cpp
   src/plugin/loader.cpp
   src/plugin/registry.cpp

@@ -51,6 +51,21 @@ target_compile_definitions(test_cli PRIVATE
 add_dependencies(test_cli alula alula_all_plugins)
 gtest_discover_tests(test_cli PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
 
+# The command line against hostile and careless input (issue 19): deep, broken or
+# non-UTF-8 values, huge files and meshes, out-of-range options, and plugins that crash
+# the process; each case ends with one clear line, never a bare crash.
+add_executable(test_cli_hostile cli/test_cli_hostile.cpp)
+target_compile_options(test_cli_hostile PRIVATE ${ALULA_WARNINGS})
+target_link_libraries(test_cli_hostile PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(test_cli_hostile PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_cli_hostile PRIVATE
+  ALULA_BIN="$<TARGET_FILE:alula>"
+  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
+  ALULA_HOSTILE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/hostile_plugins"
+  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_cli_hostile alula alula_all_plugins)
+gtest_discover_tests(test_cli_hostile PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+
 # The conformance harness itself, on the example and on test plugins that each break
 # one rule.
 add_executable(test_conformance cli/test_conformance.cpp)

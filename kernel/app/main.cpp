@@ -2,14 +2,42 @@
 //   alula run CONFIG [-o OUTDIR] [--set /pointer=value ...] [--threads N]
 //   alula validate CONFIG [--set ...]
 //   alula plugins | describe TYPE | schema | conformance [PLUGIN.so|TYPE ...]
-// Exit status 0 on success, non-zero otherwise; errors are one line on stderr.
+// Exit status 0 on success, 2 for a usage error, 1 for any other error; errors are one
+// line on stderr (docs/cli.md). A fatal signal names what was running (crash_report.hpp).
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <iostream>
 
 #include "alula/kernel/conformance.hpp"
+#include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/run.hpp"
+#include "alula/kernel/thread_count.hpp"
 #include "alula/version.hpp"
+
+namespace {
+
+// The documented exit status of a usage error (CLI11's own codes are 100-ish and vary
+// by error kind).
+constexpr int kUsageError = 2;
+
+// --threads: a whole number 1..kMaxThreads, said as such (CLI::PositiveNumber printed
+// its range up to DBL_MAX, and a count past what libgomp can start crashed inside it).
+CLI::Validator thread_count_range() {
+  using alula::kernel::kMaxThreads;
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        int n = 0;
+        const char* end = text.data() + text.size();
+        const auto [p, ec] = std::from_chars(text.data(), end, n);
+        if (ec == std::errc() && p == end && n >= 1 && n <= kMaxThreads) return {};
+        return "expected a whole number of threads from 1 to " +
+               std::to_string(kMaxThreads) + ", got '" + text + "'";
+      },
+      "1.." + std::to_string(kMaxThreads));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace alula::kernel;
@@ -27,9 +55,10 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", outdir, "output directory (default out/<config stem>)");
   run->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
       ->take_all();
-  run->add_option("--threads", ro.threads,
-                  "assembly threads (default: OMP_NUM_THREADS, else automatic: docs/cli.md)")
-      ->check(CLI::PositiveNumber);
+  run->add_option(
+         "--threads", ro.threads,
+         "assembly threads (default: OMP_NUM_THREADS, else automatic: docs/cli.md)")
+      ->check(thread_count_range());
 
   auto* validate = app.add_subcommand("validate", "validate a config without running it");
   validate->add_option("config", ro.config, "config file (JSON)")->required();
@@ -64,14 +93,20 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // Prints help or the version on stdout (status 0), an error and the hint on stderr.
+    return app.exit(e) == 0 ? 0 : kUsageError;
   }
   if (!set_log_level(level)) {
     std::cerr << "alula: unknown --log-level '" << level
               << "' (expected trace, debug, info, warn, error or off)\n";
-    return 2;
+    return kUsageError;
   }
   ro.output_dir = outdir;
+  // A conformance child dies of its signal unannounced: its parent reports it.
+  if (!*conformance_child) install_crash_handler();
+  if (*run) set_crash_activity("while running the analysis");
+  if (*validate) set_crash_activity("while validating the config");
+  if (*plugins) set_crash_activity("while listing the plugins");
   if (*run) return command_run(ro);
   if (*validate) return command_validate(ro);
   if (*plugins) return command_plugins();
@@ -79,5 +114,5 @@ int main(int argc, char** argv) {
   if (*schema) return command_schema();
   if (*conformance) return command_conformance(targets, conformance_params);
   if (*conformance_child) return run_conformance_child(child);
-  return 2;
+  return kUsageError;
 }

@@ -11,6 +11,7 @@
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/conformance.hpp"
+#include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/output.hpp"
@@ -42,6 +43,8 @@ int guarded(Fn&& fn) {
     log().error("{}", e.what());
   } catch (const KernelError& e) {
     log().error("{}", e.what());
+  } catch (const std::bad_alloc& e) {
+    log().error("{}", out_of_memory_message(e));
   } catch (const std::exception& e) {
     log().error("{}", e.what());
   }
@@ -102,6 +105,10 @@ int command_run(const RunOptions& o) {
       finish("ok");
       log().info("{} analysis finished; output in {}", b.analysis.type, dir.string());
       return 0;
+    } catch (const std::bad_alloc& e) {
+      summary["reason"] = out_of_memory_message(e);
+      finish("failed");
+      throw;
     } catch (const std::exception& e) {
       summary["reason"] = e.what();
       finish("failed");

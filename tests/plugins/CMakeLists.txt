@@ -36,3 +36,11 @@ alula_add_plugin(test_abi_minor1 SOURCES abi_minor1.cpp OUTPUT_DIR ${TEST_PLUGIN
 alula_add_plugin(test_linear_aero SOURCES linear_aero.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Mappers that each break one rule of the mapper checks (test_conformance.cpp).
 alula_add_plugin(test_broken_mappers SOURCES broken_mappers.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Hostile plugins that crash the loading process (test_cli_hostile): each in its own
+# directory under hostile_plugins/, never on the search path of the other tests (a
+# `plugins` listing there would die of them).
+set(HOSTILE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/hostile_plugins)
+alula_add_plugin(test_hostile_data_entry SOURCES hostile_data_entry.cpp
+  OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/data_entry)
+alula_add_plugin(test_hostile_abort_on_load SOURCES hostile_abort_on_load.cpp
+  OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/abort_on_load)

@@ -496,3 +496,18 @@ TEST(Progress, QuietForShortRunsAndFormats) {
   EXPECT_EQ(p.line(0.123456, 956, 1.0),
             "alula: t = 0.1235 / 1 (12.3%), 956 steps, 9.6e2 steps/s, ETA 7 s");
 }
+
+// Issue 19: a run whose time barely moves had an ETA of 1e300 s, printed through
+// lround as -9223372036854775808 s. Past a year (or not finite) it is "unknown".
+TEST(Progress, EtaBeyondAYearIsUnknown) {
+  Progress p("t", 0.0, 1.0, {nullptr, 0, [] { return 0.0; }});
+  EXPECT_EQ(p.line(1e-300, 10, 10.0),
+            "alula: t = 1e-300 / 1 (0.0%), 10 steps, 1.0e0 steps/s, ETA unknown");
+  // One year of estimate still prints (8766 h = 365.25 days), just beyond it does not.
+  const double year = 365.25 * 86400.0;
+  EXPECT_EQ(p.line(0.5, 10, year),
+            "alula: t = 0.5 / 1 (50.0%), 10 steps, 3.2e-7 steps/s, "
+            "ETA 8766 h 00 min");
+  EXPECT_EQ(p.line(0.5, 10, 1.01 * year),
+            "alula: t = 0.5 / 1 (50.0%), 10 steps, 3.1e-7 steps/s, ETA unknown");
+}

@@ -38,6 +38,7 @@
 #include <memory>
 #include <vector>
 
+#include "alula/config/format.hpp"
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/analysis/dynamic_reports.hpp"
 #include "alula/kernel/analysis/error_test.hpp"
@@ -110,8 +111,8 @@ class AlphaSolver {
           if (!cut_step())
             return fail(r,
                         "Newton did not converge with the step cut " +
-                            std::to_string(kMaxHalvings) +
-                            " times (h = " + std::to_string(h) + " s): " + last_failure_,
+                            std::to_string(kMaxHalvings) + " times (h = " +
+                            config::short_number(h) + " s): " + last_failure_,
                         t);
           continue;
         }
@@ -141,7 +142,7 @@ class AlphaSolver {
  private:
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
     r.ok = false;
-    r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;
+    r.reason = "dynamic analysis failed at t = " + config::short_number(t) + ": " + why;
     r.where = where_.is_object() ? where_ : nlohmann::json::object();
     r.where["time"] = t;
     r.statistics = statistics();

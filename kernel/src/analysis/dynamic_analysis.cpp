@@ -28,6 +28,7 @@
 #include <limits>
 #include <vector>
 
+#include "alula/config/format.hpp"
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/analysis/dynamic_reports.hpp"
 #include "alula/kernel/analysis/error_test.hpp"
@@ -135,7 +136,7 @@ class DynamicSolver {
  private:
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
     r.ok = false;
-    r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;
+    r.reason = "dynamic analysis failed at t = " + config::short_number(t) + ": " + why;
     r.where = hook_where_.is_object() ? hook_where_ : nlohmann::json::object();
     r.where["time"] = t;
     if (ida_ != nullptr) r.statistics = statistics();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "alula/config/format.hpp"
 #include "alula/kernel/evaluate.hpp"
 
 namespace alula::kernel {
@@ -23,10 +24,10 @@ double EventSchedule::ask(const Model& m, std::size_t k, const State& s) const {
              &s);
   if (std::isnan(te) || te <= s.t + tol_)
     throw HookError(ALULA_FATAL, inst, "next_event",
-                    "next_event(" + std::to_string(s.t) + ") returned " +
-                        std::to_string(te) +
+                    "next_event(" + config::short_number(s.t) + ") returned " +
+                        config::short_number(te) +
                         ": an event time must lie strictly after t (by more than " +
-                        std::to_string(tol_) + " s, 1e-9 of the run)",
+                        config::short_number(tol_) + " s, 1e-9 of the run)",
                     &s);
   return te;
 }

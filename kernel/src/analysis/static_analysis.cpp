@@ -17,6 +17,7 @@
 #include <limits>
 #include <string>
 
+#include "alula/config/format.hpp"
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
@@ -70,7 +71,7 @@ class StaticSolver {
     try {
       if (s_.linear) return linear(r, t0);
       load_scale(0.0);
-      if (!newton(0.0)) return fail(r, "no equilibrium at lambda = 0", 0.0);
+      if (!newton(0.0)) return fail(r, "no equilibrium: " + last_failure_, 0.0);
       accept(0.0);
       if (s_.path != StaticSettings::Path::Load) return follow_path(r, t0);
       double lambda = 0.0, dl = 1.0 / s_.steps, dl_max = dl;
@@ -130,7 +131,7 @@ class StaticSolver {
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double lambda) {
     r.ok = false;
     r.reason =
-        "static analysis failed at lambda = " + std::to_string(lambda) + ": " + why;
+        "static analysis failed at lambda = " + config::short_number(lambda) + ": " + why;
     r.where = {{"lambda", lambda}, {"load_steps", steps_done_}};
     r.statistics = statistics(0, std::chrono::steady_clock::now());
     r.final_probes = rec_.final_values();
@@ -432,9 +433,18 @@ class StaticSolver {
     roundoff_floor_ =
         16.0 * std::numeric_limits<double>::epsilon() * J_.cwiseAbs().maxCoeff() * L_;
     if (!lu_.factor(J_.data())) {
-      last_failure_ = "singular Jacobian (zero pivot at " +
-                      A_.describe_dof(lu_.singular_column()) +
-                      ": nothing resists that unknown, or the model is at a limit point)";
+      // A zero pivot at a multiplier: its constraint repeats others (the diagnosis of
+      // the dynamic initial conditions); elsewhere: a free unknown or a limit point.
+      const alula_index col = lu_.singular_column();
+      const bool multiplier =
+          col >= 0 && dofs_.kind[static_cast<std::size_t>(col)] == DofKind::Multiplier;
+      last_failure_ = "singular Jacobian (zero pivot at " + A_.describe_dof(col) +
+                      (multiplier ? ": redundant constraints, the constraint equations "
+                                    "are not independent (two supports of the same "
+                                    "unknowns?)"
+                                  : ": nothing resists that unknown, or the model is at "
+                                    "a limit point") +
+                      ")";
       have_factor_ = false;
       return false;
     }

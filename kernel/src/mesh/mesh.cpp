@@ -3,17 +3,64 @@
 // model.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
+
+#include <unistd.h>
 
 #include "../model/readers.hpp"
 #include "alula/config/format.hpp"
 #include "alula/config/names.hpp"
+#include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/sections.hpp"
 #include "mesh_generators.hpp"
 
 using nlohmann::json;
 
 namespace alula::kernel::detail {
+
+// ---------------------------------------------------------------- memory estimate
+
+namespace {
+
+// What a mesh costs to validate, measured (issue 19: max RSS of `alula validate` on
+// configs/shells/thin_cantilever_8x1.json at nx = ny = 100, 200, 300, shell4 on every
+// quad): 11.4 KiB per element beyond its nodes, linear to 0.1%; the same mesh with no
+// elements on it (200x200 to 400x400): 433 B per node. Rounded up: an estimate that
+// refuses a mesh a little early is safe, one that lets it grow into swap is not. A
+// line's segments count as elements (beams are made along them).
+constexpr double kBytesPerElement = 11700.0;
+constexpr double kBytesPerNode = 450.0;
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0) return std::numeric_limits<double>::infinity();
+  return static_cast<double>(pages) * static_cast<double>(page);
+}
+
+std::string gib(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return buf;
+}
+
+}  // namespace
+
+void check_mesh_memory(double nodes, double elements, const config::Where& mesh) {
+  const double estimate = nodes * kBytesPerNode + elements * kBytesPerElement;
+  const double limit = physical_memory_bytes();
+  if (estimate <= limit) return;
+  char counts[96];
+  std::snprintf(counts, sizeof counts, "a mesh of %.0f nodes and %.0f elements", nodes,
+                elements);
+  mesh.fail(std::string(counts) + " needs an estimated " + gib(estimate) +
+            " to build and validate (" + config::format_number(kBytesPerElement) +
+            " bytes per element, " + config::format_number(kBytesPerNode) +
+            " per node, as measured with shell elements), more than the " + gib(limit) +
+            " of physical memory");
+}
 
 // ---------------------------------------------------------------- MeshReader
 
@@ -55,6 +102,7 @@ std::array<alula_index, 2> MeshReader::divisions(const char* key) const {
     at(key).fail("divisions " + std::to_string(n[0]) + " x " + std::to_string(n[1]) +
                  " give " + config::format_number(nodes) + " nodes; at most " +
                  config::format_number(kMaxNodes) + " per mesh");
+  check_mesh_memory(nodes, static_cast<double>(n[0]) * static_cast<double>(n[1]), where_);
   return n;
 }
 
@@ -69,6 +117,7 @@ alula_index MeshReader::count(const char* key) const {
     w.fail("expected an integer >= 1 for '" + std::string(key) + "' (at most " +
            config::format_number(kMaxNodes) + " nodes per mesh), got " +
            config::format_number(x));
+  check_mesh_memory(x + 1.0, x, where_);
   return static_cast<alula_index>(x);
 }
 
@@ -415,11 +464,13 @@ void read_meshes(const json& root, Model& m) {
               config::describe(object));
     const MeshType& type = find_type(object, at);
     check_keys(type, object, at);
-    Mesh mesh = type.generate(MeshReader(name, object, at, m.constants));
-    mesh.name = name;
-    mesh.type = type.name;
-    mesh.pointer = at.pointer;
-    add_to_model(m, std::move(mesh), at);
+    naming_out_of_memory("while building mesh " + at.pointer, [&] {
+      Mesh mesh = type.generate(MeshReader(name, object, at, m.constants));
+      mesh.name = name;
+      mesh.type = type.name;
+      mesh.pointer = at.pointer;
+      add_to_model(m, std::move(mesh), at);
+    });
   }
 }
 

@@ -75,6 +75,12 @@ class MeshReader {
   const config::Constants& c_;
 };
 
+// Refuses, at the mesh's pointer, a mesh whose estimated memory (nodes and elements
+// times the bytes each takes in validation, measured) exceeds the machine's physical
+// memory: called before the mesh is built, so the refusal comes before the allocation
+// (a 1000 x 1000 mesh needed more than 6 GB and ended in a bare std::bad_alloc).
+void check_mesh_memory(double nodes, double elements, const config::Where& mesh);
+
 struct MeshType {
   const char* name;
   const char* doc;

@@ -702,6 +702,10 @@ Mesh generate_gmsh(const MeshReader& r) {
   MshText text(read_file(path, !given.is_absolute(), r, shown_path), shown_path,
                r.at("file"));
   const Msh msh = read_msh(text);
+  // Before the mesh is built and joins the model (most of the memory); every element of
+  // the file counts (lines and points too: an upper bound).
+  check_mesh_memory(static_cast<double>(msh.node_tags.size()),
+                    static_cast<double>(msh.elements.size()), r.where());
   Mesh mesh = assemble(text, msh, r.name());
   for (std::size_t k = 0; k < mesh.n_nodes(); ++k) {
     // File coordinates are in the frame of the axes, then scaled and moved.

@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "alula/config/format.hpp"
+
 namespace alula::kernel {
 
 alula_eval InstanceEvalInput::eval(double t, double lambda, int analysis,
@@ -54,8 +56,8 @@ void check_hook(const Instance& inst, alula_status s, const alula_message& msg,
   if (s == ALULA_OK) return;
   std::string when;
   if (at != nullptr)
-    when = " (t = " + std::to_string(at->t) + ", lambda = " + std::to_string(at->lambda) +
-           ")";
+    when = " (t = " + config::short_number(at->t) +
+           ", lambda = " + config::short_number(at->lambda) + ")";
   throw HookError(s, inst, hook,
                   std::string(hook) + " returned " +
                       (s == ALULA_RECOVERABLE ? "recoverable" : "fatal") + when + ": " +

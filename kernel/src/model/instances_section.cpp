@@ -6,6 +6,7 @@
 #include "alula/config/format.hpp"
 #include "alula/config/names.hpp"
 #include "alula/kernel/builder.hpp"
+#include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/error.hpp"
 #include "builder_parts.hpp"
 
@@ -79,8 +80,12 @@ Instance& create_validated(Model& m, const TypeEntry& entry,
   alula_message msg{};
   void* self = nullptr;
   alula_instance_info info{};
-  const alula_status s =
-      d.vtable->create(&inst->host, values, n_values, &self, &info, &msg);
+  alula_status s = ALULA_OK;
+  {
+    const CrashActivity creating("in create of instance '" + label + "' (type " + d.name +
+                                 ", plugin " + entry.plugin->path + ")");
+    s = d.vtable->create(&inst->host, values, n_values, &self, &info, &msg);
+  }
   if (s != ALULA_OK || self == nullptr) {
     fail(m.file, ptr,
          std::string(kind_name(d.kind)) + " '" + inst->label + "' of type " + d.name +
@@ -122,8 +127,11 @@ void read_instances(const json& root, Model& m, const Registry& registry) {
     if (j.is_null()) continue;
     const std::string sp = std::string("/") + sec.name;
     if (!j.is_array()) fail(m.file, sp, "expected an array of objects with a \"type\"");
-    for (std::size_t i = 0; i < j.size(); ++i)
-      create_instance(m, registry, j[i], sp + "/" + std::to_string(i), sec, i);
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string ptr = sp + "/" + std::to_string(i);
+      naming_out_of_memory("while creating the instances of " + ptr,
+                           [&] { create_instance(m, registry, j[i], ptr, sec, i); });
+    }
   }
 }
 

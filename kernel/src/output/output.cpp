@@ -33,7 +33,9 @@ void write_summary(const fs::path& dir, const nlohmann::json& summary) {
   {
     std::ofstream o(tmp);
     if (!o) throw KernelError("cannot write " + tmp.string());
-    o << summary.dump(2) << "\n";
+    // Invalid UTF-8 (a config file name is bytes) becomes U+FFFD instead of throwing
+    // type_error.316 after the run and leaving an empty summary.json.tmp.
+    o << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   }
   std::error_code ec;
   fs::rename(tmp, dir / "summary.json", ec);

@@ -36,6 +36,16 @@ std::string duration(double s) {
   return buf;
 }
 
+// A year: an estimate beyond it says only that the run will not finish (a step far
+// below the span's last bit gave 1e300 s, which overflowed lround to
+// -9223372036854775808 s).
+constexpr double kLongestEta = 365.25 * 86400.0;
+
+std::string eta(double seconds) {
+  if (!std::isfinite(seconds) || seconds > kLongestEta) return "ETA unknown";
+  return "ETA " + duration(seconds);
+}
+
 }  // namespace
 
 Progress::Progress(std::string what, double start, double end)
@@ -70,8 +80,7 @@ std::string Progress::line(double value, long steps, double elapsed, bool final)
   if (final) s += " in " + duration(elapsed);
   s += ", " + scientific(elapsed > 0.0 ? static_cast<double>(steps) / elapsed : 0.0) +
        " steps/s";
-  if (!final)
-    s += frac > 0.0 ? ", ETA " + duration(elapsed * (1.0 - frac) / frac) : ", ETA ?";
+  if (!final) s += frac > 0.0 ? ", " + eta(elapsed * (1.0 - frac) / frac) : ", ETA ?";
   return s;
 }
 

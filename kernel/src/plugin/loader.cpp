@@ -9,6 +9,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/version.hpp"
@@ -178,6 +179,9 @@ const LoadedPlugin& Loader::load(const fs::path& file) {
     if (p->path == path) return *p;
   if (!fs::exists(path)) throw PluginError("plugin file " + path + " does not exist");
 
+  // dlopen runs the plugin's static constructors, the entry point is its code and the
+  // manifest its memory: a crash in any of them is reported naming the file.
+  CrashActivity loading("while loading plugin " + path);
   dlerror();
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
   if (h == nullptr) {
@@ -189,6 +193,7 @@ const LoadedPlugin& Loader::load(const fs::path& file) {
     throw PluginError("plugin " + path + ": not an Alula plugin (no exported symbol '" +
                       ALULA_ENTRY_POINT_NAME + "')");
   }
+  set_crash_activity("while reading the manifest of plugin " + path);
   auto entry = reinterpret_cast<alula_entry_point>(sym);
   const alula_manifest* m = entry();
   if (m == nullptr)

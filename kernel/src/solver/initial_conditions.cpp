@@ -9,6 +9,10 @@
 #include "alula/kernel/solver/initial_conditions.hpp"
 
 #include <cmath>
+#include <string>
+
+#include "alula/config/format.hpp"
+#include "alula/kernel/error.hpp"
 
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/solver/assembler.hpp"
@@ -87,6 +91,52 @@ void project(const Model& m, State& s, int level, double tolerance, int max_iter
                     ")");
 }
 
+// Beyond this magnitude a value of the initial state is an overflow in disguise: no
+// quantity in SI units comes near it (the physical range spans about 1e-35 .. 1e61),
+// and IDA's error norm squares value / tolerance (atol down to 1e-15 and below), which
+// overflows past ~1e154 and stalls the first step at h = 0 ("tstop = 3 is behind
+// current t = 0"). 1e100 keeps that norm finite for any tolerance above 1e-50.
+constexpr double kLargestInitialValue = 1e100;
+
+bool overflowed(double x) {
+  return !(std::abs(x) <= kLargestInitialValue);
+}
+
+// The first value of the state that is not finite or beyond kLargestInitialValue,
+// named ("acceleration x of node 'mass' is 2.5e+306"), or "" if there is none.
+std::string first_overflow(const Model& m, const State& s) {
+  const auto value = [](double x) { return config::short_number(x); };
+  static const char* const axis[] = {"x", "y", "z"};
+  for (std::size_t k = 0; k < s.nodes.size(); ++k) {
+    const alula_node_state& n = s.nodes[k];
+    const struct {
+      const char* name;
+      const double* v;
+      int count;
+    } fields[] = {{"position", n.x, 3},     {"orientation matrix", n.R, 9},
+                  {"velocity", n.v, 3},     {"angular velocity", n.w, 3},
+                  {"acceleration", n.a, 3}, {"angular acceleration", n.w_dot, 3}};
+    for (const auto& f : fields)
+      for (int c = 0; c < f.count; ++c)
+        if (overflowed(f.v[c]))
+          return std::string(f.name) + " " +
+                 (f.count == 3 ? axis[c] : "entry " + std::to_string(c)) + " of node '" +
+                 m.nodes[k].label + "' is " + value(f.v[c]);
+  }
+  for (const auto& inst : m.instances) {
+    const auto ni = static_cast<std::size_t>(inst->info.n_internal);
+    for (std::size_t j = 0; j < ni; ++j) {
+      if (overflowed(s.q_of(*inst)[j]))
+        return "internal unknown " + std::to_string(j) + " of " + inst->describe() +
+               " is " + value(s.q_of(*inst)[j]);
+      if (overflowed(s.q_dot_of(*inst)[j]))
+        return "the rate of internal unknown " + std::to_string(j) + " of " +
+               inst->describe() + " is " + value(s.q_dot_of(*inst)[j]);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 InitialConditionReport consistent_initial_conditions(const Model& m, State& s,
@@ -125,6 +175,12 @@ InitialConditionReport consistent_initial_conditions(const Model& m, State& s,
     apply_acceleration_increment(d, m, dz.data(), s);
     ++rep.iterations;
   }
+  // Checked here, where the unknown can be named: IDA would only stall at h = 0.
+  if (const std::string bad = first_overflow(m, s); !bad.empty())
+    throw KernelError("initial conditions: the initial state overflows: " + bad +
+                      " (not finite or beyond " +
+                      config::short_number(kLargestInitialValue) +
+                      "; check the magnitudes and units of the inputs)");
   log().debug(
       "initial conditions: |g| {:.3e} -> {:.3e}, |dg/dt| {:.3e} -> {:.3e}, "
       "acceleration residual {:.3e}, {} iterations",

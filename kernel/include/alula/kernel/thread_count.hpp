@@ -27,6 +27,11 @@ struct ThreadCount {
 // machine.
 constexpr long kSmallModelWork = 20000;
 
+// The largest --threads accepted. Far above the cores of any machine this kernel runs
+// on (a team larger than the cores only waits), far below where starting threads fails
+// (libgomp crashed at 100000).
+constexpr int kMaxThreads = 1024;
+
 // Decides, and applies with omp_set_num_threads. requested <= 0: not given.
 ThreadCount choose_thread_count(int requested, const Model& m);
 

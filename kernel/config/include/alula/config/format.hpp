@@ -15,6 +15,11 @@ std::string quote(std::string_view text, std::size_t max_bytes = 80);
 // Shortest decimal text that reads back as the same double ("inf", "-inf", "nan").
 std::string format_number(double value);
 
+// Six significant digits, the shortest form (printf %.6g): "1e-22", "0.5", "2.12346".
+// For times, load factors and steps in messages, where std::to_string's six decimals
+// print 1e-22 as 0.000000.
+std::string short_number(double value);
+
 // A short description of a JSON value for "got ..." in messages, e.g. "a string 'abc'",
 // "an array of 2 elements", "null", "the number 3.5".
 std::string describe(const nlohmann::json& value);

@@ -188,9 +188,12 @@ TEST(HostileCli, NonUtf8ConfigFileNameStillWritesTheSummary) {
 
 // ------------------------------------------------------------ size and memory
 
-// /dev/zero was read forever (the timeout turns a regression into a failure).
+// /dev/zero was read forever. The timeout and a 2 GB address-space limit turn a
+// regression into a quick failure instead of a machine out of memory (the capped read
+// needs 64 MiB).
 TEST(HostileCli, ConfigReadStopsAtTheSizeCap) {
-  const RunResult r = alula::test::run_alula("validate /dev/zero", "timeout 20");
+  const RunResult r =
+      alula::test::run_alula("validate /dev/zero", "ulimit -v 2000000; timeout 20");
   expect_one_error(r, {"/dev/zero:/: cannot read the file: it is larger than 64 MiB, the "
                        "limit for a config file"});
 }
@@ -234,7 +237,9 @@ TEST(HostileCli, MeshBeyondThePhysicalMemoryIsRefusedBeforeAllocating) {
   if (physical_memory_bytes() >= estimate) GTEST_SKIP() << "a machine with > 100 GiB";
   const fs::path config = write("huge_mesh.json", shell_mesh_config(3000));
   const auto t0 = std::chrono::steady_clock::now();
-  const RunResult r = run_cli("validate " + config.string());
+  // 4 GB of address space: a regression fails with bad_alloc instead of taking the
+  // machine's memory (the refusal needs ~ 150 MB).
+  const RunResult r = run_cli("validate " + config.string(), "ulimit -v 4000000;");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   expect_one_error(

@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
   if (*run) set_crash_activity("while running the analysis");
   if (*validate) set_crash_activity("while validating the config");
   if (*plugins) set_crash_activity("while listing the plugins");
+  if (*describe) set_crash_activity("while describing type " + type);
+  if (*schema) set_crash_activity("while writing the schema");
+  if (*conformance) set_crash_activity("while running the conformance checks");
   if (*run) return command_run(ro);
   if (*validate) return command_validate(ro);
   if (*plugins) return command_plugins();

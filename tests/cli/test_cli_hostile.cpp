@@ -368,3 +368,22 @@ TEST(HostileCli, CrashingPluginsAreNamedByRunValidateAndPlugins) {
                        h);
   }
 }
+
+// A crash in a plugin's create hook names the instance, its type and the plugin.
+TEST(HostileCli, CrashInCreateNamesTheInstance) {
+  const std::string dir = std::string(ALULA_HOSTILE_PLUGIN_DIR) + "/crash_in_create";
+  const std::string file =
+      fs::canonical(dir + "/libalula_test_hostile_crash_in_create.so").string();
+  const Hostile h{dir, file, SIGSEGV,
+                  "(signal 11, Segmentation fault) in create of instance 'w' (type "
+                  "crash_in_create, plugin " +
+                      file + ")"};
+  const fs::path config =
+      write("crash_in_create.json", R"({"alula": 1, "plugins": [")" + file + R"("],
+  "nodes": [{"label": "a", "position": [0, 0, 0]}],
+  "contributions": [{"type": "crash_in_create", "label": "w", "node": "a"}],
+  "analysis": {"type": "check"}})");
+  const auto out = scratch() / "create_out";
+  expect_crash_named(run_cli("run " + config.string() + " -o " + out.string()), h);
+  expect_crash_named(run_cli("validate " + config.string()), h);
+}

@@ -44,3 +44,5 @@ alula_add_plugin(test_hostile_data_entry SOURCES hostile_data_entry.cpp
   OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/data_entry)
 alula_add_plugin(test_hostile_abort_on_load SOURCES hostile_abort_on_load.cpp
   OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/abort_on_load)
+alula_add_plugin(test_hostile_crash_in_create SOURCES hostile_crash_in_create.cpp
+  OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/crash_in_create)

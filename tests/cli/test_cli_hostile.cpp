@@ -133,6 +133,15 @@ TEST(HostileCli, ThreadsOutOfRangeIsAUsageError) {
   }
 }
 
+// OMP_NUM_THREADS=100000 crashed inside libgomp like --threads 100000: the same bound.
+TEST(HostileCli, OmpNumThreadsBeyondTheBoundIsAnError) {
+  const auto out = scratch() / "omp_out";
+  const RunResult r =
+      run_cli("run " + tour() + " -o " + out.string(), "OMP_NUM_THREADS=100000");
+  expect_one_error(r, {"OMP_NUM_THREADS=100000 asks for 100000 threads; at most 1024"});
+  EXPECT_EQ(alula::test::read_summary(out)["status"], "failed");
+}
+
 // Usage errors exited with CLI11's codes 105-114; the documented status is 2.
 TEST(HostileCli, UsageErrorsExitTwo) {
   expect_usage_error(run_cli(""), "A subcommand is required");

@@ -80,6 +80,23 @@ std::string tour() {
   return config_path("examples/tour.json");
 }
 
+// AddressSanitizer reserves terabytes of address space: a build with it (the tests and
+// `alula` share the flags) cannot run under `ulimit -v`.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+#define SKIP_UNDER_ADDRESS_SANITIZER() \
+  if (kAddressSanitizer) GTEST_SKIP() << "ulimit -v cannot hold an ASan build"
+
 }  // namespace
 
 // ------------------------------------------------------------ --set values
@@ -201,6 +218,7 @@ TEST(HostileCli, NonUtf8ConfigFileNameStillWritesTheSummary) {
 // regression into a quick failure instead of a machine out of memory (the capped read
 // needs 64 MiB).
 TEST(HostileCli, ConfigReadStopsAtTheSizeCap) {
+  SKIP_UNDER_ADDRESS_SANITIZER();
   const RunResult r =
       alula::test::run_alula("validate /dev/zero", "ulimit -v 2000000; timeout 20");
   expect_one_error(r, {"/dev/zero:/: cannot read the file: it is larger than 64 MiB, the "
@@ -241,6 +259,7 @@ std::string gib(double bytes) {
 // std::bad_alloc. The estimate refuses a mesh beyond the physical memory before any of
 // it is allocated: 3000 x 3000 (9e6 quads, under the 1e7-node cap) would need ~100 GiB.
 TEST(HostileCli, MeshBeyondThePhysicalMemoryIsRefusedBeforeAllocating) {
+  SKIP_UNDER_ADDRESS_SANITIZER();
   // 9006001 nodes x 450 B + 9e6 elements x 11700 B (the measured costs, mesh.cpp).
   const double estimate = 9006001.0 * 450.0 + 9e6 * 11700.0;
   if (physical_memory_bytes() >= estimate) GTEST_SKIP() << "a machine with > 100 GiB";
@@ -265,6 +284,7 @@ TEST(HostileCli, MeshBeyondThePhysicalMemoryIsRefusedBeforeAllocating) {
 // needs ~ 480 MB to validate, measured, and the process starts in ~ 100 MB): the
 // message says what was being built instead of "std::bad_alloc".
 TEST(HostileCli, OutOfMemorySaysWhatWasBeingBuilt) {
+  SKIP_UNDER_ADDRESS_SANITIZER();
   const fs::path config = write("oom_mesh.json", shell_mesh_config(200));
   const RunResult r = run_cli("validate " + config.string(), "ulimit -v 250000;");
   expect_one_error(r, {"out of memory while creating the instances of /contributions/0"});

@@ -12,6 +12,7 @@
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/conformance.hpp"
+#include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
@@ -44,6 +45,8 @@ int guarded(Fn&& fn) {
     log().error("{}", e.what());
   } catch (const KernelError& e) {
     log().error("{}", e.what());
+  } catch (const std::bad_alloc& e) {
+    log().error("{}", out_of_memory_message(e));
   } catch (const std::exception& e) {
     log().error("{}", e.what());
   }
@@ -219,6 +222,10 @@ int command_run(const RunOptions& given) {
       finish("ok");
       log().info("{} analysis finished; output in {}", b.analysis.type, dir.string());
       return 0;
+    } catch (const std::bad_alloc& e) {
+      summary["reason"] = out_of_memory_message(e);
+      finish("failed");
+      throw;
     } catch (const std::exception& e) {
       return failed(e.what());
     }

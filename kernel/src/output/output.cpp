@@ -78,7 +78,11 @@ void prepare_output_directory(const fs::path& dir) {
 }
 
 void write_summary(const fs::path& dir, const nlohmann::json& summary) {
-  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  // Invalid UTF-8 (a config file name is bytes) becomes U+FFFD instead of throwing
+  // type_error.316 after the run and leaving an empty summary.json.tmp.
+  write_file_atomically(
+      dir / "summary.json",
+      summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 ProbeWriter::ProbeWriter(const fs::path& file, const std::string& abscissa,

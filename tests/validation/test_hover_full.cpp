@@ -9,7 +9,9 @@
 //   its converged state is the average over the cycles after the start (the third on):
 //   the test asserts that average settled (cycles 3..10 against 3..8 within 1%) and the
 //   seed's thrust shape on the phase average of cycles 3..10, with the interface power
-//   and the whole wing's energy balance.
+//   and the whole wing's energy balance. Measured: 0.2757 N over cycles 3..10, +0.21%
+//   from 3..8; second harmonic 0.199 N, maxima at t f = 0.205; energy 2.47%; 7 halved
+//   steps of 11,811.
 // - The rigid wing's cycle-mean thrust against the discretisation: halving the
 //   aerodynamic step, refining the lattice once, doubling the kept wake (cycles; the
 //   core radius a fixed length growing with the vortex's age by the configs' nu_wake),

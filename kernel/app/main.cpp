@@ -122,7 +122,8 @@ int main(int argc, char** argv) {
   if (*run) {
     ro.resume = resume_dir;
     if (resume_dir.empty() == ro.config.empty()) {
-      std::cerr << "alula run: give a CONFIG, or --resume OUTDIR (not both)\n";
+      std::cerr << "config is required (or --resume OUTDIR instead, not both)\n"
+                   "Run with --help for more information.\n";
       return kUsageError;
     }
     return command_run(ro);

@@ -103,7 +103,7 @@ TEST(Reliability, SigtermStopsAfterAStepWithEveryRowAndTheStatus) {
   const fs::path dir = scratch("term");
   const auto r = run_alula(
       "run " + pendulum_signalled_at(dir, SIGTERM).string() + " -o " + dir.string(),
-      std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
+      std::string("ALULA_TEST_SIGNAL_AT=1 ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
   EXPECT_NE(r.err.find("interrupted by SIGTERM"), std::string::npos) << r.err;
   const auto s = summary(dir);
@@ -128,7 +128,7 @@ TEST(Reliability, SigkillLeavesEveryRowWholeAndARunningSummary) {
   const fs::path dir = scratch("kill");
   const auto r = run_alula(
       "run " + pendulum_signalled_at(dir, SIGKILL).string() + " -o " + dir.string(),
-      std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
+      std::string("ALULA_TEST_SIGNAL_AT=1 ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   EXPECT_TRUE(r.signalled || r.exit_code == 128 + SIGKILL) << r.exit_code;
   EXPECT_EQ(summary(dir)["status"], "running");
   const auto rows = whole_rows(dir / "probes.csv");

@@ -190,3 +190,25 @@ TEST(Reliability, ARerunRemovesTheFilesOfTheEarlierRunOnly) {
   EXPECT_EQ(read(dir / "notes.txt"), "mine\n");
   EXPECT_EQ(summary(dir)["status"], "ok");
 }
+
+// A residual that turns NaN at 3.3e-7 s was reported "(t = 0.000000, lambda =
+// 1.000000)": the time in significant digits names when.
+TEST(Reliability, ANonFiniteResidualSaysWhenInSignificantDigits) {
+  const fs::path dir = scratch("nan");
+  std::ifstream in(config("mechanisms/pendulum.json"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["contributions"].push_back(
+      {{"type", "nan_after"}, {"label", "nan"}, {"node", "pivot"}, {"t_nan", 3.3e-7}});
+  j["output"]["vtu"] = false;
+  std::ofstream(dir / "nan.json") << j.dump();
+  const auto r = run_alula("run " + (dir / "nan.json").string() + " -o " + dir.string(),
+                           std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
+  EXPECT_EQ(r.exit_code, 1);
+  const auto at = r.err.find("residual is not finite (t = ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("0.000000"), std::string::npos) << r.err;
+  // The time the residual was evaluated at, at or after t_nan (IDA's step there).
+  const double t = std::stod(r.err.substr(at + 28));
+  EXPECT_GE(t, 3.3e-7) << r.err;
+  EXPECT_LT(t, 1e-3) << r.err;
+}

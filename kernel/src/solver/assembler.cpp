@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 
+#include "alula/config/format.hpp"
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/solver/quaternion.hpp"
 
@@ -411,8 +412,8 @@ void Assembler::block_residual(Block& b, const State& s, const EvalContext& ctx)
              "residual", &s);
   if (!b.f.allFinite())
     throw HookError(ALULA_FATAL, *b.inst, "residual",
-                    "residual is not finite (t = " + std::to_string(s.t) +
-                        ", lambda = " + std::to_string(s.lambda) + ")",
+                    "residual is not finite (t = " + config::short_number(s.t) +
+                        ", lambda = " + config::short_number(s.lambda) + ")",
                     &s);
   transform_rows(b, ctx, false);
 }

@@ -39,79 +39,40 @@ foreach(_t ${_test_executables})
   add_dependencies(${_t} alula_all_plugins)
 endforeach()
 
-# Command-line tests: run the `alula` binary as a user does.
-add_executable(test_cli cli/test_cli.cpp)
-target_compile_options(test_cli PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_cli PRIVATE
-  ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
-  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli alula alula_all_plugins)
-gtest_discover_tests(test_cli PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+# Command-line tests: each runs the `alula` binary as a user does (tests/support/
+# run_alula.hpp), with the test plugins and the source tree known to it.
+#   alula_cli_test(NAME SOURCE LABELS labels... [DEFINITIONS defs...])
+function(alula_cli_test name source)
+  cmake_parse_arguments(ARG "" "" "LABELS;DEFINITIONS" ${ARGN})
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE ${ALULA_WARNINGS})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    ALULA_BIN="$<TARGET_FILE:alula>"
+    ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
+    ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ${ARG_DEFINITIONS})
+  add_dependencies(${name} alula alula_all_plugins)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ${ALULA_TEST_ENV}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
 
-# Run-time faults: full disk, signals, the watchdog, the output volume, reruns.
-add_executable(test_cli_reliability cli/test_cli_reliability.cpp)
-target_compile_options(test_cli_reliability PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_cli_reliability PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_include_directories(test_cli_reliability PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_cli_reliability PRIVATE
-  ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
-  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli_reliability alula alula_all_plugins)
-gtest_discover_tests(test_cli_reliability PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
-
+alula_cli_test(test_cli cli/test_cli.cpp LABELS unit)
+# Run-time faults: full disk, signals, the watchdogs, the output volume, reruns.
+alula_cli_test(test_cli_reliability cli/test_cli_reliability.cpp LABELS unit)
 # Checkpoints and resume through `alula run` (SIGTERM, SIGKILL, the restarted run).
-add_executable(test_checkpoints cli/test_checkpoints.cpp)
-target_compile_options(test_checkpoints PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_checkpoints PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_include_directories(test_checkpoints PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_checkpoints PRIVATE
-  ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
-  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_checkpoints alula alula_all_plugins)
-gtest_discover_tests(test_checkpoints PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
-
+alula_cli_test(test_checkpoints cli/test_checkpoints.cpp LABELS unit)
 # The soak test: memory and open files over 1e5 steps (labels soak and full: not in CI).
-add_executable(test_soak cli/test_soak.cpp)
-target_compile_options(test_soak PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_soak PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(test_soak PRIVATE
-  ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_soak alula alula_all_plugins)
-gtest_discover_tests(test_soak PROPERTIES LABELS "soak;full" ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
-
+alula_cli_test(test_soak cli/test_soak.cpp LABELS soak full)
 # The command line against hostile and careless input (issue 19): deep, broken or
 # non-UTF-8 values, huge files and meshes, out-of-range options, and plugins that crash
 # the process; each case ends with one clear line, never a bare crash.
-add_executable(test_cli_hostile cli/test_cli_hostile.cpp)
-target_compile_options(test_cli_hostile PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_cli_hostile PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_include_directories(test_cli_hostile PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_cli_hostile PRIVATE
-  ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
-  ALULA_HOSTILE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/hostile_plugins"
-  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_cli_hostile alula alula_all_plugins)
-gtest_discover_tests(test_cli_hostile PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
-
+alula_cli_test(test_cli_hostile cli/test_cli_hostile.cpp LABELS unit
+  DEFINITIONS ALULA_HOSTILE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/hostile_plugins")
 # The conformance harness itself, on the example and on test plugins that each break
 # one rule.
-add_executable(test_conformance cli/test_conformance.cpp)
-target_compile_options(test_conformance PRIVATE ${ALULA_WARNINGS})
-target_link_libraries(test_conformance PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-target_include_directories(test_conformance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(test_conformance PRIVATE
-  ALULA_BIN="$<TARGET_FILE:alula>"
-  ALULA_TEST_PLUGIN_DIR="${ALULA_TEST_PLUGIN_DIR}"
-  ALULA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_conformance alula alula_all_plugins)
-gtest_discover_tests(test_conformance PROPERTIES LABELS unit ${ALULA_TEST_ENV} DISCOVERY_TIMEOUT 60)
+alula_cli_test(test_conformance cli/test_conformance.cpp LABELS unit)
 
 # Conformance: the same harness third parties run, on every in-tree plugin (one test
 # each; the test_* plugins break rules on purpose and are exercised above).

@@ -56,8 +56,9 @@ int main(int argc, char** argv) {
   run->add_option("--set", ro.overrides, "override a value: /json/pointer=value")
       ->take_all();
   run->add_option("--checkpoint-every", ro.checkpoint_every,
-                  "write a checkpoint every X of simulated time (or Nsteps steps): "
-                  "resume with --resume OUTDIR (docs/output.md)");
+                  "write a checkpoint every X of simulated time, or of the load "
+                  "parameter's travel in statics (or Nsteps steps): resume with --resume "
+                  "OUTDIR (docs/output.md)");
   run->add_flag("--restart-at-checkpoints", ro.restart_at_checkpoints,
                 "restart the integrator at each checkpoint as a resumed run does (to "
                 "compare the two exactly)");

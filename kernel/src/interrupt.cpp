@@ -31,10 +31,6 @@ int interrupt_signal() {
   return static_cast<int>(g_signal);
 }
 
-void request_interrupt(int sig) {
-  g_signal = sig;
-}
-
 const char* signal_name(int sig) {
   switch (sig) {
     case SIGINT:

@@ -10,6 +10,7 @@
 #include "alula/config/overrides.hpp"
 #include "alula/config/source.hpp"
 #include "alula/kernel/analysis.hpp"
+#include "alula/kernel/analysis/static_settings.hpp"
 #include "alula/kernel/builder.hpp"
 #include "alula/kernel/conformance.hpp"
 #include "alula/kernel/crash_report.hpp"
@@ -74,7 +75,8 @@ CheckpointPolicy parse_checkpoint_every(const std::string& text, bool restart) {
                       "0.05, or a step count, e.g. 200steps");
   if (unit == "steps") {
     if (v != std::floor(v) || v > 1e15)
-      throw KernelError("--checkpoint-every '" + text + "': a step count is a whole number");
+      throw KernelError("--checkpoint-every '" + text +
+                        "': a step count is a whole number");
     p.every_steps = static_cast<long long>(v);
   } else {
     p.every = v;
@@ -89,7 +91,8 @@ namespace {
 RunOptions resumed_options(const RunOptions& o) {
   const fs::path summary = o.resume / "summary.json";
   std::ifstream in(summary);
-  if (!in) throw KernelError("cannot resume " + o.resume.string() + ": no summary.json there");
+  if (!in)
+    throw KernelError("cannot resume " + o.resume.string() + ": no summary.json there");
   const json s = json::parse(in, nullptr, false);
   if (!s.is_object() || !s.contains("config_file") || !s["config_file"].is_string())
     throw KernelError("cannot resume " + o.resume.string() + ": " + summary.string() +
@@ -188,11 +191,19 @@ int command_run(const RunOptions& given) {
       BuiltModel b = build_model(src, registry);
       b.control.checkpoints = policy;
       b.control.config_hash = summary["config_hash"];
-      if (policy.on() && b.analysis.type != "dynamic")
-        throw KernelError("--checkpoint-every: checkpoints are written by dynamic analyses "
-                          "(this config's is " + b.analysis.type + ")");
+      if (policy.on() && b.analysis.type != "dynamic" && b.analysis.type != "static")
+        throw KernelError(
+            "--checkpoint-every: checkpoints are written by dynamic and static "
+            "analyses (this config's is " +
+            b.analysis.type + ")");
+      if (policy.on() && b.analysis.type == "static" &&
+          b.analysis.get<StaticSettings>().linear)
+        throw KernelError(
+            "--checkpoint-every: a linear static analysis is one solve, "
+            "with nothing to continue from");
       if (resuming)
-        b.control.resume = read_checkpoint(dir, b.control.config_hash, checkpoint_kind(b));
+        b.control.resume =
+            read_checkpoint(dir, b.control.config_hash, checkpoint_kind(b));
       const ThreadCount threads = choose_thread_count(o.threads, *b.model);
       summary["threads"] = threads.threads;
       summary["threads_source"] = threads.source;
@@ -205,8 +216,9 @@ int command_run(const RunOptions& given) {
       if (!r.details.is_null()) summary[b.analysis.type] = r.details;
       if (r.interrupted != 0) {
         if (policy.on())
-          log().error("{}; continue with: alula run --resume {} (from its last checkpoint)",
-                      r.reason, dir.string());
+          log().error(
+              "{}; continue with: alula run --resume {} (from its last checkpoint)",
+              r.reason, dir.string());
         else
           log().error("{}; the outputs in {} hold every row up to it", r.reason,
                       dir.string());

@@ -21,6 +21,8 @@
 #include "run_alula.hpp"
 
 namespace fs = std::filesystem;
+using alula::test::read_summary;
+using alula::test::read_text;
 using alula::test::run_alula;
 using alula::test::RunResult;
 using nlohmann::json;
@@ -28,11 +30,7 @@ using nlohmann::json;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("alula_checkpoints_" + std::to_string(getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return alula::test::fresh_dir("checkpoints", name);
 }
 
 json load(const std::string& rel) {
@@ -57,18 +55,6 @@ fs::path with_signal(json j, const std::string& node, double time, int sig,
 RunResult run_cli(const std::string& args, bool signal = false) {
   return run_alula(args, std::string(signal ? "ALULA_TEST_SIGNAL_AT=1 " : "") +
                              "ALULA_PLUGIN_PATH=" + ALULA_TEST_PLUGIN_DIR);
-}
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-json summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  return json::parse(in);
 }
 
 std::vector<std::vector<double>> rows(const fs::path& dir) {
@@ -134,23 +120,23 @@ Comparison interrupt_and_resume(const json& base, const std::string& node,
                           true);
   if (sig == SIGKILL) {
     EXPECT_TRUE(r1.signalled || r1.exit_code == 128 + SIGKILL) << r1.err;
-    EXPECT_EQ(summary(c.resumed)["status"], "running");
+    EXPECT_EQ(read_summary(c.resumed)["status"], "running");
   } else {
     EXPECT_EQ(r1.exit_code, 128 + sig) << r1.err;
-    EXPECT_EQ(summary(c.resumed)["status"], "interrupted");
+    EXPECT_EQ(read_summary(c.resumed)["status"], "interrupted");
     EXPECT_NE(r1.err.find("alula run --resume " + c.resumed.string()), std::string::npos)
         << r1.err;
   }
   const std::size_t cut_rows = rows(c.resumed).size();
   const auto r2 = run_cli("run --resume " + c.resumed.string());
   EXPECT_EQ(r2.exit_code, 0) << r2.err;
-  EXPECT_NE(r2.err.find("resumed at t = "), std::string::npos) << r2.err;
-  EXPECT_EQ(summary(c.resumed)["status"], "ok");
-  const std::string a = read(c.resumed / "probes.csv"),
-                    b = read(c.reference / "probes.csv");
+  EXPECT_NE(r2.err.find("resumed at "), std::string::npos) << r2.err;
+  EXPECT_EQ(read_summary(c.resumed)["status"], "ok");
+  const std::string a = read_text(c.resumed / "probes.csv"),
+                    b = read_text(c.reference / "probes.csv");
   const auto ra = rows(c.resumed), rb = rows(c.reference);
-  std::printf("  stopped at t = %.5f with %zu rows; resumed: %zu rows, reference %zu\n",
-              when, cut_rows, ra.size(), rb.size());
+  std::printf("  stopped at %.5f with %zu rows; resumed: %zu rows, reference %zu\n", when,
+              cut_rows, ra.size(), rb.size());
   EXPECT_LT(cut_rows, rb.size());
   EXPECT_TRUE(a == b) << "probes.csv differs: largest relative difference "
                       << largest_difference(ra, rb);
@@ -212,8 +198,8 @@ TEST(Checkpoints, IdaResumedAfterSigtermIsTheRestartedRun) {
 TEST(Checkpoints, GeneralizedAlphaResumedAfterSigtermIsTheRestartedRun) {
   json base = load("flap_plate/case4_5hz_16x6.json");
   base["analysis"]["t_end"] = 0.1;
-  interrupt_and_resume(base, "plate.0.0", "40steps", random_time(0.045, 0.095, 3), SIGTERM,
-                       "alpha_plate");
+  interrupt_and_resume(base, "plate.0.0", "40steps", random_time(0.045, 0.095, 3),
+                       SIGTERM, "alpha_plate");
 }
 
 // The strongly coupled wing in hover (generalized-alpha, free-wake uvlm through
@@ -232,8 +218,48 @@ TEST(Checkpoints, CoupledWingResumedAfterSigtermHasItsWakeBack) {
   const Comparison c = interrupt_and_resume(
       base, "hinge", "0.0125", random_time(0.015, 0.045, 11), SIGTERM, "coupled_wing");
   // Every aerodynamic step's wake rows, as the output shows them, came back.
-  const json s = summary(c.resumed);
+  const json s = read_summary(c.resumed);
   EXPECT_GT(s["probes"]["wake_rows"].get<double>(), 1.0);
+}
+
+// Statics: path following by arc length on the hinged cylindrical roof (Sze 3.3, 6 x 30
+// shells with EAS internal unknowns, past its limit point), checkpoints every 0.2 of the
+// load parameter's travel, stopped by SIGTERM; resumed, it is the restarted run to the
+// digit. Resumed once without the restart option, it reaches the plain run's final
+// state: only the factorisation differs (a new one at the resume), so the two agree to
+// the Newton tolerance (increment_tolerance 1e-9 of the model size), asserted at 1e-8
+// for the round-off that the path's 20-odd further steps carry.
+TEST(Checkpoints, ArcLengthPathResumedAfterSigtermReachesTheSameState) {
+  const json base = load("sze2004/sze33_6x30.json");
+  const Comparison c = interrupt_and_resume(base, "ring.0.30", "0.2",
+                                            random_time(0.3, 0.8, 5), SIGTERM, "arc");
+  EXPECT_GE(read_summary(c.resumed)["statistics"]["checkpoints"].get<int>(), 1);
+  const fs::path dir = c.reference.parent_path();
+  const fs::path cfg = dir / "config.json";
+  ASSERT_EQ(run_cli("run " + cfg.string() + " -o " + (dir / "plain").string()).exit_code,
+            0);
+  const fs::path once = dir / "resumed_once";
+  const auto k = run_cli(
+      "run " + cfg.string() + " -o " + once.string() + " --checkpoint-every 0.2", true);
+  EXPECT_EQ(k.exit_code, 128 + SIGTERM) << k.err;
+  ASSERT_EQ(run_cli("run --resume " + once.string()).exit_code, 0);
+  const auto a = rows(once), b = rows(dir / "plain");
+  ASSERT_FALSE(a.empty());
+  ASSERT_EQ(a.size(), b.size());
+  const double d = largest_difference({a.back()}, {b.back()});
+  std::printf("  final state, resumed once - plain: %.3g\n", d);
+  RecordProperty("arc_final_resumed_vs_plain", std::to_string(d));
+  EXPECT_LE(d, 1e-8);
+}
+
+// Statics in load control (Sze 3.2, the cantilever strip rolled up by an end moment, 8 x
+// 1, 40 load steps), checkpoints every 5 steps, killed outright by SIGKILL: resumed from
+// the last checkpoint, the restarted run to the digit.
+TEST(Checkpoints, LoadPathResumedAfterSigkillIsTheRestartedRun) {
+  json base = load("sze2004/sze32_8x1.json");
+  base["analysis"]["log_iterations"] = false;
+  interrupt_and_resume(base, "strip.8.0", "5steps", random_time(0.3, 0.9, 23), SIGKILL,
+                       "load_path");
 }
 
 TEST(Checkpoints, ResumeRefusesWhatItCannotContinue) {
@@ -261,7 +287,7 @@ TEST(Checkpoints, ResumeRefusesWhatItCannotContinue) {
                     " --checkpoint-every 1")
                 .exit_code,
             0);
-  json j = json::parse(read(copy));
+  json j = json::parse(read_text(copy));
   j["constants"]["m"] = 2.0;
   std::ofstream(copy) << j.dump();
   r = run_cli("run --resume " + (dir / "changed").string());

@@ -15,38 +15,21 @@
 #include "run_alula.hpp"
 
 namespace fs = std::filesystem;
+using alula::test::config_path;
+using alula::test::read_summary;
+using alula::test::read_text;
 using alula::test::run_alula;
 
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("alula_reliability_" + std::to_string(getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string config(const std::string& rel) {
-  return std::string(ALULA_SOURCE_DIR) + "/configs/" + rel;
-}
-
-nlohmann::json summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  return nlohmann::json::parse(in);
-}
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return alula::test::fresh_dir("reliability", name);
 }
 
 // probes.csv as rows of fields; expects every line whole (ending in '\n', as many
 // fields as the header).
 std::vector<std::vector<std::string>> whole_rows(const fs::path& f) {
-  const std::string text = read(f);
+  const std::string text = read_text(f);
   EXPECT_FALSE(text.empty()) << f;
   EXPECT_EQ(text.back(), '\n') << "the last row of " << f << " is cut";
   std::vector<std::vector<std::string>> rows;
@@ -67,7 +50,7 @@ std::vector<std::vector<std::string>> whole_rows(const fs::path& f) {
 // first accepted step past 40.5 ms: rows t = 0 .. 40 ms have been computed then, fewer
 // than the old writer's 64-row buffer, which left them all unwritten on a kill.
 fs::path pendulum_signalled_at(const fs::path& dir, int sig) {
-  std::ifstream in(config("mechanisms/pendulum.json"));
+  std::ifstream in(config_path("mechanisms/pendulum.json"));
   nlohmann::json j = nlohmann::json::parse(in);
   j["contributions"].push_back({{"type", "signal_at"},
                                 {"label", "stop"},
@@ -87,12 +70,12 @@ constexpr int kRowsBeforeTheSignal = 41;  // t = 0, 1, ..., 40 ms
 TEST(Reliability, AFullDiskFailsTheRunWithTheReason) {
   const fs::path dir = scratch("full");
   fs::create_symlink("/dev/full", dir / "probes.csv");
-  const auto r = run_alula("run " + config("mechanisms/driven_spin_up.json") + " -o " +
-                           dir.string());
+  const auto r = run_alula("run " + config_path("mechanisms/driven_spin_up.json") +
+                           " -o " + dir.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("probes.csv: No space left on device"), std::string::npos)
       << r.err;
-  const auto s = summary(dir);
+  const auto s = read_summary(dir);
   EXPECT_EQ(s["status"], "failed");
   EXPECT_NE(s["reason"].get<std::string>().find("No space left"), std::string::npos);
 }
@@ -106,7 +89,7 @@ TEST(Reliability, SigtermStopsAfterAStepWithEveryRowAndTheStatus) {
       std::string("ALULA_TEST_SIGNAL_AT=1 ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   EXPECT_EQ(r.exit_code, 128 + SIGTERM) << r.err;
   EXPECT_NE(r.err.find("interrupted by SIGTERM"), std::string::npos) << r.err;
-  const auto s = summary(dir);
+  const auto s = read_summary(dir);
   EXPECT_EQ(s["status"], "interrupted");
   const auto rows = whole_rows(dir / "probes.csv");
   // Every row up to the step it stopped after, none beyond: rows 1 ms apart from
@@ -130,7 +113,7 @@ TEST(Reliability, SigkillLeavesEveryRowWholeAndARunningSummary) {
       "run " + pendulum_signalled_at(dir, SIGKILL).string() + " -o " + dir.string(),
       std::string("ALULA_TEST_SIGNAL_AT=1 ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR);
   EXPECT_TRUE(r.signalled || r.exit_code == 128 + SIGKILL) << r.exit_code;
-  EXPECT_EQ(summary(dir)["status"], "running");
+  EXPECT_EQ(read_summary(dir)["status"], "running");
   const auto rows = whole_rows(dir / "probes.csv");
   EXPECT_GE(rows.size(), 1u + kRowsBeforeTheSignal);
   for (std::size_t k = 1; k < rows.size(); ++k)
@@ -142,19 +125,50 @@ TEST(Reliability, SigkillLeavesEveryRowWholeAndARunningSummary) {
 // a failure of this test (exit 124) instead of a hung CI.
 TEST(Reliability, AStepBelowTheResolutionOfTimeFailsTheRun) {
   const fs::path dir = scratch("stall");
-  const auto r = run_alula("run " + config("mechanisms/driven_spin_up.json") + " -o " +
-                               dir.string() + " --set '/constraints/1/angle=sqrt(0.5-t)'",
-                           "timeout 60");
+  const auto r =
+      run_alula("run " + config_path("mechanisms/driven_spin_up.json") + " -o " +
+                    dir.string() + " --set '/constraints/1/angle=sqrt(0.5-t)'",
+                "timeout 60");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("below the resolution of t"), std::string::npos) << r.err;
-  EXPECT_EQ(summary(dir)["status"], "failed");
+  EXPECT_EQ(read_summary(dir)["status"], "failed");
+}
+
+// Item 4, statics: a load that the structure cannot pass (test_give_way fails every
+// evaluation beyond lambda = 0.5123: load control closes in on it with ever shorter
+// steps, each converging) ended only when the increment reached zero and then repeated
+// the same point for ever. The watchdog ends it with the reason, in well under a second
+// (the timeout is the hang's guard: a planted removal of the check ran into it).
+TEST(Reliability, AStaticPathThatStopsMovingFailsTheRun) {
+  const fs::path dir = scratch("static_stall");
+  std::ifstream in(config_path("sze2004/sze32_8x1.json"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["contributions"].push_back({{"type", "give_way"},
+                                {"label", "limit"},
+                                {"node", "strip.8.0"},
+                                {"limit", 0.5123}});
+  j["analysis"]["log_iterations"] = false;
+  j["output"]["vtu"] = false;
+  const fs::path cfg = dir / "give_way.json";
+  std::ofstream(cfg) << j.dump(2);
+  const auto r = run_alula(
+      "run " + cfg.string() + " -o " + (dir / "out").string(),
+      std::string("ALULA_PLUGIN_PATH=") + ALULA_TEST_PLUGIN_DIR + " timeout 60");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("the load path stopped moving"), std::string::npos) << r.err;
+  const auto s = read_summary(dir / "out");
+  EXPECT_EQ(s["status"], "failed");
+  // It stopped just short of the load it could not pass.
+  const double at = s["where"]["lambda"].get<double>();
+  EXPECT_LT(at, 0.5123);
+  EXPECT_GT(at, 0.5123 - 1e-6);
 }
 
 // Defect 4: an output interval of 1e-12 s wrote 680 MB a minute, 1e-20 hung with no
 // rows: refused at validation, naming the pointer and the row count.
 TEST(Reliability, AnOutputIntervalThatWouldFloodTheDiskIsRefused) {
   for (const char* interval : {"1e-12", "1e-20"}) {
-    const auto r = run_alula("validate " + config("mechanisms/driven_spin_up.json") +
+    const auto r = run_alula("validate " + config_path("mechanisms/driven_spin_up.json") +
                              " --set /output/interval=" + interval);
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("/output/interval"), std::string::npos) << r.err;
@@ -162,7 +176,7 @@ TEST(Reliability, AnOutputIntervalThatWouldFloodTheDiskIsRefused) {
         << r.err;
   }
   // A fine but sane interval passes (1e-5 s over driven_spin_up's t_end: 2e5 rows).
-  EXPECT_EQ(run_alula("validate " + config("mechanisms/driven_spin_up.json") +
+  EXPECT_EQ(run_alula("validate " + config_path("mechanisms/driven_spin_up.json") +
                       " --set /output/interval=1e-5")
                 .exit_code,
             0);
@@ -172,7 +186,7 @@ TEST(Reliability, AnOutputIntervalThatWouldFloodTheDiskIsRefused) {
 // probes and summary. A file the user put there stays.
 TEST(Reliability, ARerunRemovesTheFilesOfTheEarlierRunOnly) {
   const fs::path dir = scratch("rerun");
-  const std::string cfg = config("mechanisms/pendulum.json");
+  const std::string cfg = config_path("mechanisms/pendulum.json");
   ASSERT_EQ(run_alula("run " + cfg + " -o " + dir.string() + " --set /output/vtu=true")
                 .exit_code,
             0);
@@ -187,15 +201,15 @@ TEST(Reliability, ARerunRemovesTheFilesOfTheEarlierRunOnly) {
     const std::string ext = e.path().extension();
     EXPECT_TRUE(ext != ".vtu" && ext != ".pvd") << "stale " << e.path();
   }
-  EXPECT_EQ(read(dir / "notes.txt"), "mine\n");
-  EXPECT_EQ(summary(dir)["status"], "ok");
+  EXPECT_EQ(read_text(dir / "notes.txt"), "mine\n");
+  EXPECT_EQ(read_summary(dir)["status"], "ok");
 }
 
 // A residual that turns NaN at 3.3e-7 s was reported "(t = 0.000000, lambda =
 // 1.000000)": the time in significant digits names when.
 TEST(Reliability, ANonFiniteResidualSaysWhenInSignificantDigits) {
   const fs::path dir = scratch("nan");
-  std::ifstream in(config("mechanisms/pendulum.json"));
+  std::ifstream in(config_path("mechanisms/pendulum.json"));
   nlohmann::json j = nlohmann::json::parse(in);
   j["contributions"].push_back(
       {{"type", "nan_after"}, {"label", "nan"}, {"node", "pivot"}, {"t_nan", 3.3e-7}});

@@ -17,6 +17,8 @@ alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_
 alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Raises a signal at a given time (test_cli_reliability: what a killed run keeps).
 alula_add_plugin(test_signal_at SOURCES signal_at.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Fails recoverably beyond a load parameter: the static watchdog (test_cli_reliability).
+alula_add_plugin(test_give_way SOURCES give_way.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Reports the OpenMP team size its hook sees (test_parallel_assembly: a serial pass is
 # serial for the plugins' own regions too).

@@ -1,6 +1,7 @@
 // Test plugin: sends its own process a signal at the first accepted step that reaches
-// a given time, so a test kills or interrupts a run at a known point (issue 19: what a
-// run keeps when it is killed or interrupted). Adds nothing to the equations.
+// a given time (or load parameter, in statics), so a test kills or interrupts a run at a
+// known point (issue 19: what a run keeps when it is killed or interrupted). Adds nothing
+// to the equations.
 #include <alula/sdk.hpp>
 #include <csignal>
 #include <cstdlib>
@@ -11,12 +12,13 @@ class SignalAt {
  public:
   static constexpr const char* doc =
       "Raises a signal (9 SIGKILL, 15 SIGTERM, 2 SIGINT) at the first accepted step with "
-      "t >= time, in a process whose environment has ALULA_TEST_SIGNAL_AT; no force "
+      "t >= time (lambda >= time in statics), in a process whose environment has "
+      "ALULA_TEST_SIGNAL_AT; no force "
       "(tests only).";
   static constexpr const char* example = R"({"node": "n0", "time": 1e9, "signal": 15})";
   static void declare(alula::ParamSpec& p) {
     p.node("node", "any node (the instance needs one)");
-    p.real("time", "s", "the step at or after which the signal is raised");
+    p.real("time", "s", "the step at or after which the signal is raised (t, or lambda)");
     p.integer("signal", "the signal number").defaults(15.0).min(1.0).max(64.0);
   }
   SignalAt(const alula::Params& p, const alula::Host&)
@@ -37,7 +39,8 @@ class SignalAt {
   }
   void load(std::span<const std::byte> b) { raised_ = b[0] != std::byte{0}; }
   void commit(const alula::Eval& e) {
-    if (!raised_ && armed_ && e.t >= time_) {
+    const double x = e.analysis == ALULA_ANALYSIS_STATIC ? e.lambda : e.t;
+    if (!raised_ && armed_ && x >= time_) {
       raised_ = true;
       std::raise(signal_);
     }

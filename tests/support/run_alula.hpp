@@ -48,6 +48,23 @@ inline RunResult run_alula(const std::string& args, const std::string& env = "")
   return r;
 }
 
+// An empty directory for one test's outputs: TMPDIR/alula_<suite>_<pid>/<name>, removed
+// first if an earlier run of the test left it.
+inline std::filesystem::path fresh_dir(const std::string& suite,
+                                       const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("alula_" + suite + "_" + std::to_string(getpid())) / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// A whole file as text (empty if it cannot be read).
+inline std::string read_text(const std::filesystem::path& f) {
+  std::ifstream i(f);
+  return std::string(std::istreambuf_iterator<char>(i), {});
+}
+
 inline nlohmann::json read_summary(const std::filesystem::path& dir) {
   std::ifstream i(dir / "summary.json");
   return nlohmann::json::parse(i);

@@ -83,7 +83,8 @@ class AlphaSolver {
         dir_(dir),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
-        refresh_outputs_(rows_need_a_residual(m_)) {}
+        refresh_outputs_(rows_need_a_residual(m_)),
+        checkpoints_(b.control.checkpoints, events_.tolerance()) {}
 
   AnalysisResult run() {
     AnalysisResult r;
@@ -104,7 +105,7 @@ class AlphaSolver {
         refresh(state_, y_.data(), yp_.data());
         rec_.write(state_, 0.0);
       }
-      next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+      checkpoints_.start(t, steps_);
       while (t < s_.t_end - events_.tolerance()) {
         if (steps_ >= s_.max_steps)
           return fail(
@@ -212,7 +213,7 @@ class AlphaSolver {
             {"last_step", last_h_},
             {"unknowns", A_.n()},
             {"nonzeros", A_.nnz()},
-            {"checkpoints", checkpoints_}};
+            {"checkpoints", checkpoints_.count()}};
   }
 
   void initial_conditions() {
@@ -510,10 +511,7 @@ class AlphaSolver {
   // step count) that ends on an aerodynamic event when the model has events (the wake
   // then stands at the step's end).
   bool checkpoint_due(double t, bool at_event) const {
-    const CheckpointPolicy& p = b_.control.checkpoints;
-    if (!p.on() || (!events_.empty() && !at_event)) return false;
-    if (t >= next_checkpoint_ - events_.tolerance()) return true;
-    return p.every_steps > 0 && steps_ - steps_at_checkpoint_ >= p.every_steps;
+    return (events_.empty() || at_event) && checkpoints_.due(t, steps_);
   }
 
   // The whole state after the step to t, in the order resume() reads it: the outputs
@@ -530,21 +528,19 @@ class AlphaSolver {
     d.put(h_);
     d.put(last_h_);
     d.put(last_output_);
-    for (long long v : {static_cast<long long>(halvings_),
-                        static_cast<long long>(good_steps_), static_cast<long long>(its_before_),
-                        static_cast<long long>(kept_backoff_),
-                        static_cast<long long>(keep_again_at_), static_cast<long long>(steps_),
-                        static_cast<long long>(newton_iterations_),
-                        static_cast<long long>(convergence_failures_),
-                        static_cast<long long>(halvings_total_),
-                        static_cast<long long>(factorisations_),
-                        static_cast<long long>(recoverable_failures_)})
+    for (long long v :
+         {static_cast<long long>(halvings_), static_cast<long long>(good_steps_),
+          static_cast<long long>(its_before_), static_cast<long long>(kept_backoff_),
+          static_cast<long long>(keep_again_at_), static_cast<long long>(steps_),
+          static_cast<long long>(newton_iterations_),
+          static_cast<long long>(convergence_failures_),
+          static_cast<long long>(halvings_total_),
+          static_cast<long long>(factorisations_),
+          static_cast<long long>(recoverable_failures_)})
       d.put(v);
     d.put(ic_.dump());
     write_checkpoint(dir_, b_.control.config_hash, "dynamic/generalized_alpha", d);
-    ++checkpoints_;
-    steps_at_checkpoint_ = steps_;
-    next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+    checkpoints_.written(t, steps_);
     if (b_.control.checkpoints.restart) restart_solver();
   }
 
@@ -565,7 +561,8 @@ class AlphaSolver {
     for (auto* v : {&y_, &yp_, &y_prev_, &yp_prev_, &w_}) {
       std::vector<double> x = d.get_doubles();
       if (x.size() != v->size())
-        throw KernelError("checkpoint " + d.source + ": its unknowns are not the model's");
+        throw KernelError("checkpoint " + d.source +
+                          ": its unknowns are not the model's");
       *v = std::move(x);
     }
     h_ = d.get_double();
@@ -583,7 +580,6 @@ class AlphaSolver {
     factorisations_ = static_cast<long>(d.get_long());
     recoverable_failures_ = static_cast<long>(d.get_long());
     ic_ = nlohmann::json::parse(d.get_string());
-    steps_at_checkpoint_ = steps_;
     load_dynamic(dofs_, m_, t, y_.data(), yp_.data(), state_);
     state_.t = t;
     log().info("resumed at t = {:.9g} ({} steps) from {}", t, steps_, d.source);
@@ -635,9 +631,8 @@ class AlphaSolver {
   long steps_ = 0, newton_iterations_ = 0, convergence_failures_ = 0, halvings_total_ = 0,
        factorisations_ = 0, recoverable_failures_ = 0;
   double rcond_min_ = 1.0, rcond_max_ = -1.0;
-  double next_checkpoint_ = 0.0;
+  CheckpointSchedule checkpoints_;
   bool at_event_ = false;  // the last accepted step ended on an aerodynamic event
-  long steps_at_checkpoint_ = 0, checkpoints_ = 0;
   State state_, iterate_;
   std::string last_failure_;
   nlohmann::json where_;

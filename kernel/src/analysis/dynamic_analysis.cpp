@@ -62,7 +62,8 @@ class DynamicSolver {
         dir_(dir),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
-        refresh_outputs_(rows_need_a_residual(m_)) {}
+        refresh_outputs_(rows_need_a_residual(m_)),
+        checkpoints_(b.control.checkpoints, events_.tolerance()) {}
 
   ~DynamicSolver() {
     if (ida_ != nullptr) IDAFree(&ida_);
@@ -97,7 +98,7 @@ class DynamicSolver {
         refresh(state_, NV_DATA_S(y_), NV_DATA_S(yp_));
         rec_.write(state_, 0.0);
       }
-      next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+      checkpoints_.start(t, steps);
       const long max_steps = s_.max_steps;
       while (t < t_end) {
         if (steps >= max_steps)
@@ -231,7 +232,7 @@ class DynamicSolver {
             {"last_step", h},
             {"unknowns", A_.n()},
             {"nonzeros", A_.nnz()},
-            {"checkpoints", checkpoints_}};
+            {"checkpoints", checkpoints_.count()}};
   }
 
   // Which kind of unknown had the largest weighted local error estimate of the step
@@ -413,10 +414,7 @@ class DynamicSolver {
   // step count), one that ends on an aerodynamic event when the model has events (the
   // wake then stands at the step's end).
   bool checkpoint_due(double t, long steps, bool at_event) const {
-    const CheckpointPolicy& p = b_.control.checkpoints;
-    if (!p.on() || (!events_.empty() && !at_event)) return false;
-    if (t >= next_checkpoint_ - events_.tolerance()) return true;
-    return p.every_steps > 0 && steps - steps_at_checkpoint_ >= p.every_steps;
+    return (events_.empty() || at_event) && checkpoints_.due(t, steps);
   }
 
   // The whole state after the step to t, in the order resume() reads it: the outputs
@@ -438,9 +436,7 @@ class DynamicSolver {
     d.put(static_cast<long long>(steps));
     d.put(ic_.dump());
     write_checkpoint(dir_, b_.control.config_hash, "dynamic/ida", d);
-    ++checkpoints_;
-    steps_at_checkpoint_ = steps;
-    next_checkpoint_ = next_checkpoint_after(b_.control.checkpoints, t, events_.tolerance());
+    checkpoints_.written(t, steps);
     if (b_.control.checkpoints.restart) {
       destroy_integrator();
       create_integrator(t, restart_step(h));
@@ -470,7 +466,6 @@ class DynamicSolver {
     const double h = d.get_double();
     steps = static_cast<long>(d.get_long());
     ic_ = nlohmann::json::parse(d.get_string());
-    steps_at_checkpoint_ = steps;
     destroy_integrator();
     create_integrator(t, restart_step(h));
     load_dynamic(dofs_, m_, t, NV_DATA_S(y_), NV_DATA_S(yp_), state_);
@@ -622,8 +617,7 @@ class DynamicSolver {
   const bool refresh_outputs_;  // an aerodynamic model is present
   std::vector<double> scratch_;
   double armed_stop_ = std::numeric_limits<double>::quiet_NaN();
-  double next_checkpoint_ = 0.0;
-  long steps_at_checkpoint_ = 0, checkpoints_ = 0;
+  CheckpointSchedule checkpoints_;
   std::array<long, 6> counters_before_{};  // of integrators before a restart
   long netf_at_event_ = -1, netf_after_events_ = 0;
   SUNContext sun_ = nullptr;

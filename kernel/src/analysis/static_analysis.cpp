@@ -12,13 +12,15 @@
 //   |dtheta|_inf <= increment_tolerance, multipliers |dl_k| <= tol (|l_k| + F_scale),
 //   internal unknowns |dq_k| <= tol (|q_k| + scale_k).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "alula/config/format.hpp"
 #include "alula/kernel/analysis.hpp"
+#include "alula/kernel/checkpoint.hpp"
+#include "alula/kernel/error.hpp"
 #include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
@@ -45,16 +47,14 @@ class StaticSolver {
         m_(*b.model),
         dofs_(DofMap::build(m_, Layout::Static)),
         A_(m_, dofs_),
-        lu_(A_.n(), A_.col_ptr(), A_.row_idx(),
-            settings.linear_solver == LinearSolverChoice::Condensed
-                ? private_unknowns(m_, dofs_)
-                : std::vector<std::vector<alula_index>>{},
-            linear_solver_options(settings.linear_solver)),
         F_(A_.n()),
         J_(A_.nnz()),
         dF_(A_.n()),
         rec_(dir, b, "lambda", 0.0, 1.0),
-        s_(settings) {
+        s_(settings),
+        dir_(dir),
+        checkpoints_(b.control.checkpoints, 1e-12) {
+    make_lu();
     if (s_.path == StaticSettings::Path::Displacement) {
       const auto id = static_cast<std::size_t>(s_.control_node);
       control_dof_ = dofs_.nodes[id].x + s_.control_component;
@@ -67,56 +67,61 @@ class StaticSolver {
 
   AnalysisResult run() {
     AnalysisResult r;
-    const auto t0 = std::chrono::steady_clock::now();
     y_ = m_.reference_state();
     try {
-      if (s_.linear) return linear(r, t0);
-      load_scale(0.0);
-      if (!newton(0.0)) return fail(r, "no equilibrium: " + last_failure_, 0.0);
-      accept(0.0);
-      if (s_.path != StaticSettings::Path::Load) return follow_path(r, t0);
-      double lambda = 0.0, dl = 1.0 / s_.steps, dl_max = dl;
-      int cutbacks = 0;
-      while (lambda < 1.0) {
-        const double target = (lambda + dl >= 1.0 - 1e-12) ? 1.0 : lambda + dl;
+      if (s_.linear) return linear(r);
+      if (b_.control.resume) {
+        resume();
+      } else {
+        load_scale(0.0);
+        if (!newton(0.0)) return fail(r, "no equilibrium: " + last_failure_, 0.0);
+        accept(0.0);
+        dl_ = 1.0 / s_.steps;
+      }
+      checkpoints_.start(travel_, steps_done_);
+      if (s_.path != StaticSettings::Path::Load) return follow_path(r);
+      const double dl_max = 1.0 / s_.steps;
+      while (lambda_ < 1.0) {
+        const double target = (lambda_ + dl_ >= 1.0 - 1e-12) ? 1.0 : lambda_ + dl_;
         const State snap = y_;
         if (s_.predictor && have_factor_) {
           try {
-            predict(lambda, target);
+            predict(lambda_, target);
           } catch (const HookError& e) {
             if (e.status != ALULA_RECOVERABLE) throw;
             y_ = snap;  // no prediction: Newton starts from the last step
           }
         }
         if (newton(target)) {
-          lambda = target;
-          accept(lambda);
+          lambda_ = travel_ = target;
+          accept(lambda_);
           ++steps_done_;
-          rec_.progress(lambda, steps_done_);
-          if (const int sig = interrupt_signal(); sig != 0 && lambda < 1.0)
-            return interrupted(r, sig, lambda);
+          rec_.progress(lambda_, steps_done_);
           if (cutbacks_in_row_ == 0 && last_iterations_ <= 4)
-            dl = std::min(2.0 * dl, dl_max);
+            dl_ = std::min(2.0 * dl_, dl_max);
           cutbacks_in_row_ = 0;
+          if (lambda_ < 1.0 && checkpoints_.due(travel_, steps_done_)) checkpoint();
+          if (const int sig = interrupt_signal(); sig != 0 && lambda_ < 1.0)
+            return interrupted(r, sig, lambda_);
         } else {
           y_ = snap;
           have_factor_ = false;
-          ++cutbacks;
+          ++cutbacks_;
           ++cutbacks_in_row_;
-          dl *= 0.5;
-          if (dl < kStalledIncrement / s_.steps)
-            return fail(r, stopped_moving("load", dl * s_.steps), lambda);
+          dl_ *= 0.5;
+          if (dl_ < kStalledIncrement / s_.steps)
+            return fail(r, stopped_moving("load", dl_ * s_.steps), lambda_);
           log().debug("static: no convergence from lambda {} to {}; cut back to {}",
-                      lambda, target, dl);
+                      lambda_, target, dl_);
           if (cutbacks_in_row_ > s_.max_cutbacks)
             return fail(r,
                         "Newton failed to converge after " +
                             std::to_string(s_.max_cutbacks) +
                             " cut-backs: " + last_failure_,
-                        lambda);
+                        lambda_);
         }
       }
-      r.statistics = statistics(cutbacks, t0);
+      r.statistics = statistics();
       rec_.done();
     } catch (const HookError& e) {
       return fail(r, e, y_.lambda);
@@ -159,7 +164,7 @@ class StaticSolver {
     r.reason =
         "static analysis failed at lambda = " + config::short_number(lambda) + ": " + why;
     r.where = {{"lambda", lambda}, {"load_steps", steps_done_}};
-    r.statistics = statistics(0, std::chrono::steady_clock::now());
+    r.statistics = statistics();
     r.final_probes = rec_.final_values();
     return r;
   }
@@ -167,19 +172,19 @@ class StaticSolver {
   // Linear analysis: the reference is the (unloaded) equilibrium, the response to the
   // full load is one solve with the reference tangent. Rotations take the increment as
   // their rotation vector, positions add it: exactly the linearised solution.
-  AnalysisResult& linear(AnalysisResult& r, std::chrono::steady_clock::time_point t0) {
+  AnalysisResult& linear(AnalysisResult& r) {
     accept(0.0);
     y_.lambda = 1.0;
     A_.residual(y_, ctx(), F_.data());
     if (!factor()) return fail(r, last_failure_, 1.0);
     Eigen::VectorXd d = -F_;
-    lu_.solve(d.data());
+    lu_->solve(d.data());
     if (!d.allFinite()) return fail(r, "non-finite solution of the linear system", 1.0);
     apply_static_increment(dofs_, m_, d.data(), 1.0, y_);
     ++iterations_;
     ++steps_done_;
     accept(1.0);
-    r.statistics = statistics(0, t0);
+    r.statistics = statistics();
     rec_.done();
     r.final_probes = rec_.final_values();
     return r;
@@ -226,7 +231,7 @@ class StaticSolver {
     if (!factor()) return false;
     dF_dlambda(lambda);
     b = -dF_;
-    lu_.solve(b.data());
+    lu_->solve(b.data());
     return b.allFinite();
   }
 
@@ -267,7 +272,7 @@ class StaticSolver {
       const double rn = F_.lpNorm<Eigen::Infinity>();
       if (!tangent(lambda, b)) return false;
       a = -F_;
-      lu_.solve(a.data());
+      lu_->solve(a.data());
       double ddl;
       if (arc) {
         const Eigen::VectorXd u = Dy + a;
@@ -315,34 +320,31 @@ class StaticSolver {
     return false;
   }
 
-  AnalysisResult& follow_path(AnalysisResult& r,
-                              std::chrono::steady_clock::time_point t0) {
+  AnalysisResult& follow_path(AnalysisResult& r) {
     const bool arc = s_.path == StaticSettings::Path::ArcLength;
-    double lambda = 0.0;
-    Eigen::VectorXd Dy;  // the last step's increment (empty before the first)
-    // Initial increment: arc length of the first load step of size 1/steps along the
-    // tangent; displacement control: control_value / steps.
-    double ds = 0.0;
-    if (arc) {
-      Eigen::VectorXd b(A_.n());
-      if (!tangent(0.0, b)) return fail(r, "singular tangent at lambda = 0", 0.0);
-      ds = std::sqrt(wnorm2(b)) / s_.steps;
-    } else {
-      ds = s_.control_value / s_.steps;
+    if (!b_.control.resume) {
+      // Initial increment: arc length of the first load step of size 1/steps along the
+      // tangent; displacement control: control_value / steps.
+      if (arc) {
+        Eigen::VectorXd b(A_.n());
+        if (!tangent(0.0, b)) return fail(r, "singular tangent at lambda = 0", 0.0);
+        ds_ = std::sqrt(wnorm2(b)) / s_.steps;
+      } else {
+        ds_ = s_.control_value / s_.steps;
+      }
+      // Arc length: a bound against runaway growth (default), or a sampling density.
+      ds_max_ = (arc ? s_.max_increment : 1000.0) * std::abs(ds_);
+      ds_first_ = std::abs(ds_);
     }
-    // Arc length: a bound against runaway growth (default), or a sampling density.
-    const double ds_max = (arc ? s_.max_increment : 1000.0) * std::abs(ds);
-    const double ds_first = std::abs(ds);
-    double control_done = 0.0;
-    int cutbacks = 0;
+    double& lambda = lambda_;
     while (steps_done_ < s_.max_steps) {
       const State snap = y_;
       const double lambda0 = lambda;
-      Eigen::VectorXd Dy_try = Dy;
+      Eigen::VectorXd Dy_try = Dy_;
       double dl = 0.0;
       bool ok = false;
       try {
-        ok = path_step(lambda, ds, Dy_try, dl);
+        ok = path_step(lambda, ds_, Dy_try, dl);
       } catch (const HookError& e) {
         if (e.status != ALULA_RECOVERABLE) throw;
         last_failure_ = e.what();
@@ -362,13 +364,14 @@ class StaticSolver {
       if (!ok) {
         y_ = snap;
         lambda = lambda0;
-        ++cutbacks;
+        ++cutbacks_;
         ++cutbacks_in_row_;
-        ds *= 0.5;
+        ds_ *= 0.5;
         log().debug("static {}: step from lambda {} failed ({}); increment halved to {}",
-                    s_.path_name(), lambda0, last_failure_, ds);
-        if (std::abs(ds) < kStalledIncrement * ds_first)
-          return fail(r, stopped_moving(s_.path_name(), std::abs(ds) / ds_first), lambda);
+                    s_.path_name(), lambda0, last_failure_, ds_);
+        if (std::abs(ds_) < kStalledIncrement * ds_first_)
+          return fail(r, stopped_moving(s_.path_name(), std::abs(ds_) / ds_first_),
+                      lambda);
         if (cutbacks_in_row_ > s_.max_cutbacks)
           return fail(r,
                       std::string(s_.path_name()) + " step failed after " +
@@ -377,57 +380,133 @@ class StaticSolver {
                       lambda);
         continue;
       }
-      Dy = Dy_try;
+      Dy_ = Dy_try;
       ++steps_done_;
+      travel_ += std::abs(lambda - lambda0);
       accept(lambda);
       rec_.progress(std::min(lambda, 1.0), steps_done_);
       cutbacks_in_row_ = 0;
       if (arc && lambda >= 1.0) break;
-      if (const int sig = interrupt_signal()) return interrupted(r, sig, lambda);
       if (!arc) {
-        control_done += ds;
-        if (std::abs(control_done) >= std::abs(s_.control_value) * (1.0 - 1e-12)) break;
+        control_done_ += ds_;
+        if (std::abs(control_done_) >= std::abs(s_.control_value) * (1.0 - 1e-12)) break;
         // Last increment lands exactly on control_value.
-        ds = std::copysign(
-            std::min(std::abs(ds), std::abs(s_.control_value - control_done)), ds);
-        continue;
+        ds_ = std::copysign(
+            std::min(std::abs(ds_), std::abs(s_.control_value - control_done_)), ds_);
+      } else {
+        // Adapt the arc length to the Newton effort of this step.
+        const double f = std::sqrt(static_cast<double>(s_.target_iterations) /
+                                   std::max(1, last_iterations_));
+        ds_ = std::min(ds_max_, ds_ * std::clamp(f, 0.5, 2.0));
+        if (ds_ < kStalledIncrement * ds_first_)
+          return fail(r, stopped_moving(s_.path_name(), ds_ / ds_first_), lambda);
       }
-      // Adapt the arc length to the Newton effort of this step.
-      const double f = std::sqrt(static_cast<double>(s_.target_iterations) /
-                                 std::max(1, last_iterations_));
-      ds = std::min(ds_max, ds * std::clamp(f, 0.5, 2.0));
-      if (ds < kStalledIncrement * ds_first)
-        return fail(r, stopped_moving(s_.path_name(), ds / ds_first), lambda);
+      if (checkpoints_.due(travel_, steps_done_)) checkpoint();
+      if (const int sig = interrupt_signal()) return interrupted(r, sig, lambda);
     }
     if (steps_done_ >= s_.max_steps && lambda < 1.0 && arc)
       return fail(r, "max_steps reached before lambda = 1", lambda);
-    r.statistics = statistics(cutbacks, t0);
+    r.statistics = statistics();
     r.statistics["path"] = s_.path_name();
     rec_.done();
     r.final_probes = rec_.final_values();
     return r;
   }
 
-  nlohmann::json statistics(int cutbacks, std::chrono::steady_clock::time_point) const {
+  // ------------------------------------------------------------ checkpoints
+  //
+  // After an accepted step that is due (the load parameter's travel, sum |dlambda|, or
+  // the step count): the outputs (the recorder), the instances' saved states, the
+  // converged state, and where the path stands (lambda, the next increment, the last
+  // step's increment Dy that orients the arc-length predictor, the counters). A resumed
+  // run, and with restart an uninterrupted one, continues with a new factorisation
+  // object and the tangent refactorised at the converged state.
+  void checkpoint() {
+    CheckpointData d;
+    rec_.save(d);
+    save_instance_states(m_, d);
+    save_state(y_, d);
+    for (double v : {lambda_, dl_, ds_, ds_max_, ds_first_, control_done_, travel_,
+                     F_scale_, accepted_residual_})
+      d.put(v);
+    d.put(std::vector<double>(Dy_.data(), Dy_.data() + Dy_.size()));
+    for (long v :
+         {iterations_, steps_done_, cutbacks_, static_cast<long>(last_iterations_),
+          factorisations_before_ + lu_->factorisations(),
+          full_before_ + lu_->full_factorisations(),
+          re_before_ + lu_->refactorisations()})
+      d.put(static_cast<long long>(v));
+    write_checkpoint(dir_, b_.control.config_hash, "static", d);
+    checkpoints_.written(travel_, steps_done_);
+    if (b_.control.checkpoints.restart) restart_solver();
+  }
+
+  // Reads the checkpoint in checkpoint()'s order (the recorder has read its part).
+  void resume() {
+    CheckpointData& d = *b_.control.resume;
+    load_instance_states(m_, d);
+    load_state(m_, d, y_);
+    for (double* v : {&lambda_, &dl_, &ds_, &ds_max_, &ds_first_, &control_done_,
+                      &travel_, &F_scale_, &accepted_residual_})
+      *v = d.get_double();
+    const std::vector<double> Dy = d.get_doubles();
+    if (!Dy.empty() && static_cast<alula_index>(Dy.size()) != A_.n())
+      throw KernelError("checkpoint " + d.source + ": its unknowns are not the model's");
+    Dy_ = Eigen::Map<const Eigen::VectorXd>(Dy.data(),
+                                            static_cast<Eigen::Index>(Dy.size()));
+    iterations_ = static_cast<long>(d.get_long());
+    steps_done_ = static_cast<long>(d.get_long());
+    cutbacks_ = static_cast<long>(d.get_long());
+    last_iterations_ = static_cast<int>(d.get_long());
+    factorisations_before_ = static_cast<long>(d.get_long());
+    full_before_ = static_cast<long>(d.get_long());
+    re_before_ = static_cast<long>(d.get_long());
+    restart_solver();
+    log().info("resumed at lambda = {:.9g} ({} steps) from {}", lambda_, steps_done_,
+               d.source);
+  }
+
+  // A new factorisation object (as a new process has), the tangent factorised at the
+  // converged state for the next predictor.
+  void restart_solver() {
+    factorisations_before_ += lu_->factorisations();
+    full_before_ += lu_->full_factorisations();
+    re_before_ += lu_->refactorisations();
+    make_lu();
+    have_factor_ = false;
+    y_.lambda = lambda_;
+    factor();
+  }
+
+  void make_lu() {
+    lu_ = std::make_unique<CondensedLU>(A_.n(), A_.col_ptr(), A_.row_idx(),
+                                        s_.linear_solver == LinearSolverChoice::Condensed
+                                            ? private_unknowns(m_, dofs_)
+                                            : std::vector<std::vector<alula_index>>{},
+                                        linear_solver_options(s_.linear_solver));
+  }
+
+  nlohmann::json statistics() const {
     return {{"load_steps", steps_done_},
             {"newton_iterations", iterations_},
-            {"cutbacks", cutbacks},
+            {"cutbacks", cutbacks_},
             {"residual_evaluations", A_.stats().residual_evaluations},
             {"parallel_assembly_passes", A_.parallel_passes()},
             {"jacobian_evaluations", A_.stats().jacobian_evaluations},
-            {"factorizations", lu_.factorisations()},
+            {"factorizations", factorisations_before_ + lu_->factorisations()},
             {"linear_solver",
              {{"kind", kLinearSolverNames[static_cast<int>(s_.linear_solver)]},
-              {"condensed_unknowns", lu_.condensed_unknowns()},
-              {"full_factorizations", lu_.full_factorisations()},
-              {"refactorizations", lu_.refactorisations()},
-              {"last_rcond", lu_.rcond()}}},
+              {"condensed_unknowns", lu_->condensed_unknowns()},
+              {"full_factorizations", full_before_ + lu_->full_factorisations()},
+              {"refactorizations", re_before_ + lu_->refactorisations()},
+              {"last_rcond", lu_->rcond()}}},
             // |F|_inf the convergence test accepted at the last converged step, and the
             // load scale F_scale it was measured against (see the top of this file).
             {"final_residual", accepted_residual_},
             {"load_scale", F_scale_},
             {"unknowns", A_.n()},
-            {"nonzeros", A_.nnz()}};
+            {"nonzeros", A_.nnz()},
+            {"checkpoints", checkpoints_.count()}};
   }
 
   static EvalContext ctx() {
@@ -464,10 +543,10 @@ class StaticSolver {
     // check) would otherwise ask for a residual below round-off.
     roundoff_floor_ =
         16.0 * std::numeric_limits<double>::epsilon() * J_.cwiseAbs().maxCoeff() * L_;
-    if (!lu_.factor(J_.data())) {
+    if (!lu_->factor(J_.data())) {
       // A zero pivot at a multiplier: its constraint repeats others (the diagnosis of
       // the dynamic initial conditions); elsewhere: a free unknown or a limit point.
-      const alula_index col = lu_.singular_column();
+      const alula_index col = lu_->singular_column();
       const bool multiplier =
           col >= 0 && dofs_.kind[static_cast<std::size_t>(col)] == DofKind::Multiplier;
       last_failure_ = "singular Jacobian (zero pivot at " + A_.describe_dof(col) +
@@ -488,7 +567,7 @@ class StaticSolver {
   void predict(double lambda, double target) {
     dF_dlambda(lambda);
     Eigen::VectorXd d = -(target - lambda) * dF_;
-    lu_.solve(d.data());
+    lu_->solve(d.data());
     if (d.allFinite()) apply_static_increment(dofs_, m_, d.data(), 1.0, y_);
   }
 
@@ -552,7 +631,7 @@ class StaticSolver {
       const double rn = F_.lpNorm<Eigen::Infinity>();
       if (!factor()) return false;
       d = -F_;
-      lu_.solve(d.data());
+      lu_->solve(d.data());
       if (!d.allFinite()) {
         last_failure_ = "non-finite Newton increment";
         return false;
@@ -590,16 +669,27 @@ class StaticSolver {
   Model& m_;
   DofMap dofs_;
   Assembler A_;
-  CondensedLU lu_;
+  std::unique_ptr<CondensedLU> lu_;
   Eigen::VectorXd F_, J_, dF_;
   Recorder rec_;
   const StaticSettings s_;
+  std::filesystem::path dir_;
+  CheckpointSchedule checkpoints_;
   State y_;  // the iterate: the point being converged, or the last accepted one
   double L_ = 1.0, F_scale_ = 1.0, roundoff_floor_ = 0.0;
   double accepted_residual_ = 0.0;  // |F|_inf at the last convergence
   bool have_factor_ = false;
   alula_index control_dof_ = -1;
-  long iterations_ = 0, steps_done_ = 0;
+  long iterations_ = 0, steps_done_ = 0, cutbacks_ = 0;
+  // Where the path stands (saved in checkpoints): the load parameter, the next load
+  // increment (load control) or path increment ds (arc length: its bound and first
+  // value; displacement control: the control distance done), the last step's increment
+  // and the load parameter's travel sum |dlambda| (the checkpoints' abscissa).
+  double lambda_ = 0.0, dl_ = 0.0, ds_ = 0.0, ds_max_ = 0.0, ds_first_ = 0.0;
+  double control_done_ = 0.0, travel_ = 0.0;
+  Eigen::VectorXd Dy_;  // empty before the first path step
+  // Factorisation counts of the objects before a restart (and of the resumed run).
+  long factorisations_before_ = 0, full_before_ = 0, re_before_ = 0;
   int last_iterations_ = 0, cutbacks_in_row_ = 0;
   std::string last_failure_;
 };

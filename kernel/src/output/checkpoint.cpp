@@ -114,11 +114,41 @@ void load_instance_states(const Model& m, CheckpointData& d) {
   }
 }
 
-double next_checkpoint_after(const CheckpointPolicy& p, double x, double tol) {
-  if (!(p.every > 0.0)) return std::numeric_limits<double>::infinity();
+void save_state(const State& s, CheckpointData& d) {
+  d.put(s.t);
+  d.put(s.lambda);
+  d.put(static_cast<long long>(s.nodes.size()));
+  d.put_raw(s.nodes.data(), s.nodes.size() * sizeof(alula_node_state));
+  d.put(s.q);
+  d.put(s.q_dot);
+}
+
+void load_state(const Model& m, CheckpointData& d, State& s) {
+  s.t = d.get_double();
+  s.lambda = d.get_double();
+  const long long n = d.get_long();
+  if (n != static_cast<long long>(m.nodes.size()))
+    throw KernelError("checkpoint " + d.source + ": its nodes are not the model's");
+  s.nodes.resize(static_cast<std::size_t>(n));
+  d.get_raw(s.nodes.data(), s.nodes.size() * sizeof(alula_node_state));
+  s.q = d.get_doubles();
+  s.q_dot = d.get_doubles();
+  if (s.q.size() != s.q_dot.size() || s.q.size() != m.n_internal_total)
+    throw KernelError("checkpoint " + d.source +
+                      ": its internal unknowns are not the model's");
+}
+
+void CheckpointSchedule::start(double x, long steps) {
+  steps_at_last_ = steps;
+  next_ = std::numeric_limits<double>::infinity();
   // The k-th multiple from an integer k, not a running sum (no drift over a long run).
-  const double k = std::floor((x + tol) / p.every) + 1.0;
-  return k * p.every;
+  if (p_.every > 0.0) next_ = (std::floor((x + tol_) / p_.every) + 1.0) * p_.every;
+}
+
+bool CheckpointSchedule::due(double x, long steps) const {
+  if (!p_.on()) return false;
+  if (x >= next_ - tol_) return true;
+  return p_.every_steps > 0 && steps - steps_at_last_ >= p_.every_steps;
 }
 
 }  // namespace alula::kernel

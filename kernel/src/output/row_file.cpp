@@ -69,20 +69,41 @@ void RowFile::sync() {
   if (::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS) fail(file_, errno);
 }
 
-void write_file_atomically(const fs::path& file, std::string_view text, bool durable) {
-  fs::path tmp = file;
-  tmp += ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(tmp, errno);
-  int err = write_all(fd, text);
-  if (err == 0 && durable && ::fsync(fd) != 0 && errno != EINVAL && errno != EROFS)
-    err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err == 0 && ::rename(tmp.c_str(), file.c_str()) != 0) err = errno;
-  if (err != 0) {
-    ::unlink(tmp.c_str());
-    fail(file, err);
+AtomicFile::AtomicFile(const fs::path& file, bool durable)
+    : file_(file), tmp_(fs::path(file) += ".tmp"), durable_(durable) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail(tmp_, errno);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
   }
+}
+
+void AtomicFile::write(const void* data, std::size_t n) {
+  if (err_ == 0)
+    err_ = write_all(fd_, std::string_view(static_cast<const char*>(data), n));
+}
+
+void AtomicFile::commit() {
+  int err = err_;
+  if (err == 0 && durable_ && ::fsync(fd_) != 0 && errno != EINVAL && errno != EROFS)
+    err = errno;
+  if (::close(fd_) != 0 && err == 0) err = errno;
+  fd_ = -1;
+  if (err == 0 && ::rename(tmp_.c_str(), file_.c_str()) != 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp_.c_str());
+    fail(file_, err);
+  }
+}
+
+void write_file_atomically(const fs::path& file, std::string_view text, bool durable) {
+  AtomicFile f(file, durable);
+  f.write(text);
+  f.commit();
 }
 
 }  // namespace alula::kernel

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <bit>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -14,6 +12,7 @@
 
 #include "alula/kernel/error.hpp"
 #include "alula/kernel/evaluate.hpp"
+#include "alula/kernel/row_file.hpp"
 #include "alula/rotation.hpp"
 
 namespace fs = std::filesystem;
@@ -23,7 +22,6 @@ namespace alula::kernel {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t kIoBuffer = std::size_t{1} << 16;
 const char* const kByteOrder =
     std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
 
@@ -353,7 +351,6 @@ VtuSeries::VtuSeries(const fs::path& dir, const Model& m, std::string abscissa,
 
   node_buf_.resize(std::max<std::size_t>(max_nodes, 1));
   out_buf_.resize(std::max<std::size_t>(max_values, 1));
-  io_buf_.resize(kIoBuffer);
 }
 
 VtuSeries::~VtuSeries() = default;
@@ -492,23 +489,6 @@ void VtuSeries::fill_visual(Part& p, const Model&, const State& st) {
                         std::to_string(c) + " of " + std::to_string(np));
 }
 
-namespace {
-
-// fclose, and the error of the whole write if anything failed (errno of the first
-// failure).
-void finish_file(std::FILE* f, bool ok, const fs::path& file) {
-  int err = ok ? 0 : errno;
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    err = errno;
-  }
-  if (!ok)
-    throw KernelError("cannot write " + file.string() + ": " +
-                      (err != 0 ? std::strerror(err) : "write failed"));
-}
-
-}  // namespace
-
 void VtuSeries::write_vtu(Part& p, const fs::path& file, double abscissa) {
   std::vector<Array>& arrays = p.arrays;
   arrays.clear();
@@ -602,26 +582,17 @@ void VtuSeries::write_vtu(Part& p, const fs::path& file, double abscissa) {
   h += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
        "  <AppendedData encoding=\"raw\">\n   _";
 
-  // Through file.tmp and a rename, so a frame on disk is always whole (a killed run
-  // leaves its finished frames readable, never half of the last).
-  fs::path tmp = file;
-  tmp += ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr)
-    throw KernelError("cannot write " + tmp.string() + ": " + std::strerror(errno));
-  std::setvbuf(f, io_buf_.data(), _IOFBF, io_buf_.size());
-  bool ok = std::fwrite(h.data(), 1, h.size(), f) == h.size();
+  // Atomically, so a frame on disk is always whole (a killed run leaves its finished
+  // frames readable, never half of the last).
+  AtomicFile f(file);
+  f.write(h);
   for (const Array& a : arrays) {
     const std::uint64_t n = a.bytes;
-    ok = ok && std::fwrite(&n, sizeof n, 1, f) == 1;
-    ok = ok && (a.bytes == 0 || std::fwrite(a.data, 1, a.bytes, f) == a.bytes);
+    f.write(&n, sizeof n);
+    if (a.bytes != 0) f.write(a.data, a.bytes);
   }
-  static constexpr char kTail[] = "\n  </AppendedData>\n</VTKFile>\n";
-  ok = ok && std::fwrite(kTail, 1, sizeof kTail - 1, f) == sizeof kTail - 1;
-  finish_file(f, ok, tmp);
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) throw KernelError("cannot write " + file.string() + ": " + ec.message());
+  f.write("\n  </AppendedData>\n</VTKFile>\n");
+  f.commit();
 }
 
 void VtuSeries::write_pvd(Part& p, double abscissa, const std::string& vtu_name) {
@@ -634,12 +605,6 @@ void VtuSeries::write_pvd(Part& p, double abscissa, const std::string& vtu_name)
 }
 
 void VtuSeries::write_pvd_file(Part& p) {
-  const fs::path file = dir_ / (p.name + ".pvd");
-  const fs::path tmp = dir_ / (p.name + ".pvd.tmp");
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr)
-    throw KernelError("cannot write " + tmp.string() + ": " + std::strerror(errno));
-  std::setvbuf(f, io_buf_.data(), _IOFBF, io_buf_.size());
   std::string& h = header_;
   h.clear();
   h += "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" ";
@@ -648,14 +613,11 @@ void VtuSeries::write_pvd_file(Part& p) {
   h += "\">\n  <!-- abscissa: ";
   h += abscissa_;
   h += " -->\n  <Collection>\n";
-  static constexpr char kTail[] = "  </Collection>\n</VTKFile>\n";
-  bool ok = std::fwrite(h.data(), 1, h.size(), f) == h.size();
-  ok = ok && std::fwrite(p.pvd_body.data(), 1, p.pvd_body.size(), f) == p.pvd_body.size();
-  ok = ok && std::fwrite(kTail, 1, sizeof kTail - 1, f) == sizeof kTail - 1;
-  finish_file(f, ok, tmp);
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) throw KernelError("cannot write " + file.string() + ": " + ec.message());
+  AtomicFile f(dir_ / (p.name + ".pvd"));
+  f.write(h);
+  f.write(p.pvd_body);
+  f.write("  </Collection>\n</VTKFile>\n");
+  f.commit();
 }
 
 void VtuSeries::save(CheckpointData& d) const {
@@ -677,7 +639,8 @@ void VtuSeries::load(CheckpointData& d) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir_ / "vtu", ec)) {
     const std::string n = e.path().filename().string();
-    const std::size_t us = n.rfind('_'), dot = n.find(".vtu", us == std::string::npos ? 0 : us);
+    const std::size_t us = n.rfind('_'),
+                      dot = n.find(".vtu", us == std::string::npos ? 0 : us);
     if (us == std::string::npos || dot == std::string::npos) continue;
     const std::string digits = n.substr(us + 1, dot - us - 1);
     if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)

@@ -93,8 +93,34 @@ std::shared_ptr<CheckpointData> read_checkpoint(const std::filesystem::path& dir
 void save_instance_states(const Model& m, CheckpointData& d);
 void load_instance_states(const Model& m, CheckpointData& d);
 
-// The next checkpoint point after x (abscissa) for the policy's `every` (infinity when
-// off): the first multiple of `every` beyond x + tol.
-double next_checkpoint_after(const CheckpointPolicy& p, double x, double tol);
+// A whole State (t, lambda, every node's state, the internal unknowns and their rates),
+// the static analyses' unknowns; load_state checks it has the model's sizes.
+void save_state(const State& s, CheckpointData& d);
+void load_state(const Model& m, CheckpointData& d, State& s);
+
+// When the next checkpoint is due, for every analysis: the first accepted step at or
+// past the next multiple of `every` of the abscissa x (time, or the load parameter's
+// travel in statics), or `every_steps` accepted steps after the last checkpoint.
+class CheckpointSchedule {
+ public:
+  // tol: how far before a scheduled point a step still counts as reaching it (a
+  // dynamic run with events passes its merge tolerance).
+  CheckpointSchedule(const CheckpointPolicy& p, double tol) : p_(p), tol_(tol) {}
+  // From the abscissa x and step count the run starts or resumes at.
+  void start(double x, long steps);
+  bool due(double x, long steps) const;
+  // A checkpoint was written after the step to x.
+  void written(double x, long steps) {
+    ++count_;
+    start(x, steps);
+  }
+  long count() const { return count_; }  // written by this process
+
+ private:
+  CheckpointPolicy p_;
+  double tol_;
+  double next_ = 0.0;
+  long steps_at_last_ = 0, count_ = 0;
+};
 
 }  // namespace alula::kernel

@@ -11,8 +11,6 @@ namespace alula::kernel {
 void install_interrupt_handlers();
 // The signal that asked the run to stop (SIGINT, SIGTERM), 0 if none.
 int interrupt_signal();
-// For tests: as if sig had arrived (0 clears).
-void request_interrupt(int sig);
 // "SIGINT", "SIGTERM" or "signal N".
 const char* signal_name(int sig);
 

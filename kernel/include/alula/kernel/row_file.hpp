@@ -35,10 +35,31 @@ class RowFile {
   std::uint64_t size_ = 0;
 };
 
-// Writes a whole file atomically: text to file.tmp, then a rename over file, so a
-// reader (or a killed run) sees the old file or the new one, never half of one; with
-// durable, an fsync before the rename (the new file survives a crash of the machine).
-// Throws a KernelError naming the file on any failure (the temporary removed).
+// A whole file written atomically: its parts go to file.tmp, commit() renames it over
+// file, so a reader (or a killed run) sees the old file or the new one, never half of
+// one. With durable, an fsync before the rename (the new file survives a crash of the
+// machine). A failure throws a KernelError naming the file and the system's reason; a
+// file destroyed without commit() removes its temporary.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::filesystem::path& file, bool durable = false);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();
+  // Appends bytes (write(2), no copy of large arrays); the first failure is kept and
+  // reported by commit().
+  void write(const void* data, std::size_t n);
+  void write(std::string_view text) { write(text.data(), text.size()); }
+  void commit();
+
+ private:
+  std::filesystem::path file_, tmp_;
+  bool durable_;
+  int fd_ = -1;
+  int err_ = 0;
+};
+
+// An AtomicFile of one piece.
 void write_file_atomically(const std::filesystem::path& file, std::string_view text,
                            bool durable = false);
 

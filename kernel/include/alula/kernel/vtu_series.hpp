@@ -72,8 +72,7 @@ class VtuSeries {
   // Scratch shared by every instance call, sized once for the largest instance.
   std::vector<alula_node_state> node_buf_;
   std::vector<double> out_buf_;
-  std::vector<char> io_buf_;  // stdio buffer of the file being written
-  std::string header_;        // XML header of the file being written
+  std::string header_;  // XML header of the file being written
 };
 
 }  // namespace alula::kernel

@@ -15,6 +15,10 @@ set_target_properties(test_not_a_plugin PROPERTIES PREFIX "lib" OUTPUT_NAME "alu
 alula_add_plugin(test_wrong_jacobian SOURCES wrong_jacobian.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_non_objective SOURCES non_objective.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_segfault SOURCES segfault.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Raises a signal at a given time (test_cli_reliability: what a killed run keeps).
+alula_add_plugin(test_signal_at SOURCES signal_at.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Fails recoverably beyond a load parameter: the static watchdog (test_cli_reliability).
+alula_add_plugin(test_give_way SOURCES give_way.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 alula_add_plugin(test_nan_residual SOURCES nan_residual.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Reports the OpenMP team size its hook sees (test_parallel_assembly: a serial pass is
 # serial for the plugins' own regions too).
@@ -36,3 +40,13 @@ alula_add_plugin(test_abi_minor1 SOURCES abi_minor1.cpp OUTPUT_DIR ${TEST_PLUGIN
 alula_add_plugin(test_linear_aero SOURCES linear_aero.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
 # Mappers that each break one rule of the mapper checks (test_conformance.cpp).
 alula_add_plugin(test_broken_mappers SOURCES broken_mappers.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Hostile plugins that crash the loading process (test_cli_hostile): each in its own
+# directory under hostile_plugins/, never on the search path of the other tests (a
+# `plugins` listing there would die of them).
+set(HOSTILE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/hostile_plugins)
+alula_add_plugin(test_hostile_data_entry SOURCES hostile_data_entry.cpp
+  OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/data_entry)
+alula_add_plugin(test_hostile_abort_on_load SOURCES hostile_abort_on_load.cpp
+  OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/abort_on_load)
+alula_add_plugin(test_hostile_crash_in_create SOURCES hostile_crash_in_create.cpp
+  OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/crash_in_create)

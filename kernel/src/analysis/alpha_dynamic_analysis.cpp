@@ -38,12 +38,14 @@
 #include <memory>
 #include <vector>
 
+#include "alula/config/format.hpp"
 #include "alula/kernel/analysis.hpp"
 #include "alula/kernel/analysis/dynamic_reports.hpp"
 #include "alula/kernel/analysis/error_test.hpp"
 #include "alula/kernel/analysis/event_schedule.hpp"
 #include "alula/kernel/analysis/generalized_alpha.hpp"
 #include "alula/kernel/analysis/tangent_norm.hpp"
+#include "alula/kernel/interrupt.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/recorder.hpp"
 #include "alula/kernel/solver/assembler.hpp"
@@ -78,9 +80,11 @@ class AlphaSolver {
         dofs_(DofMap::build(m_, layout_)),
         A_(m_, dofs_),
         norm_(dofs_),
+        dir_(dir),
         rec_(dir, b, "t", 0.0, s_.t_end),
         events_(m_, s_.t_end),
-        refresh_outputs_(rows_need_a_residual(m_)) {}
+        refresh_outputs_(rows_need_a_residual(m_)),
+        checkpoints_(b.control.checkpoints, events_.tolerance()) {}
 
   AnalysisResult run() {
     AnalysisResult r;
@@ -89,13 +93,19 @@ class AlphaSolver {
     state_.lambda = 1.0;
     iterate_ = state_;
     try {
-      initial_conditions();
-      setup();
-      events_.start(m_, state_);
-      rec_.start_time_integrals(state_);
-      refresh(state_, y_.data(), yp_.data());
-      rec_.write(state_, 0.0);
       double t = 0.0;
+      if (b_.control.resume) {
+        setup();
+        t = resume();
+      } else {
+        initial_conditions();
+        setup();
+        events_.start(m_, state_);
+        rec_.start_time_integrals(state_);
+        refresh(state_, y_.data(), yp_.data());
+        rec_.write(state_, 0.0);
+      }
+      checkpoints_.start(t, steps_);
       while (t < s_.t_end - events_.tolerance()) {
         if (steps_ >= s_.max_steps)
           return fail(
@@ -104,14 +114,19 @@ class AlphaSolver {
         const double stop = next_stop();
         const double h = step_towards(t, stop);
         const double t1 = (stop - t <= h * (1.0 + 1e-9)) ? stop : t + h;
+        if (!(t1 > t))  // the watchdog: a step that no longer moves t
+          return fail(r,
+                      "the time step h = " + fmt::format("{:.3g}", h) +
+                          " s no longer advances t (below its resolution)",
+                      t);
         if (!advance(t, t1)) {
           log().debug("generalized-alpha: step {:.6e} -> {:.6e} failed: {}", t, t1,
                       last_failure_);
           if (!cut_step())
             return fail(r,
                         "Newton did not converge with the step cut " +
-                            std::to_string(kMaxHalvings) +
-                            " times (h = " + std::to_string(h) + " s): " + last_failure_,
+                            std::to_string(kMaxHalvings) + " times (h = " +
+                            config::short_number(h) + " s): " + last_failure_,
                         t);
           continue;
         }
@@ -120,6 +135,9 @@ class AlphaSolver {
         last_h_ = h;
         accepted(t);
         if (s_.step_control == DynamicSettings::StepControl::Newton) control_step(h);
+        // After the step controller: the checkpoint holds the next step's size.
+        if (checkpoint_due(t, at_event_)) checkpoint(t);
+        if (const int sig = interrupt_signal()) return interrupted(r, sig, t);
       }
       rec_.done();
       if (rec_.rows() == 0 || last_output_ < s_.t_end - events_.tolerance()) {
@@ -139,9 +157,19 @@ class AlphaSolver {
   }
 
  private:
+  // Stopped by SIGINT or SIGTERM after the step that ended at t: every row up to t is
+  // written; the run ends "interrupted" (run.cpp).
+  AnalysisResult& interrupted(AnalysisResult& r, int sig, double t) {
+    fail(r, "interrupted", t);
+    r.interrupted = sig;
+    r.reason = fmt::format("interrupted by {} after the step to t = {:.9g} ({} steps)",
+                           signal_name(sig), t, steps_);
+    return r;
+  }
+
   AnalysisResult& fail(AnalysisResult& r, const std::string& why, double t) {
     r.ok = false;
-    r.reason = "dynamic analysis failed at t = " + std::to_string(t) + ": " + why;
+    r.reason = "dynamic analysis failed at t = " + config::short_number(t) + ": " + why;
     r.where = where_.is_object() ? where_ : nlohmann::json::object();
     r.where["time"] = t;
     r.statistics = statistics();
@@ -184,7 +212,8 @@ class AlphaSolver {
             {"linear_solver", lin},
             {"last_step", last_h_},
             {"unknowns", A_.n()},
-            {"nonzeros", A_.nnz()}};
+            {"nonzeros", A_.nnz()},
+            {"checkpoints", checkpoints_.count()}};
   }
 
   void initial_conditions() {
@@ -210,6 +239,10 @@ class AlphaSolver {
     }
     w_ = yp_;  // w_0 = y'_0 (Arnold and Bruls' start)
     error_test_vectors(dofs_, s_, id_.data(), atol_.data());
+    make_lu();
+  }
+
+  void make_lu() {
     CondensedLUOptions o;
     o.condense = s_.linear_solver == LinearSolverChoice::Condensed;
     o.equilibrate = s_.linear_solver != LinearSolverChoice::Klu;
@@ -470,8 +503,87 @@ class AlphaSolver {
     }
     commit_instances(m_, state_, ALULA_ANALYSIS_DYNAMIC);
     rec_.commit_step(state_);
-    if (!events_.empty()) events_.reached(m_, state_);
+    at_event_ = !events_.empty() && events_.reached(m_, state_) > 0;
     rec_.progress(t, steps_);
+  }
+
+  // A checkpoint is due at the first accepted step at or past the scheduled time (or
+  // step count) that ends on an aerodynamic event when the model has events (the wake
+  // then stands at the step's end).
+  bool checkpoint_due(double t, bool at_event) const {
+    return (events_.empty() || at_event) && checkpoints_.due(t, steps_);
+  }
+
+  // The whole state after the step to t, in the order resume() reads it: the outputs
+  // (the recorder), the events, the instances, then the method's own vectors and
+  // counters. With restart, the integrator then starts again from it as a resumed run
+  // does: a new matrix and a new factorisation at the next step.
+  void checkpoint(double t) {
+    CheckpointData d;
+    rec_.save(d);
+    events_.save(d);
+    save_instance_states(m_, d);
+    d.put(t);
+    for (const auto* v : {&y_, &yp_, &y_prev_, &yp_prev_, &w_}) d.put(*v);
+    d.put(h_);
+    d.put(last_h_);
+    d.put(last_output_);
+    for (long long v :
+         {static_cast<long long>(halvings_), static_cast<long long>(good_steps_),
+          static_cast<long long>(its_before_), static_cast<long long>(kept_backoff_),
+          static_cast<long long>(keep_again_at_), static_cast<long long>(steps_),
+          static_cast<long long>(newton_iterations_),
+          static_cast<long long>(convergence_failures_),
+          static_cast<long long>(halvings_total_),
+          static_cast<long long>(factorisations_),
+          static_cast<long long>(recoverable_failures_)})
+      d.put(v);
+    d.put(ic_.dump());
+    write_checkpoint(dir_, b_.control.config_hash, "dynamic/generalized_alpha", d);
+    checkpoints_.written(t, steps_);
+    if (b_.control.checkpoints.restart) restart_solver();
+  }
+
+  // What a resumed process starts with: no kept matrix, a fresh factorisation object.
+  void restart_solver() {
+    have_factor_ = false;
+    age_ = 0;
+    make_lu();
+  }
+
+  // Reads the checkpoint in checkpoint()'s order (the recorder has read its part);
+  // returns its t.
+  double resume() {
+    CheckpointData& d = *b_.control.resume;
+    events_.load(d);
+    load_instance_states(m_, d);
+    const double t = d.get_double();
+    for (auto* v : {&y_, &yp_, &y_prev_, &yp_prev_, &w_}) {
+      std::vector<double> x = d.get_doubles();
+      if (x.size() != v->size())
+        throw KernelError("checkpoint " + d.source +
+                          ": its unknowns are not the model's");
+      *v = std::move(x);
+    }
+    h_ = d.get_double();
+    last_h_ = d.get_double();
+    last_output_ = d.get_double();
+    halvings_ = static_cast<int>(d.get_long());
+    good_steps_ = static_cast<int>(d.get_long());
+    its_before_ = static_cast<long>(d.get_long());
+    kept_backoff_ = static_cast<long>(d.get_long());
+    keep_again_at_ = static_cast<long>(d.get_long());
+    steps_ = static_cast<long>(d.get_long());
+    newton_iterations_ = static_cast<long>(d.get_long());
+    convergence_failures_ = static_cast<long>(d.get_long());
+    halvings_total_ = static_cast<long>(d.get_long());
+    factorisations_ = static_cast<long>(d.get_long());
+    recoverable_failures_ = static_cast<long>(d.get_long());
+    ic_ = nlohmann::json::parse(d.get_string());
+    load_dynamic(dofs_, m_, t, y_.data(), yp_.data(), state_);
+    state_.t = t;
+    log().info("resumed at t = {:.9g} ({} steps) from {}", t, steps_, d.source);
+    return t;
   }
 
   // An aerodynamic model reports its most recent loads evaluation in its output fields,
@@ -500,6 +612,7 @@ class AlphaSolver {
   DofMap dofs_;
   Assembler A_;
   TangentNorm norm_;
+  std::filesystem::path dir_;
   Recorder rec_;
   EventSchedule events_;
   const bool refresh_outputs_;
@@ -518,6 +631,8 @@ class AlphaSolver {
   long steps_ = 0, newton_iterations_ = 0, convergence_failures_ = 0, halvings_total_ = 0,
        factorisations_ = 0, recoverable_failures_ = 0;
   double rcond_min_ = 1.0, rcond_max_ = -1.0;
+  CheckpointSchedule checkpoints_;
+  bool at_event_ = false;  // the last accepted step ended on an aerodynamic event
   State state_, iterate_;
   std::string last_failure_;
   nlohmann::json where_;

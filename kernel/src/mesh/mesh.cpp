@@ -451,7 +451,11 @@ void read_meshes(const json& root, Model& m) {
   if (!it->is_object())
     section.fail("expected an object of name: {\"type\": mesh type, ...}, got " +
                  config::describe(*it));
-  for (const auto& [name, object] : it->items()) {
+  for (const auto& item : it->items()) {
+    // Named references, not a structured binding: clang 14 (the sanitizer build) cannot
+    // capture a binding in the lambda below.
+    const std::string& name = item.key();
+    const json& object = item.value();
     const config::Where at = section.child(name);
     // Generated names are "<mesh>.<...>": a dot or odd character in the mesh name would
     // make them ambiguous, so names follow the rules of constants.

@@ -219,7 +219,9 @@ TEST(Checkpoints, CoupledWingResumedAfterSigtermHasItsWakeBack) {
       base, "hinge", "0.0125", random_time(0.015, 0.045, 11), SIGTERM, "coupled_wing");
   // Every aerodynamic step's wake rows, as the output shows them, came back.
   const json s = read_summary(c.resumed);
-  EXPECT_GT(s["probes"]["wake_rows"].get<double>(), 1.0);
+  // at(), not a const operator[]: a summary without the key (a failed resume) is then a
+  // test failure, not a read past nlohmann's map (undefined; ASan stopped the test).
+  EXPECT_GT(s.at("probes").at("wake_rows").get<double>(), 1.0);
 }
 
 // Statics: path following by arc length on the hinged cylindrical roof (Sze 3.3, 6 x 30

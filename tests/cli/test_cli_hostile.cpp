@@ -206,9 +206,9 @@ TEST(HostileCli, NonUtf8ConfigFileNameStillWritesTheSummary) {
   ASSERT_TRUE(fs::exists(out / "summary.json")) << r.err;
   EXPECT_FALSE(fs::exists(out / "summary.json.tmp"));
   const nlohmann::json s = alula::test::read_summary(out);
-  EXPECT_EQ(s["status"], "ok");
+  EXPECT_EQ(s.at("status"), "ok");
   // The invalid byte is replaced by U+FFFD (EF BF BD) in the summary.
-  const std::string name = s["config"].get<std::string>();
+  const std::string name = s.at("config").get<std::string>();
   EXPECT_TRUE(name.ends_with("/tour_\xef\xbf\xbd.json")) << name;
 }
 

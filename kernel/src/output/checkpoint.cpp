@@ -21,7 +21,9 @@ constexpr char kMagic[] = "ALULA-CHECKPOINT-1";
 void CheckpointData::get_raw(void* p, std::size_t n) {
   if (pos_ + n > bytes_.size())
     throw KernelError("checkpoint " + source + " is truncated or not this run's");
-  std::memcpy(p, bytes_.data() + pos_, n);
+  // An empty vector's data() may be null, and memcpy's pointers must not be even for
+  // no bytes (UBSan: "null pointer passed as argument 1").
+  if (n > 0) std::memcpy(p, bytes_.data() + pos_, n);
   pos_ += n;
 }
 

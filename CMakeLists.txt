@@ -12,6 +12,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ALULA_BUILD_TESTS "Build the test suite" ON)
+option(ALULA_PLUGIN_TESTS "Build the plugins' unit tests (plugins/*/tests)" ON)
 option(ALULA_BUILD_BENCH "Build the benchmarks" OFF)
 # Checking builds (.ci/sanitize, .ci/fuzz, docs/testing.md): AddressSanitizer and
 # UndefinedBehaviorSanitizer on everything built here (a report is fatal), and the

@@ -1,5 +1,11 @@
 # Tests: GoogleTest under CTest, labelled unit, conformance, validation.
 include(GoogleTest)
+# The sanitizer build compiles the tests and their plugins at -O0 (the kernel and the
+# config library under test stay at -O1): half the compile time of -O1 with the
+# sanitizers, and the tests' own code is not where they spend their time.
+if(ALULA_SANITIZE)
+  add_compile_options(-O0)
+endif()
 add_subdirectory(plugins)
 
 set(ALULA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
@@ -11,9 +17,13 @@ set(ALULA_TEST_ENV ENVIRONMENT OMP_NUM_THREADS=1)
 
 # Every tests/unit/test_*.cpp and plugins/<name>/tests/test_*.cpp is its own executable.
 # test_config_* exercise the config library alone (the fuzzer's view); the others may
-# use the kernel and tests/support.
-file(GLOB _unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp
-  ${CMAKE_SOURCE_DIR}/plugins/*/tests/test_*.cpp)
+# use the kernel and tests/support. The sanitizer build leaves the plugins' tests out
+# (ALULA_PLUGIN_TESTS=OFF, .ci/build-san): they would run the Release plugins it copies.
+file(GLOB _unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+if(ALULA_PLUGIN_TESTS)
+  file(GLOB _plugin_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/plugins/*/tests/test_*.cpp)
+  list(APPEND _unit_tests ${_plugin_tests})
+endif()
 foreach(_src ${_unit_tests})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})

@@ -52,6 +52,12 @@ add_subdirectory(plugins)
 # (`cmake --build build --target alula_app`, the main job's build, .ci/main).
 get_property(_alula_plugins GLOBAL PROPERTY ALULA_PLUGIN_TARGETS)
 add_custom_target(alula_app DEPENDS alula ${_alula_plugins})
+# docs/reference/types.md from the plugins' declarations (checked by a test).
+add_custom_target(alula_type_reference
+  COMMAND ${CMAKE_COMMAND} -DALULA=$<TARGET_FILE:alula>
+          -DOUT=${CMAKE_SOURCE_DIR}/docs/reference/types.md
+          -P ${CMAKE_SOURCE_DIR}/docs/reference/generate.cmake
+  DEPENDS alula_app VERBATIM)
 
 if(ALULA_BUILD_TESTS)
   enable_testing()

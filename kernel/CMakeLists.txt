@@ -1,7 +1,10 @@
 # libalula: model, loader, config sections, assembly, solvers, output; and `alula`.
 add_subdirectory(config)
 
-add_library(alula_kernel STATIC
+# libalula.so: shared by the binary, the tests and the benchmarks, and installed (a
+# program may embed the kernel). Plugins never link it: they see the kernel only
+# through the host-service table of the ABI.
+add_library(alula_kernel SHARED
   src/interrupt.cpp
   src/crash_report.cpp
   src/log.cpp
@@ -23,6 +26,15 @@ target_link_libraries(alula_kernel
           SuiteSparse::KLU ${CMAKE_DL_LIBS} Threads::Threads
   PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(alula_kernel PRIVATE ${ALULA_WARNINGS})
+set_target_properties(alula_kernel PROPERTIES OUTPUT_NAME alula VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+# Calls between the kernel's own functions bind inside the library (no interposition
+# through the PLT): it inlines and calls as a static library would.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(alula_kernel PRIVATE -fno-semantic-interposition)
+endif()
+install(TARGETS alula_kernel LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # Spectra (Debian libspectra-dev, header-only): the sparse eigen solver's shift-invert
 # Lanczos and Arnoldi iterations (src/analysis/sparse_eigen.cpp).
 find_package(Spectra 1.0 REQUIRED)
@@ -32,5 +44,6 @@ add_executable(alula app/main.cpp)
 target_link_libraries(alula PRIVATE alula_kernel CLI11::CLI11)
 target_compile_options(alula PRIVATE ${ALULA_WARNINGS})
 # bin/ next to plugins/ in the build tree: the loader looks in <exe>/../plugins.
-set_target_properties(alula PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set_target_properties(alula PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS alula RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

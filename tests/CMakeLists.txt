@@ -73,6 +73,9 @@ alula_cli_test(test_cli_hostile cli/test_cli_hostile.cpp LABELS unit
 # The conformance harness itself, on the example and on test plugins that each break
 # one rule.
 alula_cli_test(test_conformance cli/test_conformance.cpp LABELS unit)
+# The SDK as a third party meets it: declarations, precedence, internal unknowns, the
+# type reference (issue 20).
+alula_cli_test(test_cli_sdk cli/test_cli_sdk.cpp LABELS unit)
 
 # Conformance: the same harness third parties run, on every in-tree plugin (one test
 # each; the test_* plugins break rules on purpose and are exercised above).
@@ -163,3 +166,15 @@ foreach(_src ${_validation_tests})
       DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# A plugin author's path with only an installed Alula (docs/plugin_guide.md): install
+# into a fresh prefix, build examples/third_party against it, conformance, its configs
+# and tests. Budget: about 3 minutes on two cores (two plugins compiled once, one again
+# from the build tree), ccache when the build uses it.
+get_property(_launcher TARGET alula PROPERTY CXX_COMPILER_LAUNCHER)
+add_test(NAME sdk.third_party
+  COMMAND ${CMAKE_COMMAND} -DALULA_BUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
+          -DWORK=${CMAKE_BINARY_DIR}/sdk_third_party -DLAUNCHER=${_launcher} -DJOBS=2
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/third_party.cmake)
+set_tests_properties(sdk.third_party PROPERTIES LABELS "unit;sdk" TIMEOUT 900
+  RUN_SERIAL TRUE)

@@ -76,9 +76,12 @@ int main(int argc, char** argv) {
       ->take_all();
 
   auto* plugins = app.add_subcommand("plugins", "list the plugins on the search path");
-  std::string type;
   auto* describe = app.add_subcommand("describe", "describe a type and its parameters");
-  describe->add_option("type", type, "type name")->required();
+  DescribeOptions dopt;
+  describe->add_option("type", dopt.type, "type name");
+  describe->add_flag("--all", dopt.all, "every type on the search path, by kind and name");
+  describe->add_option("--format", dopt.format, "text (default) or markdown")
+      ->check(CLI::IsMember({"text", "markdown"}));
   auto* schema = app.add_subcommand("schema", "print the JSON Schema of configs");
   std::vector<std::string> targets;
   auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
@@ -117,7 +120,7 @@ int main(int argc, char** argv) {
   if (*run) set_crash_activity("while running the analysis");
   if (*validate) set_crash_activity("while validating the config");
   if (*plugins) set_crash_activity("while listing the plugins");
-  if (*describe) set_crash_activity("while describing type " + type);
+  if (*describe) set_crash_activity("while describing type " + dopt.type);
   if (*schema) set_crash_activity("while writing the schema");
   if (*conformance) set_crash_activity("while running the conformance checks");
   if (*run) {
@@ -131,7 +134,14 @@ int main(int argc, char** argv) {
   }
   if (*validate) return command_validate(ro);
   if (*plugins) return command_plugins();
-  if (*describe) return command_describe(type);
+  if (*describe) {
+    if (dopt.all == !dopt.type.empty()) {
+      std::cerr << "describe: give a type name or --all (not both)\n"
+                   "Run with --help for more information.\n";
+      return kUsageError;
+    }
+    return command_describe(dopt);
+  }
   if (*schema) return command_schema();
   if (*conformance) return command_conformance(targets, conformance_params);
   if (*conformance_child) return run_conformance_child(child);

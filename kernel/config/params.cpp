@@ -296,6 +296,10 @@ bool is_param_name(std::string_view name) {
 
 }  // namespace
 
+bool is_declared_name(std::string_view name) {
+  return is_param_name(name);
+}
+
 Resolver::~Resolver() = default;
 std::vector<std::string> Resolver::node_set_names() const {
   return {};

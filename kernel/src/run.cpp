@@ -4,8 +4,10 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "alula/config/error.hpp"
+#include "alula/config/format.hpp"
 #include "alula/config/names.hpp"
 #include "alula/config/overrides.hpp"
 #include "alula/config/source.hpp"
@@ -317,41 +319,118 @@ int command_plugins() {
   });
 }
 
-int command_describe(const std::string& type) {
+namespace {
+
+std::string range_text(const alula_param_decl& p) {
+  if (!std::isfinite(p.min) && !std::isfinite(p.max)) return "";
+  std::ostringstream o;
+  o << (p.min_exclusive ? "(" : "[") << config::short_number(p.min) << ", "
+    << config::short_number(p.max) << (p.max_exclusive ? ")" : "]");
+  return o.str();
+}
+
+std::string unit_text(const alula_param_decl& p) {
+  return p.unit != nullptr && p.unit[0] != '\0' && std::string(p.unit) != "-" ? p.unit : "";
+}
+
+std::string default_text(const alula_param_decl& p) {
+  if (p.required) return "required";
+  if (p.default_json != nullptr) return std::string("default ") + p.default_json;
+  return "optional";
+}
+
+void describe_text(const TypeEntry& e, std::ostream& out) {
+  const alula_type_decl& d = *e.decl;
+  out << d.name << " — " << kind_name(d.kind) << " (plugin " << e.plugin->path << ")\n\n"
+      << d.doc << "\n\nParameters:\n";
+  for (alula_index i = 0; i < d.n_params; ++i) {
+    const alula_param_decl& p = d.params[i];
+    out << "  " << p.name << " (" << param_type_name(p.type);
+    if (!unit_text(p).empty()) out << ", " << unit_text(p);
+    out << ") " << default_text(p);
+    if (!range_text(p).empty()) out << " in " << range_text(p);
+    if (p.choices != nullptr) out << " one of " << p.choices;
+    if (p.length > 0) out << " length " << p.length;
+    out << "\n      " << p.doc << "\n";
+  }
+  if (d.example_json != nullptr) out << "\nExample:\n  " << d.example_json << "\n";
+}
+
+// A markdown table cell: no newline, '|' escaped.
+std::string cell(std::string s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+// One type as markdown: the heading, the plugin by name (not by path: the reference is
+// the same on every machine), the doc, a table of the parameters, the example.
+void describe_markdown(const TypeEntry& e, std::ostream& out) {
+  const alula_type_decl& d = *e.decl;
+  const alula_manifest& m = *e.plugin->manifest;
+  out << "### `" << d.name << "`\n\n"
+      << "*" << kind_name(d.kind) << ", plugin `"
+      << (m.plugin_name != nullptr ? m.plugin_name : "?") << "`*\n\n"
+      << d.doc << "\n\n";
+  if (d.n_params > 0) {
+    out << "| parameter | type | unit | | range or choices | description |\n"
+           "|---|---|---|---|---|---|\n";
+    for (alula_index i = 0; i < d.n_params; ++i) {
+      const alula_param_decl& p = d.params[i];
+      std::string range = range_text(p);
+      if (p.choices != nullptr) range = p.choices;
+      if (p.length > 0) range += (range.empty() ? "" : ", ") + std::string("length ") +
+                                 std::to_string(p.length);
+      out << "| `" << p.name << "` | " << param_type_name(p.type) << " | "
+          << cell(unit_text(p)) << " | " << cell(default_text(p)) << " | " << cell(range)
+          << " | " << cell(p.doc != nullptr ? p.doc : "") << " |\n";
+    }
+    out << "\n";
+  } else {
+    out << "No parameters.\n\n";
+  }
+  if (d.example_json != nullptr) out << "Example: `" << d.example_json << "`\n\n";
+}
+
+}  // namespace
+
+int command_describe(const DescribeOptions& o) {
   return guarded([&] {
     Loader loader;
     Registry registry;
     load_all(loader, registry);
-    const TypeEntry* e = registry.find(type);
-    if (e == nullptr)
-      throw KernelError("unknown type '" + type + "'; " +
-                        config::suggest(type, registry.names(), "type"));
-    const alula_type_decl& d = *e->decl;
-    std::cout << d.name << " — " << kind_name(d.kind) << " (plugin " << e->plugin->path
-              << ")\n\n"
-              << d.doc << "\n\nParameters:\n";
-    for (alula_index i = 0; i < d.n_params; ++i) {
-      const alula_param_decl& p = d.params[i];
-      std::cout << "  " << p.name << " (" << param_type_name(p.type);
-      if (p.unit != nullptr && p.unit[0] != '\0' && std::string(p.unit) != "-")
-        std::cout << ", " << p.unit;
-      std::cout << ")";
-      if (p.required)
-        std::cout << " required";
-      else if (p.default_json != nullptr)
-        std::cout << " default " << p.default_json;
-      else
-        std::cout << " optional";
-      if (std::isfinite(p.min) || std::isfinite(p.max)) {
-        std::cout << " in " << (p.min_exclusive ? "(" : "[") << p.min << ", " << p.max
-                  << (p.max_exclusive ? ")" : "]");
-      }
-      if (p.choices != nullptr) std::cout << " one of " << p.choices;
-      if (p.length > 0) std::cout << " length " << p.length;
-      std::cout << "\n      " << p.doc << "\n";
+    const bool md = o.format == "markdown";
+    if (!o.all) {
+      const TypeEntry* e = registry.find(o.type);
+      if (e == nullptr)
+        throw KernelError("unknown type '" + o.type + "'; " +
+                          config::suggest(o.type, registry.names(), "type"));
+      md ? describe_markdown(*e, std::cout) : describe_text(*e, std::cout);
+      return 0;
     }
-    if (d.example_json != nullptr)
-      std::cout << "\nExample:\n  " << d.example_json << "\n";
+    if (md)
+      std::cout << "# Type reference\n\n"
+                   "Every type of the in-tree plugins, generated from their parameter "
+                   "declarations by `alula describe --all --format markdown` (CI checks "
+                   "that this file matches the code: `cmake --build build --target "
+                   "alula_type_reference` rewrites it). Kernel keys every instance "
+                   "object may hold besides its parameters: `type`, `label`, `comment`, "
+                   "`initial_internal` (not for constraints) and the generators "
+                   "`elements`, `for_each_node`, `along` ([config.md](../config.md)).\n\n";
+    for (int kind = ALULA_KIND_CONTRIBUTION; kind <= ALULA_KIND_MAPPER; ++kind) {
+      bool first = true;
+      for (const auto& [name, e] : registry.types()) {
+        if (e.decl->kind != kind) continue;
+        if (first && md) std::cout << "## " << kind_name(kind) << "s\n\n";
+        if (!md && !first) std::cout << "\n";
+        first = false;
+        md ? describe_markdown(e, std::cout) : describe_text(e, std::cout);
+      }
+    }
     return 0;
   });
 }

@@ -50,3 +50,12 @@ alula_add_plugin(test_hostile_abort_on_load SOURCES hostile_abort_on_load.cpp
   OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/abort_on_load)
 alula_add_plugin(test_hostile_crash_in_create SOURCES hostile_crash_in_create.cpp
   OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/crash_in_create)
+# Declarations the loader refuses for every command (test_cli_sdk), one per build.
+foreach(bad BAD_PARAM_NAME DUPLICATE_PARAM BAD_TYPE_NAME)
+  string(TOLOWER ${bad} lower)
+  alula_add_plugin(test_${lower} SOURCES bad_declarations.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR}/declarations)
+  target_compile_definitions(test_${lower} PRIVATE ${bad})
+endforeach()
+# A differential internal unknown with an analytic history (initial_internal, probes of
+# internal unknowns), and the same type without internal_class (test_cli_sdk).
+alula_add_plugin(test_first_order_lag SOURCES first_order_lag.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

@@ -34,6 +34,7 @@ std::string listing(const ConformanceChildArgs& a, int& code) {
   using namespace conformance;
   try {
     Loader loader;
+    loader.check_declarations(false);  // the `declarations` check reports them per type
     const LoadedPlugin& p =
         loader.load(resolve_plugin(a.plugin, std::filesystem::current_path()));
     const alula_manifest& m = *p.manifest;
@@ -67,6 +68,7 @@ conformance::CheckResult one_check(const ConformanceChildArgs& a) {
       return r;
     }
     Loader loader;
+    loader.check_declarations(false);  // the `declarations` check reports them per type
     Registry registry;
     registry.add(loader.load(resolve_plugin(a.plugin, std::filesystem::current_path())));
     const TypeEntry* e = registry.find(a.type);

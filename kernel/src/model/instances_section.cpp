@@ -27,6 +27,38 @@ const InstanceSection kInstanceSections[] = {
     {"mappers", ALULA_KIND_MAPPER},
 };
 
+// "initial_internal": the values the internal unknowns of the instance (of each
+// instance generated from the object) start from, one number or constant expression per
+// unknown. A differential unknown starts there; an algebraic one takes it as the first
+// guess of the consistent initial conditions (dynamics) or of Newton (statics). A
+// constraint's multipliers are the kernel's to compute.
+void initial_internal_values(Model& m, const json& obj, const std::string& ptr,
+                             std::size_t first_new) {
+  const json& v = member_or_null(obj, "initial_internal");
+  if (v.is_null()) return;
+  const std::string at = ptr + "/initial_internal";
+  if (!v.is_array())
+    fail(m.file, at,
+         "expected an array of numbers, one per internal unknown, got " +
+             config::describe(v));
+  for (std::size_t k = first_new; k < m.instances.size(); ++k) {
+    Instance& inst = *m.instances[k];
+    if (inst.kind() == ALULA_KIND_CONSTRAINT)
+      fail(m.file, at,
+           inst.describe() +
+               ": a constraint's internal unknowns are its multipliers, which the kernel "
+               "computes; give no initial_internal");
+    const auto n = static_cast<std::size_t>(inst.info.n_internal);
+    if (v.size() != n)
+      fail(m.file, at,
+           inst.describe() + " has " + std::to_string(n) + " internal unknown(s); " +
+               std::to_string(v.size()) + " initial value(s) given");
+    inst.q0.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      inst.q0[i] = m.constants.number(v[i], config::Where{m.file, at + "/" + std::to_string(i)});
+  }
+}
+
 void create_instance(Model& m, const Registry& registry, const json& obj,
                      const std::string& ptr, const InstanceSection& sec,
                      std::size_t index_in_section) {
@@ -54,8 +86,10 @@ void create_instance(Model& m, const Registry& registry, const json& obj,
   } else {
     fail(m.file, ptr + "/label", "expected a non-empty string");
   }
-  if (generate_instances(m, *entry, obj, ptr, sec.name, label)) return;
-  add_instance(m, *entry, obj, ptr, sec.name, label);
+  const std::size_t first_new = m.instances.size();
+  if (!generate_instances(m, *entry, obj, ptr, sec.name, label))
+    add_instance(m, *entry, obj, ptr, sec.name, label);
+  initial_internal_values(m, obj, ptr, first_new);
 }
 
 }  // namespace

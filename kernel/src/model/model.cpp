@@ -1,5 +1,7 @@
 #include "alula/kernel/model.hpp"
 
+#include <algorithm>
+
 #include <cstdio>
 #include <cstring>
 
@@ -36,6 +38,8 @@ State Model::reference_state() const {
   }
   st.q.assign(n_internal_total, 0.0);
   st.q_dot.assign(n_internal_total, 0.0);
+  for (const auto& inst : instances)
+    std::copy(inst->q0.begin(), inst->q0.end(), st.q_of(*inst));
   return st;
 }
 

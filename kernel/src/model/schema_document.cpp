@@ -107,6 +107,12 @@ json instances_of_kind(const Registry& r, int kind) {
     s["properties"]["label"] = {{"type", "string"},
                                 {"description", "unique instance label"}};
     s["properties"]["comment"] = {{"type", "string"}};
+    if (kind != ALULA_KIND_CONSTRAINT)
+      s["properties"]["initial_internal"] = {
+          {"type", "array"},
+          {"items", {{"type", {"number", "string"}}}},
+          {"description",
+           "values the instance's internal unknowns start from, one per unknown"}};
     s["description"] = e.decl->doc;
     add_generators(s, *e.decl);
     one_of.push_back(s);

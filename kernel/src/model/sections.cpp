@@ -6,8 +6,10 @@ const std::vector<std::string>& instance_reserved_keys() {
   // "elements", "for_each_node" and "along" generate instances over a mesh's quads, the
   // nodes of a node set or windows of its consecutive nodes (builder.cpp); they are
   // never parameters of a type.
-  static const std::vector<std::string> keys = {"type",     "label",         "comment",
-                                                "elements", "for_each_node", "along"};
+  // "initial_internal" gives the instance's internal unknowns their values at the
+  // start (instances_section.cpp).
+  static const std::vector<std::string> keys = {
+      "type", "label", "comment", "elements", "for_each_node", "along", "initial_internal"};
   return keys;
 }
 

@@ -85,6 +85,33 @@ void read_output_field(const Model& m, const std::string& ptr,
   }
 }
 
+// A probe of quantity "internal" or "internal_rate": the instance by label and the
+// index of one of its internal unknowns.
+void read_internal_unknown(const Model& m, const std::string& ptr,
+                           const config::ResolvedParams& q, Probe& pr) {
+  const alula_param_value& label = value_named(q, "instance");
+  const alula_param_value& index = value_named(q, "index");
+  if (label.given == 0)
+    fail(m.file, ptr, "a probe of an internal unknown needs \"instance\"");
+  if (index.given == 0)
+    fail(m.file, ptr, "a probe of an internal unknown needs \"index\" (0-based)");
+  if (value_named(q, "field").given != 0)
+    fail(m.file, ptr + "/field",
+         "\"field\" names an output field; a probe of an internal unknown takes none");
+  const Instance* inst = m.find_instance(label.text);
+  if (inst == nullptr)
+    fail(m.file, ptr + "/instance",
+         "no instance is labelled '" + std::string(label.text) + "'");
+  for (std::size_t k = 0; k < m.instances.size(); ++k)
+    if (m.instances[k].get() == inst) pr.instance = k;
+  const alula_index n = inst->info.n_internal;
+  if (index.integer < 0 || index.integer >= n)
+    fail(m.file, ptr + "/index",
+         inst->describe() + " has " + std::to_string(n) + " internal unknown(s)" +
+             (n > 0 ? ": index must be 0.." + std::to_string(n - 1) : std::string()));
+  pr.field_index = static_cast<int>(index.integer);
+}
+
 }  // namespace
 
 OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
@@ -179,13 +206,15 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
     }
     if (kind.output_field)
       read_output_field(m, ptr, q, pr);
+    else if (kind.internal_unknown)
+      read_internal_unknown(m, ptr, q, pr);
     else
       for (const char* name : {"instance", "field", "index"})
         if (value_named(q, name).given != 0)
           fail(m.file, ptr + "/" + name,
                "\"" + std::string(name) +
-                   "\" belongs to a probe of an output field; a "
-                   "probe of " +
+                   "\" belongs to a probe of an output field or an internal "
+                   "unknown; a probe of " +
                    quantity + " takes none");
     if (!seen.insert(pr.name).second)
       fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");

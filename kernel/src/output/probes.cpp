@@ -159,6 +159,17 @@ std::vector<double> output_field(const Probe& p, const ProbeContext& c) {
   return std::vector<double>(begin, begin + p.field_components);
 }
 
+// An instance's internal unknown (quantity "internal") or its rate ("internal_rate"):
+// a dashpot's deflection, an EAS parameter, a constraint's multiplier.
+double internal_value(const Probe& p, const ProbeContext& c) {
+  const Instance& inst = *c.model.instances[p.instance];
+  return c.state.q[inst.q_first + static_cast<std::size_t>(p.field_index)];
+}
+double internal_rate(const Probe& p, const ProbeContext& c) {
+  const Instance& inst = *c.model.instances[p.instance];
+  return c.state.q_dot[inst.q_first + static_cast<std::size_t>(p.field_index)];
+}
+
 double instance_power(const Instance& inst, const State& s) {
   const InstanceEvalInput in = gather(inst, s);
   Eigen::VectorXd f;
@@ -249,6 +260,18 @@ const std::vector<ProbeKind>& probe_kinds() {
       k.values = &output_field;
       t.push_back(std::move(k));
     }
+    {
+      ProbeKind k = scalar_kind(
+          "internal", "an internal unknown of one instance (its multiplier for a constraint)",
+          &internal_value);
+      k.internal_unknown = true;
+      t.push_back(std::move(k));
+      ProbeKind r = scalar_kind("internal_rate", "the rate of an internal unknown",
+                                &internal_rate);
+      r.internal_unknown = true;
+      r.dynamic_only = true;
+      t.push_back(std::move(r));
+    }
     return t;
   }();
   return table;
@@ -295,13 +318,16 @@ const ParamSpec& probe_spec() {
            "reaction_force and reaction_moment: the node whose frame gives the "
            "components; default global axes")
         .optional();
-    p.string("instance", "output: the label of the instance whose field is recorded")
+    p.string("instance",
+             "output, internal, internal_rate: the label of the instance whose field or "
+             "internal unknown is recorded")
         .optional();
     p.string("field", "output: the name of one of the instance's declared output fields")
         .optional();
     p.integer("index",
               "output: the component of the field (0-based), instead of \"component\" "
-              "(x, y, z are 0, 1, 2; all: every component; norm: their norm)")
+              "(x, y, z are 0, 1, 2; all: every component; norm: their norm); internal, "
+              "internal_rate: which of the instance's internal unknowns (0-based)")
         .optional();
     p.real("scale", "", "factor applied to every column (e.g. 1/L, or f for t*f)")
         .defaults(1.0);

@@ -1,5 +1,9 @@
 #include "alula/kernel/loader.hpp"
 
+#include "alula/config/error.hpp"
+#include "alula/config/params.hpp"
+#include "alula/kernel/sections.hpp"
+
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -75,18 +79,19 @@ alula_type_vtable widened_vtable(const alula_type_vtable& v, uint32_t minor) {
   return out;
 }
 
-void check_manifest(const alula_manifest& m, const std::string& path) {
+void check_manifest(const alula_manifest& m, const std::string& path, bool declarations,
+                    uint32_t kernel_minor) {
   const std::string who = "plugin " + path;
   if (m.abi_major != ALULA_ABI_MAJOR) {
     throw PluginError(who + ": ABI major " + std::to_string(m.abi_major) +
                       ", this kernel has ABI major " + std::to_string(ALULA_ABI_MAJOR) +
                       "; rebuild the plugin against this SDK");
   }
-  if (m.abi_minor > ALULA_ABI_MINOR) {
+  if (m.abi_minor > kernel_minor) {
     throw PluginError(who + ": built for ABI " + std::to_string(m.abi_major) + "." +
                       std::to_string(m.abi_minor) + ", this kernel supports up to " +
-                      std::to_string(ALULA_ABI_MAJOR) + "." +
-                      std::to_string(ALULA_ABI_MINOR));
+                      std::to_string(ALULA_ABI_MAJOR) + "." + std::to_string(kernel_minor) +
+                      " (update Alula, or rebuild the plugin against the SDK of this one)");
   }
   if (m.sizeof_real != sizeof(alula_real) || m.sizeof_index != sizeof(alula_index)) {
     throw PluginError(who + ": real/index sizes " + std::to_string(m.sizeof_real) + "/" +
@@ -134,6 +139,16 @@ void check_manifest(const alula_manifest& m, const std::string& path) {
     }
     if (t.n_params < 0 || (t.n_params > 0 && t.params == nullptr))
       throw PluginError(tn + ": malformed parameter declaration list");
+    if (!declarations) continue;
+    if (!config::is_declared_name(t.name))
+      throw PluginError(tn + ": a type name is of the form [a-z][a-z0-9_]* (it is what a "
+                             "config's \"type\" says)");
+    try {
+      config::check_declarations(t.params, t.n_params, t.name, instance_reserved_keys());
+    } catch (const config::ConfigError& e) {
+      throw PluginError(tn + ": " + e.message() + " (declaration " + e.pointer() +
+                        "; `alula conformance " + path + "` reports every type's)");
+    }
   }
 }
 
@@ -145,9 +160,13 @@ std::vector<fs::path> plugin_search_path() {
     while (std::getline(ss, d, ':'))
       if (!d.empty()) dirs.emplace_back(d);
   }
-  // bin/alula -> lib/alula/plugins, in the build tree and in the install tree alike.
-  dirs.push_back((exe_dir() / ".." / "lib" / "alula" / "plugins").lexically_normal());
+  dirs.push_back(plugin_install_dir());
   return dirs;
+}
+
+fs::path plugin_install_dir() {
+  // bin/alula -> lib/alula/plugins, in the build tree and in the install tree alike.
+  return (exe_dir() / ".." / "lib" / "alula" / "plugins").lexically_normal();
 }
 
 fs::path resolve_plugin(const std::string& name, const fs::path& base_dir) {
@@ -171,12 +190,19 @@ fs::path resolve_plugin(const std::string& name, const fs::path& base_dir) {
                     " (set ALULA_PLUGIN_PATH or give a path)");
 }
 
-const LoadedPlugin& Loader::load(const fs::path& file) {
+const LoadedPlugin& Loader::load(const fs::path& file, int precedence,
+                                 const std::string& origin) {
   std::error_code ec;
   const fs::path canon = fs::weakly_canonical(file, ec);
   const std::string path = (ec ? file : canon).string();
   for (const auto& p : plugins_)
-    if (p->path == path) return *p;
+    if (p->path == path) {
+      if (precedence < p->precedence) {
+        p->precedence = precedence;
+        p->origin = origin;
+      }
+      return *p;
+    }
   if (!fs::exists(path)) throw PluginError("plugin file " + path + " does not exist");
 
   // dlopen runs the plugin's static constructors, the entry point is its code and the
@@ -198,10 +224,12 @@ const LoadedPlugin& Loader::load(const fs::path& file) {
   const alula_manifest* m = entry();
   if (m == nullptr)
     throw PluginError("plugin " + path + ": entry point returned no manifest");
-  check_manifest(*m, path);
+  check_manifest(*m, path, check_declarations_);
 
   auto lp = std::make_unique<LoadedPlugin>();
   lp->path = path;
+  lp->precedence = precedence;
+  lp->origin = origin;
   lp->handle = h;
   lp->manifest = m;
   // The kernel calls every hook through its own copy of each function table, as large
@@ -228,7 +256,13 @@ const LoadedPlugin& Loader::load(const fs::path& file) {
 
 std::vector<std::string> Loader::load_search_path() {
   std::vector<std::string> problems;
-  for (const auto& d : plugin_search_path()) {
+  const std::vector<fs::path> path = plugin_search_path();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const fs::path& d = path[i];
+    const bool install = i + 1 == path.size();
+    const int precedence = static_cast<int>(i) + 1;
+    const std::string origin = install ? "from the install directory " + d.string()
+                                       : "from ALULA_PLUGIN_PATH (" + d.string() + ")";
     std::error_code ec;
     if (!fs::is_directory(d, ec)) continue;
     std::vector<fs::path> files;
@@ -239,8 +273,19 @@ std::vector<std::string> Loader::load_search_path() {
     }
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
+      // The same file name from a place of higher precedence: that one is the plugin.
+      const LoadedPlugin* earlier = nullptr;
+      for (const auto& p : plugins_)
+        if (fs::path(p->path).filename() == f.filename() && p->precedence < precedence &&
+            fs::weakly_canonical(f, ec) != fs::path(p->path))
+          earlier = p.get();
+      if (earlier != nullptr) {
+        log().warn("plugin {} ({}) is used; {} ({}) of the same name is not loaded",
+                   earlier->path, earlier->origin, f.string(), origin);
+        continue;
+      }
       try {
-        load(f);
+        load(f, precedence, origin);
       } catch (const KernelError& e) {
         problems.emplace_back(e.what());
       }

@@ -1,6 +1,7 @@
 #include "alula/kernel/registry.hpp"
 
 #include "alula/kernel/error.hpp"
+#include "alula/kernel/log.hpp"
 
 namespace alula::kernel {
 
@@ -22,12 +23,26 @@ const char* kind_name(int kind) {
 void Registry::add(const LoadedPlugin& plugin) {
   for (const alula_type_decl& d : plugin.types) {
     auto it = types_.find(d.name);
-    if (it != types_.end()) {
-      if (it->second.plugin == &plugin) continue;
-      throw PluginError("type '" + std::string(d.name) + "' is provided by both " +
-                        it->second.plugin->path + " and " + plugin.path);
+    if (it == types_.end()) {
+      types_.emplace(d.name, TypeEntry{&d, &plugin});
+      continue;
     }
-    types_.emplace(d.name, TypeEntry{&d, &plugin});
+    const LoadedPlugin& other = *it->second.plugin;
+    if (&other == &plugin) continue;
+    // Two places of the same precedence (two files the config names, two files in one
+    // directory): nothing says which is meant.
+    if (other.precedence == plugin.precedence)
+      throw PluginError("type '" + std::string(d.name) + "' is provided by both " +
+                        other.path + " and " + plugin.path + " (" + plugin.origin +
+                        "): remove one, or name the one meant in the config's \"plugins\"");
+    // The config's, then ALULA_PLUGIN_PATH in order, then the install directory: a
+    // fresh build overrides a stale installed plugin of the same type.
+    const bool replace = plugin.precedence < other.precedence;
+    const LoadedPlugin& used = replace ? plugin : other;
+    const LoadedPlugin& unused = replace ? other : plugin;
+    log().warn("type '{}': {} ({}) is used, not {} ({})", d.name, used.path, used.origin,
+               unused.path, unused.origin);
+    if (replace) it->second = TypeEntry{&d, &plugin};
   }
 }
 

@@ -2,11 +2,13 @@
 // touches, its internal unknowns, how it is drawn, its output fields, its sparsity.
 #pragma once
 
+#include <cmath>
 #include <deque>
 #include <string>
 #include <vector>
 
 #include "alula/abi.h"
+#include "alula/errors.hpp"
 
 namespace alula {
 
@@ -18,9 +20,14 @@ struct OutputField {
 };
 
 struct InstanceInfo {
-  std::vector<alula_index> nodes;       // kernel node ids, in local order
-  alula_index n_internal = 0;           // own unknowns (or constraint equations)
-  std::vector<int32_t> internal_class;  // empty: all algebraic / multipliers
+  std::vector<alula_index> nodes;  // kernel node ids, in local order
+  alula_index n_internal = 0;      // own unknowns (or constraint equations)
+  // One ALULA_INTERNAL_* per internal unknown. A contribution with internal unknowns
+  // must say, for each, whether its rate appears (DIFFERENTIAL: a dashpot deflection,
+  // a state of an aerodynamic lag) or not (ALGEBRAIC: EAS parameters); the SDK refuses
+  // an empty list there (the C ABI's NULL, all algebraic, is an easy mistake to make
+  // silently). A constraint may leave it empty: its unknowns are its multipliers.
+  std::vector<int32_t> internal_class;
   std::vector<double> internal_scale;   // empty: 1 (tolerance scale per unknown)
   uint32_t flags = 0;                   // extra ALULA_FLAG_* for this instance
   int32_t cell_type = ALULA_CELL_NONE;  // how VTU output draws it
@@ -31,6 +38,37 @@ struct InstanceInfo {
 };
 
 namespace detail {
+
+// The declarations of internal unknowns the SDK holds an instance to: internal_class
+// (required for a contribution with internal unknowns) and internal_scale, when given,
+// one per unknown, with known classes and positive finite scales.
+inline void check_internal_declarations(const InstanceInfo& i, bool contribution) {
+  const auto n = static_cast<std::size_t>(i.n_internal < 0 ? 0 : i.n_internal);
+  if (i.n_internal < 0)
+    throw Error("info(): n_internal = " + std::to_string(i.n_internal) + " is negative");
+  if (contribution && n > 0 && i.internal_class.empty())
+    throw Error("info(): " + std::to_string(n) +
+                " internal unknowns without internal_class: give each its class, "
+                "ALULA_INTERNAL_DIFFERENTIAL (its rate appears in the residual) or "
+                "ALULA_INTERNAL_ALGEBRAIC (docs/plugin_guide.md, Internal unknowns)");
+  if (!i.internal_class.empty() && i.internal_class.size() != n)
+    throw Error("info(): internal_class has " + std::to_string(i.internal_class.size()) +
+                " entries for " + std::to_string(n) + " internal unknowns");
+  for (std::size_t k = 0; k < i.internal_class.size(); ++k) {
+    const int32_t c = i.internal_class[k];
+    if (c != ALULA_INTERNAL_DIFFERENTIAL && c != ALULA_INTERNAL_ALGEBRAIC &&
+        c != ALULA_INTERNAL_MULTIPLIER)
+      throw Error("info(): internal_class[" + std::to_string(k) + "] = " +
+                  std::to_string(c) + " is not an ALULA_INTERNAL_* value");
+  }
+  if (!i.internal_scale.empty() && i.internal_scale.size() != n)
+    throw Error("info(): internal_scale has " + std::to_string(i.internal_scale.size()) +
+                " entries for " + std::to_string(n) + " internal unknowns");
+  for (std::size_t k = 0; k < i.internal_scale.size(); ++k)
+    if (!(i.internal_scale[k] > 0.0) || !std::isfinite(i.internal_scale[k]))
+      throw Error("info(): internal_scale[" + std::to_string(k) +
+                  "] must be positive and finite");
+}
 
 // Keeps an InstanceInfo and the C view of it with pointers into it.
 class InfoStorage {

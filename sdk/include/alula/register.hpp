@@ -266,6 +266,7 @@ struct Adapter {
       h->host = Host(host);
       h->obj.emplace(Params(params, n_params), h->host);
       if constexpr (HasInfo<T>) h->info.set(h->obj->info());
+      check_internal_declarations(h->info.info(), Kind == ALULA_KIND_CONTRIBUTION);
       const auto& c = h->info.c();
       h->nodes.resize(static_cast<std::size_t>(c.n_nodes));
       h->n_rows = static_cast<std::size_t>(6 * c.n_nodes + c.n_internal);

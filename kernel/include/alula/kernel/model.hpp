@@ -46,6 +46,9 @@ struct Instance {
   Model* model = nullptr;
   // Where its internal unknowns (multipliers of a constraint) start in State::q.
   std::size_t q_first = 0;
+  // The values its internal unknowns start from (the config's "initial_internal";
+  // empty: zero).
+  std::vector<double> q0;
 
   int kind() const { return type->decl->kind; }
   uint32_t flags() const { return type->decl->flags | info.flags; }

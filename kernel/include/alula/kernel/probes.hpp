@@ -40,7 +40,8 @@ struct Probe {
   int analysis = 0;
   // Output-field probes: the instance (index into Model::instances), where the field
   // starts in the instance's output values, its components, and the one selected by
-  // "index" (-1: by "component").
+  // "index" (-1: by "component"). Internal-unknown probes: the instance and the
+  // unknown's index in it.
   std::size_t instance = 0;
   std::size_t field_offset = 0;
   int field_components = 0;
@@ -72,6 +73,9 @@ struct ProbeKind {
   bool takes_frame = false;
   bool contributions_by_default = false;  // default selection: contributions only
   bool output_field = false;  // an instance's declared output field (values below)
+  // One internal unknown of one instance ("instance", "index": Probe::instance and
+  // Probe::field_index), its value or its rate.
+  bool internal_unknown = false;
   // Node quantities: the vector (before scale and component); scalars: the value.
   Eigen::Vector3d (*vector)(const Probe&, const ProbeContext&) = nullptr;
   double (*scalar)(const Probe&, const ProbeContext&) = nullptr;

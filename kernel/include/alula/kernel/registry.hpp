@@ -20,8 +20,10 @@ const char* kind_name(int kind);
 
 class Registry {
  public:
-  // Registers every type of a loaded plugin; the same name from two files is an error
-  // naming both (the same file twice is ignored).
+  // Registers every type of a loaded plugin. The same type from two files: the file
+  // of higher precedence (LoadedPlugin::precedence: the config's, ALULA_PLUGIN_PATH,
+  // the install directory) provides it, with a warning naming both; two files of the
+  // same precedence are an error naming both (the same file twice is ignored).
   void add(const LoadedPlugin& plugin);
   const TypeEntry* find(const std::string& name) const;
   std::vector<std::string> names() const;

@@ -31,7 +31,15 @@ CheckpointPolicy parse_checkpoint_every(const std::string& text, bool restart);
 int command_run(const RunOptions& o);
 int command_validate(const RunOptions& o);
 int command_plugins();
-int command_describe(const std::string& type);
+// `alula describe TYPE | --all [--format text|markdown]`: a type's doc, parameters and
+// example; --all every type on the search path (the markdown of the in-tree plugins is
+// docs/reference/types.md, generated at build time and compared in CI).
+struct DescribeOptions {
+  std::string type;
+  bool all = false;
+  std::string format = "text";
+};
+int command_describe(const DescribeOptions& o);
 int command_schema();
 int command_conformance(const std::vector<std::string>& targets,
                         const std::string& params);

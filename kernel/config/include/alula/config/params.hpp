@@ -75,6 +75,9 @@ ResolvedParams validate_params(
     Resolver& resolver,
     const std::vector<std::string>& reserved_keys = default_reserved_keys());
 
+// The grammar of declared names (parameters, types, plugins): [a-z][a-z0-9_]*.
+bool is_declared_name(std::string_view name);
+
 // Checks a plugin's declaration array: names [a-z][a-z0-9_]*, unique, not reserved;
 // known types; required and the exclusive flags 0 or 1; ENUM choices present, non-empty
 // and unique; min <= max (no NaN); length >= 0; defaults that parse and, for the types

@@ -84,10 +84,30 @@ int main(int argc, char** argv) {
   auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
   conformance->add_option("targets", targets,
                           "plugin files or type names (default: all)");
-  std::string conformance_params;
-  conformance->add_option("--params", conformance_params,
+  ConformanceOptions conformance_options;
+  conformance->add_option("--params", conformance_options.params,
                           "JSON object merged over each type's example parameters "
                           "(check a variant)");
+  conformance
+      ->add_option("--report", conformance_options.report,
+                   "also write the results to FILE.json (JSON) or FILE.xml (JUnit XML)")
+      ->check(CLI::Validator(
+          [](std::string& f) -> std::string { return unknown_conformance_report(f); },
+          "FILE.json|FILE.xml"));
+  conformance
+      ->add_option("--checks", conformance_options.checks,
+                   "run only these checks (comma-separated names; --list-checks)")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& c) -> std::string { return unknown_conformance_check(c); },
+          "CHECK"));
+  std::string conformance_kind_word;
+  conformance
+      ->add_option("--kind", conformance_kind_word, "check only the types of this kind")
+      ->check(CLI::IsMember(conformance_kind_words()));
+  bool list_checks = false;
+  conformance->add_flag("--list-checks", list_checks,
+                        "print every check with what it verifies, and exit");
   // One conformance check in its own process, started by `conformance` (hidden).
   ConformanceChildArgs child;
   auto* conformance_child = app.add_subcommand("conformance-child", "");
@@ -133,7 +153,14 @@ int main(int argc, char** argv) {
   if (*plugins) return command_plugins();
   if (*describe) return command_describe(type);
   if (*schema) return command_schema();
-  if (*conformance) return command_conformance(targets, conformance_params);
+  if (*conformance && list_checks) {
+    list_conformance_checks(std::cout);
+    return 0;
+  }
+  if (*conformance) {
+    conformance_options.kind = conformance_kind(conformance_kind_word);
+    return command_conformance(targets, conformance_options);
+  }
   if (*conformance_child) return run_conformance_child(child);
   return kUsageError;
 }

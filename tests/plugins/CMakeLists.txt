@@ -50,3 +50,7 @@ alula_add_plugin(test_hostile_abort_on_load SOURCES hostile_abort_on_load.cpp
   OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/abort_on_load)
 alula_add_plugin(test_hostile_crash_in_create SOURCES hostile_crash_in_create.cpp
   OUTPUT_DIR ${HOSTILE_PLUGIN_DIR}/crash_in_create)
+# Conformance: equations that pass every pointwise check but that IDA cannot integrate
+# (smoke_ida), a dashpot declared algebraic (algebraic_rates), and a small wrong block
+# beside a stiff one (the per-block jacobian normalisation); test_conformance.cpp.
+alula_add_plugin(test_conformance_bugs SOURCES conformance_bugs.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

@@ -30,12 +30,30 @@ struct CheckInfo {
   const char* name;
   unsigned kinds;  // kind_bit mask of the kinds it runs on
   CheckFn fn;
+  const char* summary;  // one line: what it verifies (`--list-checks`)
+  const char* hint;     // what a failure usually means (appended to a FAIL line)
 };
 
 // In the order the parent runs them; declarations and create come first (the others
 // are not run when one of those fails).
 const std::vector<CheckInfo>& all_checks();
 const CheckInfo* find_check(const std::string& name);
+// "every kind", "contribution, constraint", ...
+std::string kinds_text(unsigned kinds);
+// The kind a `--kind` word names (contribution, constraint, aero_model, mapper); 0 if
+// none.
+int kind_from_word(const std::string& word);
+const char* kind_word(int kind);
+
+// What a crash or a timeout of a child usually means (the parent's FAIL lines).
+inline constexpr const char* kCrashHint =
+    "a null or dangling pointer, or an index outside an array, in the plugin";
+inline constexpr const char* kHookErrorHint =
+    "a hook that refuses a valid state (conformance states turn nodes beyond pi and "
+    "move them up to 5 cm) or throws";
+inline constexpr const char* kTimeoutHint =
+    "a hook that never returns (an endless loop), or a check slower than the timeout "
+    "(ALULA_CONFORMANCE_TIMEOUT)";
 
 // Limits (see docs/conformance.md).
 inline constexpr double kJacobianLimit = 1e-6;    // relative, central differences
@@ -65,6 +83,19 @@ Outcome check_objectivity(const TypeEntry& e, std::uint64_t seed);
 Outcome check_balance(const TypeEntry& e, std::uint64_t seed);
 Outcome check_side_effects(const TypeEntry& e, std::uint64_t seed);
 Outcome check_save_load(const TypeEntry& e, std::uint64_t seed);
+// An internal unknown declared algebraic whose equations depend on its rate
+// (checks_jacobian.cpp); the limit is finite_diff.hpp's kBlockFloor.
+Outcome check_algebraic_rates(const TypeEntry& e, std::uint64_t seed);
+
+// smoke_ida (checks_smoke.cpp): the example instance with a lumped body of the harness
+// at every node, from random velocities, through the kernel's IDA analysis.
+inline constexpr double kSmokeMass = 1.0;          // kg per node
+inline constexpr double kSmokeInertia = 0.01;      // kg m^2 per node (isotropic)
+inline constexpr double kSmokeSpeed = 0.1;         // m/s, each component at most
+inline constexpr double kSmokeAngularSpeed = 0.5;  // rad/s, each component at most
+inline constexpr double kSmokeEnd = 0.1;           // s
+inline constexpr long kSmokeMaxSteps = 20000;
+Outcome check_smoke_ida(const TypeEntry& e, std::uint64_t seed);
 
 // Aerodynamic models (checks_aero.cpp).
 inline constexpr double kAeroInvarianceLimit = 1e-10;  // relative, translation, rotation

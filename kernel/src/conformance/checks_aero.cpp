@@ -207,11 +207,13 @@ Outcome check_aero_translation(const TypeEntry& e, std::uint64_t seed) {
                          sci(kAeroInvarianceLimit) +
                          " under the translation (0.3, -1.2, "
                          "0.7) m, " +
-                         where + ", at the load on " + point_name(worst.at));
+                         where + ", at the load on " + point_name(worst.at))
+        .with(worst.measure, kAeroInvarianceLimit);
   return Outcome::pass("max rel. change " + sci(worst.measure) + " (limit " +
                        sci(kAeroInvarianceLimit) +
                        ") under a translation (0.3, -1.2, 0.7) m, fresh and after " +
-                       std::to_string(kAdvances) + " advances");
+                       std::to_string(kAdvances) + " advances")
+      .with(worst.measure, kAeroInvarianceLimit);
 }
 
 Outcome check_aero_rotation(const TypeEntry& e, std::uint64_t seed) {
@@ -249,12 +251,14 @@ Outcome check_aero_rotation(const TypeEntry& e, std::uint64_t seed) {
     return Outcome::fail("rel. error " + sci(worst.measure) + " > limit " +
                          sci(kAeroInvarianceLimit) +
                          " of f(Q x, Q v, Q a) against Q f, " + where +
-                         ", at the load on " + point_name(worst.at));
+                         ", at the load on " + point_name(worst.at))
+        .with(worst.measure, kAeroInvarianceLimit);
   return Outcome::pass("max rel. error " + sci(worst.measure) + " (limit " +
                        sci(kAeroInvarianceLimit) +
                        ") of f(Q x, Q v, Q a) against Q f(x, v, a), Q 2.5 rad, fresh and "
                        "after " +
-                       std::to_string(kAdvances) + " advances");
+                       std::to_string(kAdvances) + " advances")
+      .with(worst.measure, kAeroInvarianceLimit);
 }
 
 Outcome check_aero_jacobian(const TypeEntry& e, std::uint64_t seed) {
@@ -324,11 +328,13 @@ Outcome check_aero_jacobian(const TypeEntry& e, std::uint64_t seed) {
                          " (load on " + point_name(worst.row) + "), col " +
                          std::to_string(worst.col) + " (" + col_name(worst.col) +
                          "): aero_jacobian " + exact(worst.J) + ", central difference " +
-                         exact(worst.D) + " (" + worst.where + ")");
+                         exact(worst.D) + " (" + worst.where + ")")
+        .with(worst.measure, kJacobianLimit);
   return Outcome::pass("max rel. error " + sci(std::max(0.0, worst.measure)) +
                        " (limit " + sci(kJacobianLimit) +
                        ") against central differences in x, v and a, fresh and after " +
-                       std::to_string(kAdvances) + " advances (wake frozen)");
+                       std::to_string(kAdvances) + " advances (wake frozen)")
+      .with(std::max(0.0, worst.measure), kJacobianLimit);
 }
 
 Outcome check_next_event(const TypeEntry& e, std::uint64_t) {
@@ -394,15 +400,19 @@ Outcome check_aero_coupling(const TypeEntry& e, std::uint64_t seed) {
     }
     if (out.size() >= 7 && size > 0.0)
       worst_power = std::max(worst_power, std::abs(out[6] - minus_rv) / size);
-    for (bool rate : {false, true}) {
-      const Eigen::MatrixXd J = jacobian(c, p, rate ? 0.0 : 1.0, rate ? 1.0 : 0.0);
-      if (!J.allFinite())
+    Eigen::MatrixXd J[2], FD[2], roundoff[2];
+    for (int rate = 0; rate < 2; ++rate) {
+      J[rate] = jacobian(c, p, rate ? 0.0 : 1.0, rate ? 1.0 : 0.0);
+      if (!J[rate].allFinite())
         return Outcome::fail("coupling Jacobian not finite" + where_text(c, s, 0));
-      if (!exact_model) continue;
-      const Comparison cmp =
-          compare(c, J, central_differences(c, p, rate), kJacobianLimit);
-      worst = std::max(worst, cmp.measure);
+      if (exact_model) FD[rate] = central_differences(c, p, rate != 0, &roundoff[rate]);
     }
+    if (!exact_model) continue;
+    const double scale = instance_scale({&J[0], &J[1], &FD[0], &FD[1]});
+    for (int rate = 0; rate < 2; ++rate)
+      worst = std::max(
+          worst,
+          compare(c, J[rate], FD[rate], kJacobianLimit, scale, &roundoff[rate]).measure);
   }
   if (worst_power > kBalanceLimit)
     return Outcome::fail("coupling power output differs from -r . (v, w) by " +

@@ -95,7 +95,8 @@ Outcome check_side_effects(const TypeEntry& e, std::uint64_t seed) {
   std::string diff = first_difference(first, again, inst, &n);
   if (!diff.empty())
     return Outcome::fail(std::to_string(n) +
-                         " values differ between two identical calls; first: " + diff);
+                         " values differ between two identical calls; first: " + diff)
+        .with(n, 0);
   // Other calls, at another state, then the first state again.
   record(inst, other);
   if (has_state_hooks(inst)) save(inst);
@@ -106,11 +107,13 @@ Outcome check_side_effects(const TypeEntry& e, std::uint64_t seed) {
   if (!diff.empty())
     return Outcome::fail(std::to_string(n) + " of " + std::to_string(total) +
                          " values changed after calls of " + called_hooks(inst) +
-                         " at another state; first: " + diff);
+                         " at another state; first: " + diff)
+        .with(n, 0);
   return Outcome::pass(std::to_string(total) +
                        " values bit-identical on repeated calls " +
                        "and after calls of " + called_hooks(inst) +
-                       " at another state (limit: 0 differences)");
+                       " at another state (limit: 0 differences)")
+      .with(0, 0);
 }
 
 Outcome check_save_load(const TypeEntry& e, std::uint64_t seed) {
@@ -144,7 +147,8 @@ Outcome check_save_load(const TypeEntry& e, std::uint64_t seed) {
   d = first_difference(before, record(inst, probe), inst, &n);
   if (!d.empty())
     return Outcome::fail(std::to_string(n) +
-                         " values differ after load from those at save: " + d);
+                         " values differ after load from those at save: " + d)
+        .with(n, 0);
   // The saved bytes are the whole state: a fresh instance loaded with them agrees.
   Fixture fresh = make_fixture(e);
   load(*fresh.inst, saved);
@@ -153,11 +157,13 @@ Outcome check_save_load(const TypeEntry& e, std::uint64_t seed) {
   d = first_difference(before, record(*fresh.inst, probe), *fresh.inst, &n);
   if (!d.empty())
     return Outcome::fail(std::to_string(n) +
-                         " values of a fresh instance loaded with the save differ: " + d);
+                         " values of a fresh instance loaded with the save differ: " + d)
+        .with(n, 0);
   return Outcome::pass(std::to_string(saved.size()) +
                        " bytes: save, commit elsewhere, load, save identical; residual, "
                        "Jacobian and outputs after load bit-identical, also in a fresh "
-                       "instance (limit: 0 differences)");
+                       "instance (limit: 0 differences)")
+      .with(0, 0);
 }
 
 }  // namespace alula::kernel::conformance

@@ -5,6 +5,7 @@
 // conservation, the declared polynomials reproduced, a finite rigid motion and the
 // total moment (degree >= 1), frame invariance of the built H, and no fallback.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -39,6 +40,7 @@ Outcome over_standard_clouds(const TypeEntry& e, const std::string& what, double
                              const PerCloud& fn, const std::string& not_applicable = "") {
   std::string figures, refusals;
   int built = 0, applied = 0;
+  double worst = 0.0;
   for (const MapperCloud& c : {standard_shell_cloud(), standard_beam_cloud()}) {
     BuiltMapper b = build_on(e, c);
     if (!b.refused.empty()) {
@@ -52,13 +54,16 @@ Outcome over_standard_clouds(const TypeEntry& e, const std::string& what, double
     if (!(f->error <= limit))
       return Outcome::fail(what + " on the " + c.name + ": " + sci(f->error) +
                            " > limit " + sci(limit) + (f->where.empty() ? "" : ", ") +
-                           f->where);
+                           f->where)
+          .with(f->error, limit);
+    worst = std::max(worst, f->error);
     figures += (figures.empty() ? "" : ", ") + c.tag + " " + sci(f->error);
   }
   if (built == 0)
     return Outcome::fail("the mapper built on none of the standard clouds" + refusals);
   if (applied == 0) return Outcome::skip(not_applicable);
-  return Outcome::pass(what + ": " + figures + " (limit " + sci(limit) + ")" + refusals);
+  return Outcome::pass(what + ": " + figures + " (limit " + sci(limit) + ")" + refusals)
+      .with(worst, limit);
 }
 
 Eigen::VectorXd random_vector(Eigen::Index n, std::uint64_t seed) {

@@ -68,8 +68,9 @@ Outcome check_mapper_convergence(const TypeEntry& e, std::uint64_t) {
       num(rate) + " (declared degree " + std::to_string(order) + ": expected " +
       num(want) + ", at least " + num(want - margin) + ")" +
       (triad ? ", triad offsets" : ", normal offsets");
-  if (!std::isfinite(rate) || rate < want - margin) return Outcome::fail(detail);
-  return Outcome::pass(detail);
+  if (!std::isfinite(rate) || rate < want - margin)
+    return Outcome::fail(detail).with(rate, want - margin);
+  return Outcome::pass(detail).with(rate, want - margin);
 }
 
 Outcome check_mapper_degenerate(const TypeEntry& e, std::uint64_t) {

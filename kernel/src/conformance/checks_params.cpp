@@ -203,8 +203,9 @@ Outcome check_invalid_parameters(const TypeEntry& e, std::uint64_t) {
   }
   if (accepted.empty() && unnamed.empty())
     return Outcome::pass(
-        std::to_string(vs.size()) + " of " + std::to_string(vs.size()) +
-        " invalid variants refused, each naming its parameter (limit: " + "all)");
+               std::to_string(vs.size()) + " of " + std::to_string(vs.size()) +
+               " invalid variants refused, each naming its parameter (limit: " + "all)")
+        .with(0, 0);
   std::string d = std::to_string(accepted.size() + unnamed.size()) + " of " +
                   std::to_string(vs.size()) + " invalid variants not refused by name";
   if (!accepted.empty()) {
@@ -216,7 +217,7 @@ Outcome check_invalid_parameters(const TypeEntry& e, std::uint64_t) {
     for (const auto& u : unnamed) d += " " + u + ";";
   }
   d.pop_back();
-  return Outcome::fail(d);
+  return Outcome::fail(d).with(static_cast<double>(accepted.size() + unnamed.size()), 0);
 }
 
 }  // namespace alula::kernel::conformance

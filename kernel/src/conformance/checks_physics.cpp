@@ -69,9 +69,11 @@ Outcome check_rigid_invariance(const TypeEntry& e, std::uint64_t seed) {
       " at rest in the reference and " + std::to_string(probes.size() - 1) +
       " rigid motions of it (2.5 rad and random angles in (pi, 2 pi))";
   if (worst <= kRigidLimit)
-    return Outcome::pass(figure + " (limit " + sci(kRigidLimit) + ")" + motion);
+    return Outcome::pass(figure + " (limit " + sci(kRigidLimit) + ")" + motion)
+        .with(worst, kRigidLimit);
   return Outcome::fail(figure + " > limit " + sci(kRigidLimit) + motion +
-                       "; worst: " + worst_text);
+                       "; worst: " + worst_text)
+      .with(worst, kRigidLimit);
 }
 
 Outcome check_objectivity(const TypeEntry& e, std::uint64_t seed) {
@@ -116,9 +118,11 @@ Outcome check_objectivity(const TypeEntry& e, std::uint64_t seed) {
   if (worst <= kObjectivityLimit)
     return Outcome::pass("max rel. deviation " + sci(worst) + what + " (limit " +
                          sci(kObjectivityLimit) + ") over " +
-                         std::to_string(kRandomStates) + " stressed states");
+                         std::to_string(kRandomStates) + " stressed states")
+        .with(worst, kObjectivityLimit);
   return Outcome::fail("rel. deviation " + sci(worst) + " > limit " +
-                       sci(kObjectivityLimit) + what + "; worst at " + worst_text);
+                       sci(kObjectivityLimit) + what + "; worst at " + worst_text)
+      .with(worst, kObjectivityLimit);
 }
 
 Outcome check_balance(const TypeEntry& e, std::uint64_t seed) {
@@ -165,9 +169,11 @@ Outcome check_balance(const TypeEntry& e, std::uint64_t seed) {
     return Outcome::pass("max rel. imbalance " + sci(worst) + " (limit " +
                          sci(kBalanceLimit) +
                          ") of forces and moments about the origin " + "over " +
-                         std::to_string(kRandomStates) + " states");
+                         std::to_string(kRandomStates) + " states")
+        .with(worst, kBalanceLimit);
   return Outcome::fail("rel. imbalance " + sci(worst) + " > limit " + sci(kBalanceLimit) +
-                       ": " + worst_text);
+                       ": " + worst_text)
+      .with(worst, kBalanceLimit);
 }
 
 }  // namespace alula::kernel::conformance

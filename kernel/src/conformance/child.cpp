@@ -46,6 +46,8 @@ std::string listing(const ConformanceChildArgs& a, int& code) {
         format_line({Status::Pass, m.plugin_name != nullptr ? m.plugin_name : p.path,
                      "manifest", detail}) +
         "\n";
+    text += "ABI " + std::to_string(m.abi_major) + "." + std::to_string(m.abi_minor) +
+            "\nVERSION " + (m.plugin_version != nullptr ? m.plugin_version : "?") + "\n";
     for (alula_index i = 0; i < m.n_types; ++i)
       text += "TYPE " + std::string(m.types[i].name) + " " +
               std::to_string(m.types[i].kind) + "\n";
@@ -60,6 +62,7 @@ std::string listing(const ConformanceChildArgs& a, int& code) {
 conformance::CheckResult one_check(const ConformanceChildArgs& a) {
   using namespace conformance;
   CheckResult r{Status::Fail, a.type, a.check, ""};
+  const char* hint = nullptr;
   try {
     const CheckInfo* c = find_check(a.check);
     if (c == nullptr) {
@@ -75,19 +78,28 @@ conformance::CheckResult one_check(const ConformanceChildArgs& a) {
       return r;
     }
     if (!a.params.empty()) set_params_override(a.type, parse_params_override(a.params));
+    hint = c->hint;
     const Outcome o = c->fn(*e, a.seed);
     r.status = o.status;
     r.detail = o.detail;
+    r.measured = o.measured;
+    r.limit = o.limit;
   } catch (const CompanionUnavailable& ex) {
     r.status = Status::Skip;
     r.detail = ex.what();
   } catch (const std::exception& ex) {
     r.status = Status::Fail;
     r.detail = ex.what();
+    // declarations and create fail by the kernel's refusal; the others here by a hook
+    // that refused or threw.
+    if (a.check != "declarations" && a.check != "create") hint = kHookErrorHint;
   } catch (...) {
     r.status = Status::Fail;
     r.detail = "unknown exception";
+    hint = kHookErrorHint;
   }
+  if (r.status == Status::Fail && hint != nullptr)
+    r.detail += std::string("; usually: ") + hint;
   return r;
 }
 
@@ -100,7 +112,9 @@ int run_conformance_child(const ConformanceChildArgs& a) {
     return code;
   }
   const conformance::CheckResult r = one_check(a);
-  write_all(a.report_fd, conformance::format_line(r) + "\n");
+  write_all(a.report_fd,
+            conformance::format_line(r) + "\n" +
+                (a.report_fd == 1 ? "" : conformance::figure_line(r) + "\n"));
   return r.status == conformance::Status::Fail ? 1 : 0;
 }
 

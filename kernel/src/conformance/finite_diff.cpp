@@ -1,6 +1,7 @@
 #include "finite_diff.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "alula/rotation.hpp"
 #include "fixture.hpp"
@@ -40,10 +41,13 @@ Probe displaced(const Probe& p, const Eigen::VectorXd& dy, const Eigen::VectorXd
   return out;
 }
 
-Eigen::MatrixXd central_differences(Instance& inst, const Probe& p, bool rate) {
+Eigen::MatrixXd central_differences(Instance& inst, const Probe& p, bool rate,
+                                    Eigen::MatrixXd* roundoff) {
   const alula_index nc = inst.n_cols();
   const Eigen::VectorXd scale = column_scales(inst);
   Eigen::MatrixXd FD = Eigen::MatrixXd::Zero(inst.n_rows(), nc);
+  if (roundoff != nullptr) *roundoff = Eigen::MatrixXd::Zero(inst.n_rows(), nc);
+  constexpr double u = std::numeric_limits<double>::epsilon();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nc);
   for (alula_index c = 0; c < nc; ++c) {
     const bool node_col = c < 12 * inst.info.n_nodes;
@@ -53,41 +57,67 @@ Eigen::MatrixXd central_differences(Instance& inst, const Probe& p, bool rate) {
     const double h = kStep * scale[c];
     const Probe plus = rate ? displaced(p, zero, e, h) : displaced(p, e, zero, h);
     const Probe minus = rate ? displaced(p, zero, e, -h) : displaced(p, e, zero, -h);
-    FD.col(c) = (residual(inst, plus) - residual(inst, minus)) / (2.0 * h);
+    const Eigen::VectorXd Fp = residual(inst, plus), Fm = residual(inst, minus);
+    FD.col(c) = (Fp - Fm) / (2.0 * h);
+    if (roundoff != nullptr)
+      roundoff->col(c) =
+          kRoundoffFactor * u * (Fp.cwiseAbs() + Fm.cwiseAbs()) / (2.0 * h);
   }
   return FD;
 }
 
+double instance_scale(std::initializer_list<const Eigen::MatrixXd*> matrices) {
+  double S = 0.0;
+  for (const Eigen::MatrixXd* m : matrices)
+    for (Eigen::Index j = 0; j < m->cols(); ++j)
+      for (Eigen::Index i = 0; i < m->rows(); ++i)
+        if (std::isfinite((*m)(i, j))) S = std::max(S, std::abs((*m)(i, j)));
+  return S;
+}
+
 Comparison compare(const Instance& inst, const Eigen::MatrixXd& J,
-                   const Eigen::MatrixXd& FD, double limit) {
+                   const Eigen::MatrixXd& FD, double limit, double scale,
+                   const Eigen::MatrixXd* roundoff) {
   Comparison c;
-  double S = 0.0;  // the instance's scale, over finite entries
+  const int rb = row_block_index(inst, inst.n_rows() - 1) + 1;
+  const int cb = col_block_index(inst, inst.n_cols() - 1) + 1;
+  auto block_of = [&](alula_index i, alula_index j) {
+    return static_cast<std::size_t>(row_block_index(inst, i) * cb +
+                                    col_block_index(inst, j));
+  };
+  // Each block's scale: its largest finite magnitude, floored.
+  std::vector<double> bscale(static_cast<std::size_t>(rb * cb), kBlockFloor * scale);
   for (alula_index j = 0; j < J.cols(); ++j)
     for (alula_index i = 0; i < J.rows(); ++i)
       for (double v : {J(i, j), FD(i, j)})
-        if (std::isfinite(v)) S = std::max(S, std::abs(v));
-  const int rb = row_block_index(inst, inst.n_rows() - 1) + 1;
-  const int cb = col_block_index(inst, inst.n_cols() - 1) + 1;
+        if (std::isfinite(v))
+          bscale[block_of(i, j)] = std::max(bscale[block_of(i, j)], std::abs(v));
   std::vector<double> block(static_cast<std::size_t>(rb * cb), 0.0);
   for (alula_index j = 0; j < J.cols(); ++j) {
     for (alula_index i = 0; i < J.rows(); ++i) {
-      double e = S > 0.0 ? std::abs(J(i, j) - FD(i, j)) / S : 0.0;
-      if (!std::isfinite(J(i, j)) || !std::isfinite(FD(i, j))) e = HUGE_VAL;
-      auto& b = block[static_cast<std::size_t>(row_block_index(inst, i) * cb +
-                                               col_block_index(inst, j))];
-      b = std::max(b, e);
+      const std::size_t k = block_of(i, j);
+      const double d = std::abs(J(i, j) - FD(i, j));
+      // What the differences cannot resolve does not count as an error.
+      const double r = roundoff != nullptr ? std::max(0.0, d - (*roundoff)(i, j)) : d;
+      double e = bscale[k] > 0.0 ? r / bscale[k] : 0.0;
+      double w = scale > 0.0 ? d / scale : 0.0;
+      if (!std::isfinite(J(i, j)) || !std::isfinite(FD(i, j))) e = w = HUGE_VAL;
+      block[k] = std::max(block[k], e);
+      c.whole = std::max(c.whole, w);
       if (c.row < 0 || e > c.measure) {
         c.measure = e;
         c.row = i;
         c.col = j;
         c.analytic = J(i, j);
         c.differenced = FD(i, j);
+        c.block_scale = bscale[k];
       }
     }
   }
   c.blocks = rb * cb;
   for (double b : block)
     if (!(b <= limit)) ++c.blocks_over;
+
   return c;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <initializer_list>
 #include <vector>
 
 #include "alula/kernel/model.hpp"
@@ -27,22 +28,43 @@ Eigen::VectorXd column_scales(const Instance& inst);
 Probe displaced(const Probe& p, const Eigen::VectorXd& dy, const Eigen::VectorXd& dyp,
                 double eps);
 
-// dF/dy (rate = false) or dF/dy' (rate = true) by central differences; the position and
-// rotation columns of dF/dy' are zero by convention.
-Eigen::MatrixXd central_differences(Instance& inst, const Probe& p, bool rate);
+// The round-off of a central difference, (F+ - F-) / 2h with F+- rounded to about
+// u |F+-| each: kRoundoffFactor u (|F+| + |F-|) / 2h per entry (u the unit round-off).
+inline constexpr double kRoundoffFactor = 4.0;
 
-// |J - FD| entry by entry over S = max(max |J|, max |FD|) (one scale for the whole
-// matrix: the instance's), worst per 3x3 block (node force/moment rows x node
+// dF/dy (rate = false) or dF/dy' (rate = true) by central differences; the position and
+// rotation columns of dF/dy' are zero by convention. roundoff (if given): each entry's
+// round-off, as above.
+Eigen::MatrixXd central_differences(Instance& inst, const Probe& p, bool rate,
+                                    Eigen::MatrixXd* roundoff = nullptr);
+
+// The floor of a block's scale, relative to the instance's scale (below).
+inline constexpr double kBlockFloor = 1e-8;
+
+// The instance's scale at one state (and level): the largest finite magnitude in any of
+// the matrices given (its Jacobian parts and their differences).
+double instance_scale(std::initializer_list<const Eigen::MatrixXd*> matrices);
+
+// |J - FD| entry by entry, normalised per 3x3 block (node force/moment rows x node
 // position/rotation/velocity/angular velocity columns; the internal rows and the
-// internal columns form one block each).
+// internal columns form one block each): the error of an entry is
+//   max(0, |J - FD| - r) / max(b, kBlockFloor S)
+// with b the largest magnitude of J or FD in its block, S the instance's scale and r
+// the entry's round-off (central_differences; 0 without roundoff), so a small wrong
+// block does not hide behind a stiff one, a block that is zero (or nearly) is judged
+// against the floor, and neither fails on the round-off of a residual that is large
+// beside the block (a weak damper beside a stiff spring).
 struct Comparison {
-  double measure = 0.0;  // worst relative error
+  double measure = 0.0;  // worst error, per block as above
   alula_index row = -1, col = -1;
   double analytic = 0.0, differenced = 0.0;
+  double block_scale = 0.0;  // max(b, floor) of the worst entry's block
+  double whole = 0.0;        // the worst |J - FD| / S (against the instance's scale)
   int blocks = 0, blocks_over = 0;  // blocks over the limit
 };
 Comparison compare(const Instance& inst, const Eigen::MatrixXd& J,
-                   const Eigen::MatrixXd& FD, double limit);
+                   const Eigen::MatrixXd& FD, double limit, double scale,
+                   const Eigen::MatrixXd* roundoff = nullptr);
 
 // The Taylor remainder r(eps) = ||F(y + eps d) - F(y) - eps (J d)||_inf at
 // eps = kTaylorEps0 / 2^k, k = 0 .. kTaylorSteps - 1, and the observed ratios

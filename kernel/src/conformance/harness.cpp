@@ -3,8 +3,10 @@
 // in a child of its own, and turns what each child reported, or how it died, into one
 // report line.
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -18,6 +20,7 @@
 #include "fixture.hpp"
 #include "process.hpp"
 #include "report.hpp"
+#include "report_files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,8 +37,13 @@ struct TypeLine {
 struct Listing {
   std::string file;
   CheckResult manifest;
+  std::string abi, version;  // from the child's ABI and VERSION lines
   std::vector<TypeLine> types;
 };
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 std::string level_name() {
   switch (log().level()) {
@@ -73,6 +81,30 @@ class Parent {
     out_ << format_line(r) << "\n" << std::flush;
   }
 
+  // The report's record of a plugin, made when its manifest line is emitted.
+  PluginReport& plugin_report(const Listing& l) {
+    for (PluginReport& p : report_.plugins)
+      if (p.file == l.file) return p;
+    PluginReport& p = report_.plugins.emplace_back();
+    p.file = l.file;
+    p.manifest = l.manifest;
+    if (l.manifest.status == Status::Pass) p.name = l.manifest.subject;
+    p.abi = l.abi;
+    p.version = l.version;
+    return p;
+  }
+
+  void emit_manifest(const Listing& l) {
+    emit(l.manifest);
+    plugin_report(l);
+  }
+
+  bool selected(const CheckInfo& c) const {
+    return opt_.checks.empty() ||
+           std::find(opt_.checks.begin(), opt_.checks.end(), c.name) != opt_.checks.end();
+  }
+  bool selected_kind(int kind) const { return opt_.kind == 0 || opt_.kind == kind; }
+
   // How a child ended, as a report line (the child's own when it ended normally).
   CheckResult judge(const ChildOutcome& o, const std::string& subject,
                     const std::string& check, const std::optional<CheckResult>& said) {
@@ -85,9 +117,10 @@ class Parent {
       r.detail = "could not start a child process: " + o.error;
     } else if (o.timed_out) {
       r.detail = "timed out (no result within " + num(opt_.timeout_seconds) +
-                 " s; killed)" + reported + tail;
+                 " s; killed)" + reported + tail + "; usually: " + kTimeoutHint;
     } else if (o.signalled) {
-      r.detail = "crashed (" + signal_text(o.signal) + ")" + reported + tail;
+      r.detail = "crashed (" + signal_text(o.signal) + ")" + reported + tail +
+                 "; usually: " + kCrashHint + debug_hint(subject, check);
     } else if (!said) {
       r.detail = "exited with status " + std::to_string(o.exit_code) +
                  " without a report" + tail;
@@ -97,6 +130,15 @@ class Parent {
       r = *said;
     }
     return r;
+  }
+
+  // How to run the crashed check alone under a debugger.
+  std::string debug_hint(const std::string& type, const std::string& check) const {
+    if (check == "manifest" || current_file_.empty()) return "";
+    return " (to debug: gdb --args alula conformance-child --plugin " + current_file_ +
+           " --type " + type + " --check " + check + " --seed " +
+           std::to_string(opt_.seed) +
+           (opt_.params.empty() ? "" : " --params '" + opt_.params + "'") + ")";
   }
 
   std::vector<std::string> child_argv(const std::string& file) const {
@@ -117,12 +159,18 @@ class Parent {
     if (it != listings_.end()) return it->second;
     std::vector<std::string> argv = child_argv(file);
     argv.push_back("--list");
+    const auto t0 = std::chrono::steady_clock::now();
     const ChildOutcome o = run_child(opt_.child_exe, argv, opt_.timeout_seconds);
+    const double seconds = seconds_since(t0);
     Listing l;
     l.file = file;
     std::optional<CheckResult> said;
     for (const auto& line : lines_of(o.report)) {
-      if (line.rfind("TYPE ", 0) == 0) {
+      if (line.rfind("ABI ", 0) == 0) {
+        l.abi = line.substr(4);
+      } else if (line.rfind("VERSION ", 0) == 0) {
+        l.version = line.substr(8);
+      } else if (line.rfind("TYPE ", 0) == 0) {
         std::stringstream ss(line.substr(5));
         TypeLine t;
         ss >> t.name >> t.kind;
@@ -132,28 +180,55 @@ class Parent {
       }
     }
     l.manifest = judge(o, file, "manifest", said);
+    l.manifest.seconds = seconds;
     if (l.manifest.status != Status::Pass) l.types.clear();
     return listings_[file] = l;
   }
 
-  void run_type(const std::string& file, const TypeLine& t) {
+  void run_type(const std::string& file, const TypeLine& t, PluginReport& plugin) {
+    if (!selected_kind(t.kind)) return;
+    TypeReport& tr = plugin.types.emplace_back();
+    tr.name = t.name;
+    tr.kind = t.kind;
+    current_file_ = file;
     std::string blocked;
     for (const CheckInfo& c : all_checks()) {
-      if ((c.kinds & kind_bit(t.kind)) == 0) continue;
+      if ((c.kinds & kind_bit(t.kind)) == 0 || !selected(c)) continue;
       if (!blocked.empty()) {
-        emit({Status::Skip, t.name, c.name, "not run: " + blocked + " failed"});
+        const CheckResult r{Status::Skip, t.name, c.name,
+                            "not run: " + blocked + " failed"};
+        emit(r);
+        tr.checks.push_back(r);
         continue;
       }
       std::vector<std::string> argv = child_argv(file);
       for (const char* a : {"--type", t.name.c_str(), "--check", c.name})
         argv.push_back(a);
+      const auto t0 = std::chrono::steady_clock::now();
       const ChildOutcome o = run_child(opt_.child_exe, argv, opt_.timeout_seconds);
-      const auto lines = lines_of(o.report);
+      const double seconds = seconds_since(t0);
+      // One report line, and the line of its figure.
       std::optional<CheckResult> said;
-      if (lines.size() == 1) said = parse_line(lines[0]);
+      int n_lines = 0;
+      CheckResult figure;
+      bool has_figure = false;
+      for (const auto& line : lines_of(o.report)) {
+        if (parse_figure_line(line, figure)) {
+          has_figure = true;
+          continue;
+        }
+        if (n_lines++ == 0) said = parse_line(line);
+      }
+      if (n_lines != 1) said.reset();
       if (said && (said->subject != t.name || said->check != c.name)) said.reset();
-      const CheckResult r = judge(o, t.name, c.name, said);
+      if (said && has_figure) {
+        said->measured = figure.measured;
+        said->limit = figure.limit;
+      }
+      CheckResult r = judge(o, t.name, c.name, said);
+      r.seconds = seconds;
       emit(r);
+      tr.checks.push_back(r);
       const std::string name = c.name;
       if ((name == "declarations" || name == "create") && r.status == Status::Fail)
         blocked = name;
@@ -162,8 +237,9 @@ class Parent {
 
   void run_file(const std::string& file) {
     const Listing l = list(file);
-    emit(l.manifest);
-    for (const auto& t : l.types) run_type(l.file, t);
+    emit_manifest(l);
+    PluginReport& p = plugin_report(l);
+    for (const auto& t : l.types) run_type(l.file, t, p);
   }
 
   // Every libalula_*.so of the search path, in the loader's order.
@@ -201,10 +277,10 @@ class Parent {
           continue;
         }
         if (std::find(announced_.begin(), announced_.end(), file) == announced_.end()) {
-          emit(l.manifest);
+          emit_manifest(l);
           announced_.push_back(file);
         }
-        run_type(file, t);
+        run_type(file, t, plugin_report(l));
         return;
       }
     }
@@ -212,10 +288,13 @@ class Parent {
     if (n_unlisted > 0)
       d += " (" + std::to_string(n_unlisted) +
            " plugin(s) on the search path could not be listed; first: " + unlisted + ")";
-    emit({Status::Fail, name, "lookup", d});
+    const CheckResult r{Status::Fail, name, "lookup", d};
+    emit(r);
+    report_.lookups.push_back(r);
   }
 
   int run(const std::vector<std::string>& targets) {
+    const auto t0 = std::chrono::steady_clock::now();
     if (targets.empty())
       for (const auto& f : search_path_plugins()) run_file(f);
     for (const auto& t : targets) {
@@ -231,10 +310,20 @@ class Parent {
         const fs::path c = fs::weakly_canonical(p, ec);
         run_file((ec ? p : c).string());
       } catch (const std::exception& ex) {
-        emit({Status::Fail, t, "manifest", ex.what()});
+        Listing l;
+        l.file = t;
+        l.manifest = {Status::Fail, t, "manifest", ex.what()};
+        emit_manifest(l);
       }
     }
     out_ << tally_.summary() << "\n";
+    if (!opt_.report.empty()) {
+      report_.tally = tally_;
+      report_.seed = opt_.seed;
+      report_.params = opt_.params;
+      report_.seconds = seconds_since(t0);
+      write_report(opt_.report, report_);
+    }
     return tally_.failed == 0 && tally_.passed > 0 ? 0 : 1;
   }
 
@@ -244,9 +333,62 @@ class Parent {
   Tally tally_;
   std::map<std::string, Listing> listings_;
   std::vector<std::string> announced_;
+  RunReport report_;
+  std::string current_file_;  // the plugin whose type is being checked
 };
 
 }  // namespace
+
+std::vector<std::string> conformance_check_names() {
+  std::vector<std::string> names;
+  for (const auto& c : all_checks()) names.push_back(c.name);
+  return names;
+}
+
+std::string unknown_conformance_check(const std::string& name) {
+  if (find_check(name) != nullptr) return "";
+  std::string all;
+  for (const auto& c : all_checks())
+    all += (all.empty() ? "" : ", ") + std::string(c.name);
+  return "unknown check '" + name + "'; the checks are " + all;
+}
+
+std::string unknown_conformance_report(const std::string& file) {
+  if (!report_format(file).empty()) return "";
+  return "expected a file name ending in .json or .xml, got '" + file + "'";
+}
+
+void list_conformance_checks(std::ostream& out) {
+  std::size_t w = 0;
+  for (const auto& c : all_checks()) w = std::max(w, std::string(c.name).size());
+  for (const auto& c : all_checks()) {
+    const std::string name = c.name;
+    out << name << std::string(w + 2 - name.size(), ' ') << c.summary << " ["
+        << kinds_text(c.kinds) << "]\n";
+  }
+}
+
+std::vector<std::string> conformance_kind_words() {
+  std::vector<std::string> w;
+  for (int k : {ALULA_KIND_CONTRIBUTION, ALULA_KIND_CONSTRAINT, ALULA_KIND_AERO_MODEL,
+                ALULA_KIND_MAPPER})
+    w.push_back(kind_word(k));
+  return w;
+}
+
+int conformance_kind(const std::string& word) {
+  return kind_from_word(word);
+}
+
+int command_conformance(const std::vector<std::string>& targets,
+                        const ConformanceOptions& options) {
+  try {
+    return run_conformance(targets, options, std::cout);
+  } catch (const std::exception& e) {
+    log().error("{}", e.what());
+  }
+  return 1;
+}
 
 int run_conformance(const std::vector<std::string>& targets, std::ostream& out) {
   return run_conformance(targets, ConformanceOptions{}, out);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace alula::kernel::conformance {
 
@@ -47,6 +48,26 @@ std::optional<CheckResult> parse_line(const std::string& line) {
   if (r.check.empty()) return std::nullopt;
   if (c1 != std::string::npos) r.detail = line.substr(c1 + 2);
   return r;
+}
+
+std::string figure_line(const CheckResult& r) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "FIGURE %.17g %.17g", r.measured, r.limit);
+  return buf;
+}
+
+bool parse_figure_line(const std::string& line, CheckResult& r) {
+  if (line.rfind("FIGURE ", 0) != 0) return false;
+  const char* p = line.c_str() + 7;
+  char* end = nullptr;
+  const double m = std::strtod(p, &end);
+  if (end == p) return false;
+  const char* q = end;
+  const double l = std::strtod(q, &end);
+  if (end == q) return false;
+  r.measured = m;
+  r.limit = l;
+  return true;
 }
 
 std::string sci(double v) {

@@ -5,6 +5,7 @@
 // written by the child that ran the check and read back by the parent.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -17,15 +18,27 @@ struct CheckResult {
   std::string subject;  // a type name, or a plugin file for the manifest check
   std::string check;    // "jacobian", "objectivity", ...
   std::string detail;   // the measured figure and its limit, or the reason
+  // The measured figure and its limit as numbers (NaN: the check has none, or it did
+  // not get that far), for the report files.
+  double measured = NAN, limit = NAN;
+  double seconds = 0.0;  // wall time of the child that ran it (parent side)
 };
 
 // What a check function returns; the caller adds subject and check name.
 struct Outcome {
   Status status = Status::Fail;
   std::string detail;
+  double measured = NAN, limit = NAN;
   static Outcome pass(std::string d) { return {Status::Pass, std::move(d)}; }
   static Outcome fail(std::string d) { return {Status::Fail, std::move(d)}; }
   static Outcome skip(std::string d) { return {Status::Skip, std::move(d)}; }
+  // The same outcome with its figure and limit attached.
+  Outcome with(double m, double l) const {
+    Outcome o = *this;
+    o.measured = m;
+    o.limit = l;
+    return o;
+  }
 };
 
 const char* status_word(Status s);  // "PASS", "FAIL", "SKIP"
@@ -34,6 +47,11 @@ const char* status_word(Status s);  // "PASS", "FAIL", "SKIP"
 std::string format_line(const CheckResult& r);
 // The inverse of format_line; nullopt for anything else.
 std::optional<CheckResult> parse_line(const std::string& line);
+// The line that carries a result's figure and limit from the child to the parent,
+// "FIGURE <measured> <limit>" (%.17g; "nan" when absent), and its reader (false if the
+// line is not one).
+std::string figure_line(const CheckResult& r);
+bool parse_figure_line(const std::string& line, CheckResult& r);
 
 // A figure with two significant digits: "3.1e-10", "0", "inf".
 std::string sci(double v);

@@ -59,3 +59,7 @@ endforeach()
 # A differential internal unknown with an analytic history (initial_internal, probes of
 # internal unknowns), and the same type without internal_class (test_cli_sdk).
 alula_add_plugin(test_first_order_lag SOURCES first_order_lag.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})
+# Conformance: equations that pass every pointwise check but that IDA cannot integrate
+# (smoke_ida), a dashpot declared algebraic (algebraic_rates), and a small wrong block
+# beside a stiff one (the per-block jacobian normalisation); test_conformance.cpp.
+alula_add_plugin(test_conformance_bugs SOURCES conformance_bugs.cpp OUTPUT_DIR ${TEST_PLUGIN_DIR})

@@ -16,7 +16,12 @@ function(alula_add_bench name) # plugins the benchmark loads follow
 endfunction()
 
 alula_add_bench(shell4 shell4)
-alula_add_bench(beam3 beam3)
+# beam3 built a second time without its hand-organised Jacobian: the SDK's generic AD
+# of the same residual_t, for the cost comparison of docs/sdk.md.
+alula_add_plugin(beam3_sdk_ad SOURCES ${CMAKE_SOURCE_DIR}/plugins/beam3/beam3.cpp
+  OUTPUT_DIR ${CMAKE_BINARY_DIR}/test_plugins)
+target_compile_definitions(beam3_sdk_ad PRIVATE ALULA_BEAM3_SDK_AD)
+alula_add_bench(beam3 beam3 beam3_sdk_ad)
 # Sze 3.6 48x48 (configs/sze2004/sze36_40x40.json, overridden): shell4, its supports
 # and symmetry planes (total_joint) and the pinch (nodal_force); the assembler and the
 # CondensedLU are kernel internals, linked as the unit tests link them.

@@ -28,12 +28,13 @@
 namespace {
 
 // One 20 mm element along x (the seed's spar elements are a few mm to 40 mm long).
-std::string element(const std::string& section) {
+std::string element(const std::string& section, const std::string& type = "beam3") {
   return R"({"alula": 1,
     "nodes": [{"label": "a", "position": [0, 0, 0]}, {"label": "b", "position": [0.01, 0, 0]},
               {"label": "c", "position": [0.02, 0, 0]}],
-    "contributions": [{"type": "beam3", "label": "s", "nodes": ["a", "b", "c"], )" +
-         section + R"(, "young_modulus": 2.2e11, "shear_modulus": 5e9, "density": 1600}],
+    "contributions": [{"type": ")" +
+         type + R"(", "label": "s", "nodes": ["a", "b", "c"], )" + section +
+         R"(, "young_modulus": 2.2e11, "shear_modulus": 5e9, "density": 1600}],
     "analysis": {"type": "check"}})";
 }
 const char* const kSpar = R"("section": "circle", "diameter": 0.0015)";
@@ -140,12 +141,43 @@ void JacobianIntoBlock(benchmark::State& st, const char* section) {
   }
 }
 
+// The SDK's generic forward-mode AD of the same residual_t (beam3 built without its
+// Jacobian: plugin beam3_sdk_ad), into the same block writer: what an author who writes
+// only the residual pays per element. Its matrix equals the hand-organised one to
+// rounding (checked once, outside the timed loop).
+void JacobianSdkAdIntoBlock(benchmark::State& st, const char* section) {
+  alula::test::ModelFixture f({"beam3_sdk_ad"}, element(section, "beam3_sdk_ad"));
+  alula::test::ModelFixture hand({"beam3"}, element(section));
+  const auto in = deformed(f);
+  const auto in_hand = deformed(hand);
+  alula::bench::BlockJacobian ad(f.instance("s"), in),
+      reference(hand.instance("s"), in_hand);
+  if (!ad.fill() || !reference.fill()) {
+    st.SkipWithError("a Jacobian hook failed");
+    return;
+  }
+  const double diff = (ad.J - reference.J).norm() / reference.J.norm();
+  st.counters["vs_hand"] = diff;
+  // Both exact: they agree to rounding (1e-14 of the norm measured).
+  if (!(diff < 1e-10)) {
+    st.SkipWithError(
+        ("AD Jacobian differs from the hand one by " + std::to_string(diff)).c_str());
+    return;
+  }
+  for (auto _ : st) {
+    ad.fill();
+    benchmark::DoNotOptimize(ad.J.data());
+  }
+}
+
 BENCHMARK_CAPTURE(Residual, spar, kSpar);
 BENCHMARK_CAPTURE(Residual, rib, kRib);
 BENCHMARK_CAPTURE(Jacobian, spar, kSpar);
 BENCHMARK_CAPTURE(Jacobian, rib, kRib);
 BENCHMARK_CAPTURE(JacobianIntoBlock, spar, kSpar);
 BENCHMARK_CAPTURE(JacobianIntoBlock, rib, kRib);
+BENCHMARK_CAPTURE(JacobianSdkAdIntoBlock, spar, kSpar);
+BENCHMARK_CAPTURE(JacobianSdkAdIntoBlock, rib, kRib);
 
 }  // namespace
 

@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
   auto* describe = app.add_subcommand("describe", "describe a type and its parameters");
   DescribeOptions dopt;
   describe->add_option("type", dopt.type, "type name");
-  describe->add_flag("--all", dopt.all, "every type on the search path, by kind and name");
+  describe->add_flag("--all", dopt.all,
+                     "every type on the search path, by kind and name");
   describe->add_option("--format", dopt.format, "text (default) or markdown")
       ->check(CLI::IsMember({"text", "markdown"}));
   auto* schema = app.add_subcommand("schema", "print the JSON Schema of configs");

@@ -330,7 +330,8 @@ std::string range_text(const alula_param_decl& p) {
 }
 
 std::string unit_text(const alula_param_decl& p) {
-  return p.unit != nullptr && p.unit[0] != '\0' && std::string(p.unit) != "-" ? p.unit : "";
+  return p.unit != nullptr && p.unit[0] != '\0' && std::string(p.unit) != "-" ? p.unit
+                                                                              : "";
 }
 
 std::string default_text(const alula_param_decl& p) {
@@ -360,9 +361,12 @@ void describe_text(const TypeEntry& e, std::ostream& out) {
 std::string cell(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n') out += ' ';
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
   }
   return out;
 }
@@ -377,14 +381,15 @@ void describe_markdown(const TypeEntry& e, std::ostream& out) {
       << (m.plugin_name != nullptr ? m.plugin_name : "?") << "`*\n\n"
       << d.doc << "\n\n";
   if (d.n_params > 0) {
-    out << "| parameter | type | unit | | range or choices | description |\n"
+    out << "| parameter | type | unit | default | range or choices | description |\n"
            "|---|---|---|---|---|---|\n";
     for (alula_index i = 0; i < d.n_params; ++i) {
       const alula_param_decl& p = d.params[i];
       std::string range = range_text(p);
       if (p.choices != nullptr) range = p.choices;
-      if (p.length > 0) range += (range.empty() ? "" : ", ") + std::string("length ") +
-                                 std::to_string(p.length);
+      if (p.length > 0)
+        range += (range.empty() ? "" : ", ") + std::string("length ") +
+                 std::to_string(p.length);
       out << "| `" << p.name << "` | " << param_type_name(p.type) << " | "
           << cell(unit_text(p)) << " | " << cell(default_text(p)) << " | " << cell(range)
           << " | " << cell(p.doc != nullptr ? p.doc : "") << " |\n";
@@ -393,7 +398,15 @@ void describe_markdown(const TypeEntry& e, std::ostream& out) {
   } else {
     out << "No parameters.\n\n";
   }
-  if (d.example_json != nullptr) out << "Example: `" << d.example_json << "`\n\n";
+  if (d.example_json != nullptr) {
+    std::string example;  // one line, runs of blanks collapsed
+    for (char c : std::string(d.example_json)) {
+      if (c == '\n' || c == '\t') c = ' ';
+      if (c == ' ' && !example.empty() && example.back() == ' ') continue;
+      example += c;
+    }
+    out << "Example: `" << example << "`\n\n";
+  }
 }
 
 }  // namespace
@@ -413,19 +426,24 @@ int command_describe(const DescribeOptions& o) {
       return 0;
     }
     if (md)
-      std::cout << "# Type reference\n\n"
-                   "Every type of the in-tree plugins, generated from their parameter "
-                   "declarations by `alula describe --all --format markdown` (CI checks "
-                   "that this file matches the code: `cmake --build build --target "
-                   "alula_type_reference` rewrites it). Kernel keys every instance "
-                   "object may hold besides its parameters: `type`, `label`, `comment`, "
-                   "`initial_internal` (not for constraints) and the generators "
-                   "`elements`, `for_each_node`, `along` ([config.md](../config.md)).\n\n";
+      std::cout
+          << "# Type reference\n\n"
+             "Every type of the in-tree plugins, generated from their parameter "
+             "declarations by `alula describe --all --format markdown` (CI checks "
+             "that this file matches the code: `cmake --build build --target "
+             "alula_type_reference` rewrites it). Kernel keys every instance "
+             "object may hold besides its parameters: `type`, `label`, `comment`, "
+             "`initial_internal` (not for constraints) and the generators "
+             "`elements`, `for_each_node`, `along` ([config.md](../config.md)).\n\n";
     for (int kind = ALULA_KIND_CONTRIBUTION; kind <= ALULA_KIND_MAPPER; ++kind) {
       bool first = true;
       for (const auto& [name, e] : registry.types()) {
         if (e.decl->kind != kind) continue;
-        if (first && md) std::cout << "## " << kind_name(kind) << "s\n\n";
+        if (first && md) {
+          std::string heading = std::string(kind_name(kind)) + "s";
+          heading[0] = static_cast<char>(heading[0] - 'a' + 'A');
+          std::cout << "## " << heading << "\n\n";
+        }
         if (!md && !first) std::cout << "\n";
         first = false;
         md ? describe_markdown(e, std::cout) : describe_text(e, std::cout);
@@ -442,15 +460,6 @@ int command_schema() {
     load_all(loader, registry);
     std::cout << config_schema(registry).dump(2) << "\n";
     return 0;
-  });
-}
-
-int command_conformance(const std::vector<std::string>& targets,
-                        const std::string& params) {
-  return guarded([&] {
-    ConformanceOptions o;
-    o.params = params;
-    return run_conformance(targets, o, std::cout);
   });
 }
 

@@ -211,6 +211,7 @@ class Beam3 {
   // position-rotation ones (mixed partials of eps(x, exp(theta) R) commute): one nested
   // pass over the 9 rotation columns (Dual<18, Dual<9>>) gives every second derivative
   // H_i(c, j) = d/dtheta_j (d eps_i / dq_c), including those of the rotation seeds.
+#ifndef ALULA_BEAM3_SDK_AD
   void jacobian(const alula::Eval& e, double alpha, double beta,
                 const alula::JacobianWriter& jw) const {
     Eigen::Matrix<double, kDirections, 36> Jm =
@@ -219,6 +220,7 @@ class Beam3 {
     if (has_mass_) inertia_jacobian(e, alpha, beta, Jm);
     jw.add_block(0, 0, Jm);
   }
+#endif
 
   // At the element midpoint (xi = 0): the stress resultants n = (N, Q2, Q3) and
   // m = (T, M2, M3) work-conjugate to the strains of the node line (about it, section
@@ -478,7 +480,9 @@ class Beam3 {
 
   // Local column of inner direction c (x, theta of node c / 6), plus `shift` (6: the
   // velocity columns v, w).
-  static int column(int c, int shift = 0) { return 12 * (c / 6) + c % 6 + shift; }
+  static int column(int c, int shift = 0) {
+    return 12 * (c / 6) + c % 6 + shift;
+  }
 
   // ADDS alpha (dF/dq, dF/dr) of the internal forces into J.
   void stiffness(const alula::Eval& e, double alpha,
@@ -610,5 +614,12 @@ class Beam3 {
 
 }  // namespace beam3
 
+#ifndef ALULA_BEAM3_SDK_AD
 ALULA_REGISTER_CONTRIBUTION(beam3::Beam3, "beam3")
 ALULA_PLUGIN("beam3", "1.0.0")
+#else
+// bench/bench_beam3.cpp's reference: the same element without its Jacobian, so the SDK
+// differentiates residual_t with its generic dual numbers (docs/sdk.md, the cost).
+ALULA_REGISTER_CONTRIBUTION(beam3::Beam3, "beam3_sdk_ad")
+ALULA_PLUGIN("beam3_sdk_ad", "1.0.0")
+#endif

@@ -157,7 +157,8 @@ class Shell4 {
     i.nodes.assign(nodes_.begin(), nodes_.end());
     i.n_internal = form_.eas ? kEasParameters : 0;
     // The enhanced-strain parameters have no rate: algebraic (condensed per element).
-    i.internal_class.assign(static_cast<std::size_t>(i.n_internal), ALULA_INTERNAL_ALGEBRAIC);
+    i.internal_class.assign(static_cast<std::size_t>(i.n_internal),
+                            ALULA_INTERNAL_ALGEBRAIC);
     i.cell_type = ALULA_CELL_QUAD;
     // Inertia forces turn with a superposed rotation but do not balance (they are the
     // rates of momentum); a dead surface load does neither.

@@ -166,7 +166,7 @@ TEST(HostileCli, UsageErrorsExitTwo) {
   expect_usage_error(run_cli("run"), "config is required");
   expect_usage_error(run_cli("validate " + tour() + " --nope"),
                      "The following argument was not expected: --nope");
-  expect_usage_error(run_cli("describe"), "type is required");
+  expect_usage_error(run_cli("describe"), "describe: give a type name or --all");
   expect_usage_error(run_cli("run " + tour() + " --set"),
                      "--set: 1 required TEXT missing");
   // Help and version are not errors.

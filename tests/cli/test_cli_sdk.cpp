@@ -26,8 +26,8 @@ fs::path scratch(const std::string& name) {
   return alula::test::fresh_dir("cli_sdk", name);
 }
 
-const fs::path kInstallDir = fs::path(ALULA_BIN).parent_path().parent_path() / "lib" /
-                             "alula" / "plugins";
+const fs::path kInstallDir =
+    fs::path(ALULA_BIN).parent_path().parent_path() / "lib" / "alula" / "plugins";
 const fs::path kDeclarations = fs::path(ALULA_TEST_PLUGIN_DIR) / "declarations";
 
 std::string env_path(const fs::path& d) {
@@ -35,13 +35,14 @@ std::string env_path(const fs::path& d) {
 }
 
 // The spring-mass-damper with VTU off and a short run, written into dir.
-fs::path spring_mass(const fs::path& dir, const json& plugins = nullptr) {
+fs::path spring_mass(const fs::path& dir, const json& plugins = nullptr,
+                     const std::string& name = "spring_mass.json") {
   std::ifstream in(config_path("mechanisms/spring_mass_damper.json"));
   json j = json::parse(in);
   j["output"]["vtu"] = false;
   j["analysis"]["t_end"] = 0.1;
   if (!plugins.is_null()) j["plugins"] = plugins;
-  const fs::path f = dir / "spring_mass.json";
+  const fs::path f = dir / name;
   std::ofstream(f) << j.dump(2);
   return f;
 }
@@ -61,7 +62,8 @@ TEST(CliSdk, DeclarationsOutsideTheGrammarAreRefusedByEveryCommand) {
                      "'Stiffness': name is not of the form [a-z][a-z0-9_]*"),
             std::string::npos)
       << all;
-  EXPECT_NE(all.find("type 'declared': parameter 'k' is declared twice"), std::string::npos)
+  EXPECT_NE(all.find("type 'declared': parameter 'k' is declared twice"),
+            std::string::npos)
       << all;
   EXPECT_NE(all.find("type 'Bad-Spring': a type name is of the form [a-z][a-z0-9_]*"),
             std::string::npos)
@@ -74,14 +76,15 @@ TEST(CliSdk, DeclarationsOutsideTheGrammarAreRefusedByEveryCommand) {
   // Named by a config: the run refuses it at /plugins/0.
   const fs::path dir = scratch("declarations");
   const fs::path bad = kDeclarations / "libalula_test_duplicate_param.so";
-  const auto v = run_alula("validate " + spring_mass(dir, json::array({bad.string()})).string());
+  const auto v =
+      run_alula("validate " + spring_mass(dir, json::array({bad.string()})).string());
   EXPECT_EQ(v.exit_code, 1);
   EXPECT_NE(v.err.find("/plugins/0"), std::string::npos) << v.err;
   EXPECT_NE(v.err.find("parameter 'k' is declared twice"), std::string::npos) << v.err;
 
   const auto c = run_alula("conformance " + bad.string());
   EXPECT_NE(c.exit_code, 0);
-  EXPECT_NE(c.out.find("FAIL declared declarations"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("FAIL  declared  declarations"), std::string::npos) << c.out;
 }
 
 // Defect: a stale installed plugin could not be overridden by a fresh build of the same
@@ -98,7 +101,8 @@ TEST(CliSdk, AFreshBuildOverridesAnInstalledPluginWithAWarningNamingBoth) {
   // The same file name on ALULA_PLUGIN_PATH: the installed one is not even loaded.
   fs::copy_file(installed, fresh / "libalula_spring_damper.so");
   const fs::path cfg = spring_mass(dir);
-  auto r = run_alula("run " + cfg.string() + " -o " + (dir / "a").string(), env_path(fresh));
+  auto r =
+      run_alula("run " + cfg.string() + " -o " + (dir / "a").string(), env_path(fresh));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("plugin " + (fresh / "libalula_spring_damper.so").string()),
             std::string::npos)
@@ -107,7 +111,8 @@ TEST(CliSdk, AFreshBuildOverridesAnInstalledPluginWithAWarningNamingBoth) {
             std::string::npos)
       << r.err;
   bool fresh_loaded = false, installed_loaded = false;
-  for (const auto& p : read_summary(dir / "a")["plugins"]) {
+  const json summary = read_summary(dir / "a");
+  for (const auto& p : summary["plugins"]) {
     fresh_loaded |= p["path"] == (fresh / "libalula_spring_damper.so").string();
     installed_loaded |= p["path"] == installed.string();
   }
@@ -119,17 +124,20 @@ TEST(CliSdk, AFreshBuildOverridesAnInstalledPluginWithAWarningNamingBoth) {
   fs::copy_file(installed, fresh / "libalula_my_springs.so");
   r = run_alula("run " + cfg.string() + " -o " + (dir / "b").string(), env_path(fresh));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("type 'spring_damper': " + (fresh / "libalula_my_springs.so").string() +
-                       " (from ALULA_PLUGIN_PATH"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("type 'spring_damper': " + (fresh / "libalula_my_springs.so").string() +
+                 " (from ALULA_PLUGIN_PATH"),
+      std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("is used, not " + installed.string()), std::string::npos) << r.err;
 
   // Named by the config, without ALULA_PLUGIN_PATH: the config's file wins.
-  const fs::path named = spring_mass(dir, json::array({(fresh / "libalula_my_springs.so").string()}));
+  const fs::path named = spring_mass(
+      dir, json::array({(fresh / "libalula_my_springs.so").string()}), "named.json");
   r = run_alula("run " + named.string() + " -o " + (dir / "c").string());
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find((fresh / "libalula_my_springs.so").string() + " (named by the config) is used"),
+  EXPECT_NE(r.err.find((fresh / "libalula_my_springs.so").string() +
+                       " (named by the config) is used"),
             std::string::npos)
       << r.err;
 
@@ -143,28 +151,39 @@ TEST(CliSdk, AFreshBuildOverridesAnInstalledPluginWithAWarningNamingBoth) {
 // Defect: internal unknowns could not be given initial values. "initial_internal" sets
 // them; the probes "internal" and "internal_rate" record one unknown and its rate. On
 // tau q' + q = 0 from q(0) = 2 (tau = 0.5 s): q = 2 exp(-2 t), q' = -4 exp(-2 t). The
-// tolerance: IDA at rtol 1e-8 (atol_internal 1e-10) over one second, 1e-6 relative.
+// tolerance: IDA at rtol 1e-8 (atol_internal 1e-10, order up to 5) over one second,
+// 1e-6 relative for q (at the default order 2 the global error reached 2.7e-6); its rate
+// is the derivative of IDA's interpolating polynomial, an order less accurate: 1e-5
+// (measured 3.2e-6 at t = 0.1).
 TEST(CliSdk, InternalUnknownsStartFromTheConfigAndAreProbed) {
   const fs::path dir = scratch("internal");
-  json j = {{"alula", 1},
-            {"nodes", json::array({{{"label", "n"}, {"position", {0, 0, 0}}}})},
-            {"constraints", json::array({{{"type", "clamp"}, {"label", "hold"}, {"node", "n"}}})},
-            {"contributions",
-             json::array({{{"type", "first_order_lag"},
-                           {"label", "lag"},
-                           {"node", "n"},
-                           {"tau", 0.5},
-                           {"initial_internal", json::array({"4/2"})}}})},
-            {"analysis",
-             {{"type", "dynamic"}, {"t_end", 1.0}, {"rtol", 1e-8}, {"atol_internal", 1e-10}}},
-            {"output",
-             {{"interval", 0.1},
-              {"vtu", false},
-              {"probes", json::array({{{"name", "q"}, {"quantity", "internal"},
-                                       {"instance", "lag"}, {"index", 0}},
-                                      {{"name", "q_dot"}, {"quantity", "internal_rate"},
-                                       {"instance", "lag"}, {"index", 0}},
-                                      {{"name", "t"}, {"quantity", "time"}}})}}}};
+  json j = {
+      {"alula", 1},
+      {"nodes", json::array({{{"label", "n"}, {"position", {0, 0, 0}}}})},
+      {"constraints",
+       json::array({{{"type", "clamp"}, {"label", "hold"}, {"node", "n"}}})},
+      {"contributions", json::array({{{"type", "first_order_lag"},
+                                      {"label", "lag"},
+                                      {"node", "n"},
+                                      {"tau", 0.5},
+                                      {"initial_internal", json::array({"4/2"})}}})},
+      {"analysis",
+       {{"type", "dynamic"},
+        {"t_end", 1.0},
+        {"rtol", 1e-8},
+        {"atol_internal", 1e-10},
+        {"max_order", 5}}},
+      {"output",
+       {{"interval", 0.1},
+        {"vtu", false},
+        {"probes", json::array({{{"name", "q"},
+                                 {"quantity", "internal"},
+                                 {"instance", "lag"},
+                                 {"index", 0}},
+                                {{"name", "q_dot"},
+                                 {"quantity", "internal_rate"},
+                                 {"instance", "lag"},
+                                 {"index", 0}}})}}}};
   const fs::path cfg = dir / "lag.json";
   std::ofstream(cfg) << j.dump(2);
   const std::string env = "ALULA_PLUGIN_PATH=" + std::string(ALULA_TEST_PLUGIN_DIR);
@@ -175,11 +194,12 @@ TEST(CliSdk, InternalUnknownsStartFromTheConfigAndAreProbed) {
   for (std::size_t k = 0; k < p.at("t").size(); ++k) {
     const double t = p.at("t")[k];
     EXPECT_NEAR(p.at("q")[k], 2.0 * std::exp(-2.0 * t), 1e-6 * 2.0) << "t = " << t;
-    EXPECT_NEAR(p.at("q_dot")[k], -4.0 * std::exp(-2.0 * t), 1e-6 * 4.0) << "t = " << t;
+    EXPECT_NEAR(p.at("q_dot")[k], -4.0 * std::exp(-2.0 * t), 1e-5 * 4.0) << "t = " << t;
   }
 
   // What is refused, at the pointer.
-  auto refused = [&](const json& patch, const std::string& pointer, const std::string& what) {
+  auto refused = [&](const json& patch, const std::string& pointer,
+                     const std::string& what) {
     json bad = j;
     bad.merge_patch(patch);
     const fs::path f = dir / "bad.json";
@@ -201,6 +221,11 @@ TEST(CliSdk, InternalUnknownsStartFromTheConfigAndAreProbed) {
   probes[0]["index"] = 1;
   refused({{"output", {{"probes", probes}}}}, "/output/probes/0/index",
           "has 1 internal unknown(s): index must be 0..0");
+  // Found on the way: a probe named as the abscissa wrote a second "t" column.
+  json named_t = j["output"]["probes"];
+  named_t[0]["name"] = "t";
+  refused({{"output", {{"probes", named_t}}}}, "/output/probes/0/name",
+          "'t' is probes.csv's first column (the abscissa)");
 }
 
 // Defect: an internal unknown left without internal_class was algebraic by default, so
@@ -211,8 +236,8 @@ TEST(CliSdk, AContributionWithInternalUnknownsMustGiveTheirClass) {
   const fs::path dir = scratch("class");
   json j = {{"alula", 1},
             {"nodes", json::array({{{"label", "n"}, {"position", {0, 0, 0}}}})},
-            {"contributions", json::array({{{"type", "lag_without_class"}, {"node", "n"},
-                                            {"tau", 0.5}}})},
+            {"contributions",
+             json::array({{{"type", "lag_without_class"}, {"node", "n"}, {"tau", 0.5}}})},
             {"analysis", {{"type", "static"}}}};
   const fs::path cfg = dir / "lag.json";
   std::ofstream(cfg) << j.dump(2);

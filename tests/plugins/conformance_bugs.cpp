@@ -14,7 +14,8 @@
 // A dashpot deflection declared algebraic (algebraic_rates):
 //   algebraic_dashpot   a Maxwell element (spring k and dashpot c in series): the
 //                       dashpot deflection q has the rate equation c q' = k (l - L0 - q),
-//                       but internal_class is left out (NULL: algebraic)
+//                       but is declared ALGEBRAIC (the C++ SDK refuses a missing
+//                       internal_class at create; a C plugin's NULL is algebraic too)
 // A small wrong block beside a stiff one (the jacobian check's per-block normalisation):
 //   weak_damper_sign    a 1e4 N/m axial spring and a 1e-5 N s/m damper on the relative
 //                       velocity, the damper's node-0-force x node-1-velocity block
@@ -157,8 +158,8 @@ class SignHinge {
 class AlgebraicDashpot {
  public:
   static constexpr const char* doc =
-      "Spring and dashpot in series whose dashpot deflection is left algebraic (tests "
-      "only: internal_class missing).";
+      "Spring and dashpot in series whose dashpot deflection is declared algebraic "
+      "(tests only).";
   static constexpr uint32_t flags =
       ALULA_FLAG_RIGID_INVARIANT | ALULA_FLAG_OBJECTIVE | ALULA_FLAG_BALANCED;
   static constexpr const char* example =
@@ -180,7 +181,8 @@ class AlgebraicDashpot {
   alula::InstanceInfo info() const {
     alula::InstanceInfo i;
     i.nodes = {n1_, n2_};
-    i.n_internal = 1;  // the mistake: no internal_class = {ALULA_INTERNAL_DIFFERENTIAL}
+    i.n_internal = 1;
+    i.internal_class = {ALULA_INTERNAL_ALGEBRAIC};  // the mistake: it has a rate
     return i;
   }
   void residual(const alula::Eval& e, std::span<double> f) const {

@@ -38,7 +38,8 @@ TEST(AbiVersions, AnOlderMinorLoadsAndANewerOneIsRefused) {
   for (uint32_t k = 0; k <= ALULA_ABI_MINOR; ++k) EXPECT_EQ(refusal(v10, k), "") << k;
   // A 1.1 plugin under a 1.0 kernel: refused, saying both minors and what to do.
   const std::string e = refusal(v11, 0);
-  EXPECT_NE(e.find("built for ABI 1.1, this kernel supports up to 1.0"), std::string::npos)
+  EXPECT_NE(e.find("built for ABI 1.1, this kernel supports up to 1.0"),
+            std::string::npos)
       << e;
   EXPECT_NE(e.find("update Alula, or rebuild the plugin"), std::string::npos) << e;
   EXPECT_EQ(refusal(v11, 1), "");

@@ -55,7 +55,8 @@ void initial_internal_values(Model& m, const json& obj, const std::string& ptr,
                std::to_string(v.size()) + " initial value(s) given");
     inst.q0.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      inst.q0[i] = m.constants.number(v[i], config::Where{m.file, at + "/" + std::to_string(i)});
+      inst.q0[i] =
+          m.constants.number(v[i], config::Where{m.file, at + "/" + std::to_string(i)});
   }
 }
 

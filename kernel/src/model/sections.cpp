@@ -9,7 +9,8 @@ const std::vector<std::string>& instance_reserved_keys() {
   // "initial_internal" gives the instance's internal unknowns their values at the
   // start (instances_section.cpp).
   static const std::vector<std::string> keys = {
-      "type", "label", "comment", "elements", "for_each_node", "along", "initial_internal"};
+      "type",          "label", "comment",         "elements",
+      "for_each_node", "along", "initial_internal"};
   return keys;
 }
 

@@ -218,6 +218,13 @@ OutputSettings read_output(const json& root, Model& m, ModelResolver& resolver,
                    quantity + " takes none");
     if (!seen.insert(pr.name).second)
       fail(m.file, ptr + "/name", "duplicate probe name '" + pr.name + "'");
+    // probes.csv's first column is the abscissa: a probe of its name would repeat it.
+    const std::string abscissa = analysis_type == "dynamic" ? "t" : "lambda";
+    if (pr.name == abscissa)
+      fail(m.file, ptr + "/name",
+           "'" + abscissa +
+               "' is probes.csv's first column (the abscissa); give the probe "
+               "another name");
     o.probes.push_back(std::move(pr));
   }
   return o;

@@ -262,12 +262,13 @@ const std::vector<ProbeKind>& probe_kinds() {
     }
     {
       ProbeKind k = scalar_kind(
-          "internal", "an internal unknown of one instance (its multiplier for a constraint)",
+          "internal",
+          "an internal unknown of one instance (its multiplier for a constraint)",
           &internal_value);
       k.internal_unknown = true;
       t.push_back(std::move(k));
-      ProbeKind r = scalar_kind("internal_rate", "the rate of an internal unknown",
-                                &internal_rate);
+      ProbeKind r =
+          scalar_kind("internal_rate", "the rate of an internal unknown", &internal_rate);
       r.internal_unknown = true;
       r.dynamic_only = true;
       t.push_back(std::move(r));

@@ -88,10 +88,11 @@ void check_manifest(const alula_manifest& m, const std::string& path, bool decla
                       "; rebuild the plugin against this SDK");
   }
   if (m.abi_minor > kernel_minor) {
-    throw PluginError(who + ": built for ABI " + std::to_string(m.abi_major) + "." +
-                      std::to_string(m.abi_minor) + ", this kernel supports up to " +
-                      std::to_string(ALULA_ABI_MAJOR) + "." + std::to_string(kernel_minor) +
-                      " (update Alula, or rebuild the plugin against the SDK of this one)");
+    throw PluginError(
+        who + ": built for ABI " + std::to_string(m.abi_major) + "." +
+        std::to_string(m.abi_minor) + ", this kernel supports up to " +
+        std::to_string(ALULA_ABI_MAJOR) + "." + std::to_string(kernel_minor) +
+        " (update Alula, or rebuild the plugin against the SDK of this one)");
   }
   if (m.sizeof_real != sizeof(alula_real) || m.sizeof_index != sizeof(alula_index)) {
     throw PluginError(who + ": real/index sizes " + std::to_string(m.sizeof_real) + "/" +
@@ -141,8 +142,9 @@ void check_manifest(const alula_manifest& m, const std::string& path, bool decla
       throw PluginError(tn + ": malformed parameter declaration list");
     if (!declarations) continue;
     if (!config::is_declared_name(t.name))
-      throw PluginError(tn + ": a type name is of the form [a-z][a-z0-9_]* (it is what a "
-                             "config's \"type\" says)");
+      throw PluginError(tn +
+                        ": a type name is of the form [a-z][a-z0-9_]* (it is what a "
+                        "config's \"type\" says)");
     try {
       config::check_declarations(t.params, t.n_params, t.name, instance_reserved_keys());
     } catch (const config::ConfigError& e) {

@@ -32,9 +32,10 @@ void Registry::add(const LoadedPlugin& plugin) {
     // Two places of the same precedence (two files the config names, two files in one
     // directory): nothing says which is meant.
     if (other.precedence == plugin.precedence)
-      throw PluginError("type '" + std::string(d.name) + "' is provided by both " +
-                        other.path + " and " + plugin.path + " (" + plugin.origin +
-                        "): remove one, or name the one meant in the config's \"plugins\"");
+      throw PluginError(
+          "type '" + std::string(d.name) + "' is provided by both " + other.path +
+          " and " + plugin.path + " (" + plugin.origin +
+          "): remove one, or name the one meant in the config's \"plugins\"");
     // The config's, then ALULA_PLUGIN_PATH in order, then the install directory: a
     // fresh build overrides a stale installed plugin of the same type.
     const bool replace = plugin.precedence < other.precedence;

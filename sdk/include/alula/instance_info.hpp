@@ -58,8 +58,8 @@ inline void check_internal_declarations(const InstanceInfo& i, bool contribution
     const int32_t c = i.internal_class[k];
     if (c != ALULA_INTERNAL_DIFFERENTIAL && c != ALULA_INTERNAL_ALGEBRAIC &&
         c != ALULA_INTERNAL_MULTIPLIER)
-      throw Error("info(): internal_class[" + std::to_string(k) + "] = " +
-                  std::to_string(c) + " is not an ALULA_INTERNAL_* value");
+      throw Error("info(): internal_class[" + std::to_string(k) +
+                  "] = " + std::to_string(c) + " is not an ALULA_INTERNAL_* value");
   }
   if (!i.internal_scale.empty() && i.internal_scale.size() != n)
     throw Error("info(): internal_scale has " + std::to_string(i.internal_scale.size()) +

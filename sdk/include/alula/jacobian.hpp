@@ -32,11 +32,13 @@ class JacobianWriter {
     // Column-major, as the writer reads it; Eigen requires a single row to be stored
     // row-major, which for one row is the same layout (leading dimension 1).
     constexpr int kOrder =
-        Derived::RowsAtCompileTime == 1 && Derived::ColsAtCompileTime != 1 ? Eigen::RowMajor
-                                                                           : Eigen::ColMajor;
+        Derived::RowsAtCompileTime == 1 && Derived::ColsAtCompileTime != 1
+            ? Eigen::RowMajor
+            : Eigen::ColMajor;
     using Plain =
         Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime,
-                      kOrder, Derived::MaxRowsAtCompileTime, Derived::MaxColsAtCompileTime>;
+                      kOrder, Derived::MaxRowsAtCompileTime,
+                      Derived::MaxColsAtCompileTime>;
     const Plain b = block;  // fixed-size blocks stay on the stack
     w_->add_block(w_->ctx, row0, col0, b.rows(), b.cols(), b.data(), b.rows());
   }

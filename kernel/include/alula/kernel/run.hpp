@@ -41,7 +41,6 @@ struct DescribeOptions {
 };
 int command_describe(const DescribeOptions& o);
 int command_schema();
-int command_conformance(const std::vector<std::string>& targets,
-                        const std::string& params);
+// `alula conformance` is in conformance.hpp (command_conformance).
 
 }  // namespace alula::kernel

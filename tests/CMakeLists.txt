@@ -91,12 +91,15 @@ if(ALULA_SANITIZE)
 endif()
 alula_cli_test(test_conformance cli/test_conformance.cpp LABELS unit
   TEST_PROPERTIES ${_conformance_props})
+# The SDK as a third party meets it: declarations, precedence, internal unknowns, the
+# type reference (issue 20).
+alula_cli_test(test_cli_sdk cli/test_cli_sdk.cpp LABELS unit)
 
 # What `ctest -L "unit|conformance"` needs, without the validation tests (the sanitizer
 # build, .ci/sanitize, builds this target only).
 add_custom_target(alula_unit_tests)
 add_dependencies(alula_unit_tests ${_test_executables} test_cli test_cli_reliability
-  test_checkpoints test_cli_hostile test_conformance alula alula_all_plugins)
+  test_checkpoints test_cli_hostile test_conformance test_cli_sdk alula alula_all_plugins)
 
 # Conformance: the same harness third parties run, on every in-tree plugin (one test
 # each; the test_* plugins break rules on purpose and are exercised above).
@@ -187,3 +190,18 @@ foreach(_src ${_validation_tests})
       DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# A plugin author's path with only an installed Alula (docs/plugin_guide.md): install
+# into a fresh prefix, build examples/third_party against it, conformance, its configs
+# and tests. Budget: about 3 minutes on two cores (two plugins compiled once, one again
+# from the build tree), ccache when the build uses it.
+# Not in the sanitizer build: it installs and builds against the Release tree.
+if(NOT ALULA_SANITIZE)
+get_property(_launcher TARGET alula PROPERTY CXX_COMPILER_LAUNCHER)
+add_test(NAME sdk.third_party
+  COMMAND ${CMAKE_COMMAND} -DALULA_BUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
+          -DWORK=${CMAKE_BINARY_DIR}/sdk_third_party -DLAUNCHER=${_launcher} -DJOBS=2
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/third_party.cmake)
+set_tests_properties(sdk.third_party PROPERTIES LABELS "unit;sdk" TIMEOUT 900
+  RUN_SERIAL TRUE)
+endif()

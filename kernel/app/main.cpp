@@ -76,18 +76,42 @@ int main(int argc, char** argv) {
       ->take_all();
 
   auto* plugins = app.add_subcommand("plugins", "list the plugins on the search path");
-  std::string type;
   auto* describe = app.add_subcommand("describe", "describe a type and its parameters");
-  describe->add_option("type", type, "type name")->required();
+  DescribeOptions dopt;
+  describe->add_option("type", dopt.type, "type name");
+  describe->add_flag("--all", dopt.all,
+                     "every type on the search path, by kind and name");
+  describe->add_option("--format", dopt.format, "text (default) or markdown")
+      ->check(CLI::IsMember({"text", "markdown"}));
   auto* schema = app.add_subcommand("schema", "print the JSON Schema of configs");
   std::vector<std::string> targets;
   auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
   conformance->add_option("targets", targets,
                           "plugin files or type names (default: all)");
-  std::string conformance_params;
-  conformance->add_option("--params", conformance_params,
+  ConformanceOptions conformance_options;
+  conformance->add_option("--params", conformance_options.params,
                           "JSON object merged over each type's example parameters "
                           "(check a variant)");
+  conformance
+      ->add_option("--report", conformance_options.report,
+                   "also write the results to FILE.json (JSON) or FILE.xml (JUnit XML)")
+      ->check(CLI::Validator(
+          [](std::string& f) -> std::string { return unknown_conformance_report(f); },
+          "FILE.json|FILE.xml"));
+  conformance
+      ->add_option("--checks", conformance_options.checks,
+                   "run only these checks (comma-separated names; --list-checks)")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& c) -> std::string { return unknown_conformance_check(c); },
+          "CHECK"));
+  std::string conformance_kind_word;
+  conformance
+      ->add_option("--kind", conformance_kind_word, "check only the types of this kind")
+      ->check(CLI::IsMember(conformance_kind_words()));
+  bool list_checks = false;
+  conformance->add_flag("--list-checks", list_checks,
+                        "print every check with what it verifies, and exit");
   // One conformance check in its own process, started by `conformance` (hidden).
   ConformanceChildArgs child;
   auto* conformance_child = app.add_subcommand("conformance-child", "");
@@ -117,7 +141,7 @@ int main(int argc, char** argv) {
   if (*run) set_crash_activity("while running the analysis");
   if (*validate) set_crash_activity("while validating the config");
   if (*plugins) set_crash_activity("while listing the plugins");
-  if (*describe) set_crash_activity("while describing type " + type);
+  if (*describe) set_crash_activity("while describing type " + dopt.type);
   if (*schema) set_crash_activity("while writing the schema");
   if (*conformance) set_crash_activity("while running the conformance checks");
   if (*run) {
@@ -131,9 +155,23 @@ int main(int argc, char** argv) {
   }
   if (*validate) return command_validate(ro);
   if (*plugins) return command_plugins();
-  if (*describe) return command_describe(type);
+  if (*describe) {
+    if (dopt.all == !dopt.type.empty()) {
+      std::cerr << "describe: give a type name or --all (not both)\n"
+                   "Run with --help for more information.\n";
+      return kUsageError;
+    }
+    return command_describe(dopt);
+  }
   if (*schema) return command_schema();
-  if (*conformance) return command_conformance(targets, conformance_params);
+  if (*conformance && list_checks) {
+    list_conformance_checks(std::cout);
+    return 0;
+  }
+  if (*conformance) {
+    conformance_options.kind = conformance_kind(conformance_kind_word);
+    return command_conformance(targets, conformance_options);
+  }
   if (*conformance_child) return run_conformance_child(child);
   return kUsageError;
 }

@@ -19,6 +19,7 @@ include(src/analysis/sources.cmake)
 include(src/output/sources.cmake)
 include(src/conformance/sources.cmake)
 include(src/solver/sources.cmake)
+include(src/sweep/sources.cmake)
 target_include_directories(alula_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(alula_kernel
   PUBLIC alula_config Alula::sdk Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json
@@ -42,6 +43,18 @@ target_link_libraries(alula_kernel PRIVATE Spectra::Spectra)
 
 add_executable(alula app/main.cpp)
 target_link_libraries(alula PRIVATE alula_kernel CLI11::CLI11)
+# The MPI engine of `alula sweep` (Open MPI from Debian; optional: without it the local
+# and job-array engines remain). Only the binary links MPI, never libalula or a plugin.
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  target_sources(alula PRIVATE app/mpi_engine.cpp)
+  target_link_libraries(alula PRIVATE MPI::MPI_C)
+  # The C API from C++: no deprecated MPI C++ bindings (libmpi_cxx).
+  target_compile_definitions(alula PRIVATE ALULA_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  message(STATUS "alula sweep: MPI engine (${MPI_C_LIBRARIES})")
+else()
+  message(STATUS "alula sweep: no MPI found, local and job-array engines only")
+endif()
 target_compile_options(alula PRIVATE ${ALULA_WARNINGS})
 # bin/ next to plugins/ in the build tree: the loader looks in <exe>/../plugins.
 set_target_properties(alula PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin

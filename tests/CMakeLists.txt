@@ -94,6 +94,17 @@ alula_cli_test(test_conformance cli/test_conformance.cpp LABELS unit
 # The SDK as a third party meets it: declarations, precedence, internal unknowns, the
 # type reference (issue 20).
 alula_cli_test(test_cli_sdk cli/test_cli_sdk.cpp LABELS unit)
+# Parameter studies: the local, MPI and job-array engines of `alula sweep` (issue 21).
+# The MPI case runs when alula was built with MPI (kernel/CMakeLists.txt finds it the
+# same way) and mpirun is there.
+find_package(MPI COMPONENTS C QUIET)
+find_program(ALULA_MPIRUN mpirun)
+set(_mpirun "")
+if(MPI_C_FOUND AND ALULA_MPIRUN)
+  set(_mpirun "${ALULA_MPIRUN}")
+endif()
+alula_cli_test(test_sweep cli/test_sweep.cpp LABELS unit
+  DEFINITIONS ALULA_MPIRUN="${_mpirun}")
 
 # What `ctest -L "unit|conformance"` needs, without the validation tests (the sanitizer
 # build, .ci/sanitize, builds this target only).
@@ -159,7 +170,8 @@ foreach(_cfg ${_configs})
   file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR}/configs ${_cfg})
   string(REPLACE "/" "." _tname ${_rel})
   string(REPLACE ".json" "" _tname ${_tname})
-  if(_tname IN_LIST ALULA_CONFIGS_RUN_BY_TESTS)
+  # Sweep files are not configs: test_sweep runs them through `alula sweep`.
+  if(_tname IN_LIST ALULA_CONFIGS_RUN_BY_TESTS OR _rel MATCHES "\\.sweep\\.json$")
     continue()
   endif()
   add_test(NAME config.${_tname}

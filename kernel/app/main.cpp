@@ -6,14 +6,20 @@
 // line on stderr (docs/cli.md). A fatal signal names what was running (crash_report.hpp).
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 
 #include "alula/kernel/conformance.hpp"
 #include "alula/kernel/crash_report.hpp"
 #include "alula/kernel/log.hpp"
 #include "alula/kernel/run.hpp"
+#include "alula/kernel/sweep.hpp"
 #include "alula/kernel/thread_count.hpp"
 #include "alula/version.hpp"
+#ifdef ALULA_WITH_MPI
+#include "mpi_engine.hpp"
+#endif
 
 namespace {
 
@@ -84,6 +90,22 @@ int main(int argc, char** argv) {
   describe->add_option("--format", dopt.format, "text (default) or markdown")
       ->check(CLI::IsMember({"text", "markdown"}));
   auto* schema = app.add_subcommand("schema", "print the JSON Schema of configs");
+  alula::kernel::sweep::Options so;
+  std::string sweep_out, sweep_collect;
+  auto* sweep = app.add_subcommand(
+      "sweep", "a parameter study: one alula run per case, one table (docs/sweeps.md)");
+  sweep->add_option("sweep", so.sweep_file, "sweep file (JSON)");
+  sweep->add_option("-o,--output", sweep_out, "output directory (default out/<sweep>)");
+  sweep
+      ->add_option("--workers", so.workers,
+                   "local engine: cases at a time (default: the number of cores)")
+      ->check(CLI::Range(1, 1024));
+  sweep
+      ->add_option("--case-index", so.case_index,
+                   "run this case only (job arrays; default SLURM_ARRAY_TASK_ID if set)")
+      ->check(CLI::NonNegativeNumber);
+  sweep->add_option("--collect", sweep_collect,
+                    "build DIR/sweep.csv from the case directories, run nothing");
   std::vector<std::string> targets;
   auto* conformance = app.add_subcommand("conformance", "run the conformance checks");
   conformance->add_option("targets", targets,
@@ -143,6 +165,7 @@ int main(int argc, char** argv) {
   if (*plugins) set_crash_activity("while listing the plugins");
   if (*describe) set_crash_activity("while describing type " + dopt.type);
   if (*schema) set_crash_activity("while writing the schema");
+  if (*sweep) set_crash_activity("while running a sweep");
   if (*conformance) set_crash_activity("while running the conformance checks");
   if (*run) {
     ro.resume = resume_dir;
@@ -164,6 +187,29 @@ int main(int argc, char** argv) {
     return command_describe(dopt);
   }
   if (*schema) return command_schema();
+  if (*sweep) {
+    so.output_dir = sweep_out;
+    so.collect = sweep_collect;
+    if (so.collect.empty() == so.sweep_file.empty()) {
+      std::cerr << "sweep: give a sweep file, or --collect DIR (not both)\n"
+                   "Run with --help for more information.\n";
+      return kUsageError;
+    }
+    if (so.case_index < 0)
+      if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID")) {
+        long v = -1;
+        const auto [p, ec] = std::from_chars(id, id + std::strlen(id), v);
+        if (ec != std::errc() || *p != '\0' || v < 0) {
+          std::cerr << "sweep: SLURM_ARRAY_TASK_ID='" << id << "' is not a case index\n";
+          return kUsageError;
+        }
+        so.case_index = v;
+      }
+#ifdef ALULA_WITH_MPI
+    if (alula::app::under_mpirun()) return alula::app::run_sweep_under_mpi(so);
+#endif
+    return alula::kernel::sweep::command_sweep(so);
+  }
   if (*conformance && list_checks) {
     list_conformance_checks(std::cout);
     return 0;

@@ -67,6 +67,10 @@ function(alula_cli_test name source)
   add_dependencies(${name} alula alula_all_plugins)
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ${ALULA_TEST_ENV}
     ${ARG_TEST_PROPERTIES} DISCOVERY_TIMEOUT 60)
+  # Every unit CLI test is in alula_unit_tests (the sanitizer build's target) by itself.
+  if("unit" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY ALULA_CLI_UNIT_TESTS ${name})
+  endif()
 endfunction()
 
 alula_cli_test(test_cli cli/test_cli.cpp LABELS unit)
@@ -100,7 +104,8 @@ alula_cli_test(test_cli_sdk cli/test_cli_sdk.cpp LABELS unit)
 find_package(MPI COMPONENTS C QUIET)
 find_program(ALULA_MPIRUN mpirun)
 set(_mpirun "")
-if(MPI_C_FOUND AND ALULA_MPIRUN)
+# Not under the sanitizers: Open MPI's own allocations at MPI_Init are leaks to LSan.
+if(MPI_C_FOUND AND ALULA_MPIRUN AND NOT ALULA_SANITIZE)
   set(_mpirun "${ALULA_MPIRUN}")
 endif()
 alula_cli_test(test_sweep cli/test_sweep.cpp LABELS unit
@@ -109,8 +114,9 @@ alula_cli_test(test_sweep cli/test_sweep.cpp LABELS unit
 # What `ctest -L "unit|conformance"` needs, without the validation tests (the sanitizer
 # build, .ci/sanitize, builds this target only).
 add_custom_target(alula_unit_tests)
-add_dependencies(alula_unit_tests ${_test_executables} test_cli test_cli_reliability
-  test_checkpoints test_cli_hostile test_conformance test_cli_sdk alula alula_all_plugins)
+get_property(_cli_unit_tests GLOBAL PROPERTY ALULA_CLI_UNIT_TESTS)
+add_dependencies(alula_unit_tests ${_test_executables} ${_cli_unit_tests} alula
+  alula_all_plugins)
 
 # Conformance: the same harness third parties run, on every in-tree plugin (one test
 # each; the test_* plugins break rules on purpose and are exercised above).

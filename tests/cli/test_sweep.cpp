@@ -80,6 +80,12 @@ void expect_analytic(const std::vector<std::vector<std::string>>& rows) {
     const double f = std::sqrt(kStiffness[i] / kMass) / (2.0 * std::numbers::pi);
     EXPECT_NEAR(std::stod(r[2]), f, 1e-6 * f) << "k = " << kStiffness[i];
     EXPECT_NEAR(std::stod(r[3]), -0.05, 1e-8) << "u at the quarter period";
+    // The rate of u's time integral over the run (stat "rate"): the mean of the
+    // displacement A (cos(omega t) - 1) over a quarter period, A (2 / pi - 1) whatever k.
+    // The integral is the trapezoidal rule over IDA's steps, a few tens a quarter period
+    // at order 5 (measured 2e-6 to 4e-6 off): 2e-4 of A.
+    const double mean = 0.05 * (2.0 / std::numbers::pi - 1.0);
+    EXPECT_NEAR(std::stod(r[4]), mean, 2e-4 * 0.05);
     EXPECT_EQ(r[r.size() - 3], "ok");
   }
 }

@@ -148,25 +148,44 @@ std::map<std::string, std::vector<double>> read_columns(const fs::path& f,
   return cols;
 }
 
-double statistic(const Collect& c, const std::vector<double>& x,
-                 const std::vector<double>& y) {
+// The statistic of column y over the rows whose window value w lies in [from, to]; t is
+// the abscissa (time), for the trapezoidal mean and the rate.
+double statistic(const Collect& c, const std::vector<double>& w,
+                 const std::vector<double>& t, const std::vector<double>& y) {
   const double nan = std::nan("");
-  if (y.empty()) return nan;
+  if (y.empty() || w.size() != y.size() || t.size() != y.size()) return nan;
   if (c.stat == Collect::Stat::Final) return y.back();
   double best = nan, area = 0.0, span = 0.0;
-  bool any = false;
+  long first = -1, last = -1;
   for (std::size_t k = 0; k < y.size(); ++k) {
-    if (x[k] < c.from || x[k] > c.to) continue;
-    if (c.stat == Collect::Stat::Max) best = any ? std::max(best, y[k]) : y[k];
-    if (c.stat == Collect::Stat::Min) best = any ? std::min(best, y[k]) : y[k];
-    if (c.stat == Collect::Stat::Mean && any && k > 0 && x[k - 1] >= c.from) {
-      area += 0.5 * (y[k] + y[k - 1]) * (x[k] - x[k - 1]);
-      span += x[k] - x[k - 1];
+    // A tolerance of 1e-9 of the window's scale: a row meant to be at `from` (a cycle
+    // boundary) is printed with 12 digits.
+    const double tol = 1e-9 * (1.0 + std::abs(w[k]));
+    if (w[k] < c.from - tol || w[k] > c.to + tol) continue;
+    if (first < 0) {
+      first = static_cast<long>(k);
+    } else {
+      area += 0.5 * (y[k] + y[k - 1]) * (t[k] - t[k - 1]);
+      span += t[k] - t[k - 1];
     }
-    any = true;
+    last = static_cast<long>(k);
+    if (c.stat == Collect::Stat::Max)
+      best = std::isnan(best) ? y[k] : std::max(best, y[k]);
+    if (c.stat == Collect::Stat::Min)
+      best = std::isnan(best) ? y[k] : std::min(best, y[k]);
   }
-  if (c.stat == Collect::Stat::Mean) return span > 0.0 ? area / span : nan;
-  return best;
+  if (first < 0) return nan;
+  const auto f = static_cast<std::size_t>(first), l = static_cast<std::size_t>(last);
+  switch (c.stat) {
+    case Collect::Stat::Mean:
+      return span > 0.0 ? area / span : nan;
+    case Collect::Stat::Change:
+      return y[l] - y[f];
+    case Collect::Stat::Rate:
+      return t[l] > t[f] ? (y[l] - y[f]) / (t[l] - t[f]) : nan;
+    default:
+      return best;
+  }
 }
 
 std::string number_text(double v) {
@@ -198,9 +217,10 @@ std::string table_row(const Spec& s, const Case& c, const fs::path& dir) {
     double v = std::nan("");
     if (!col.probe.empty()) {
       const auto it = cols.find(col.probe);
-      const auto xs = cols.find(abscissa);
-      if (it != cols.end() && xs != cols.end())
-        v = statistic(col, xs->second, it->second);
+      const auto ts = cols.find(abscissa);
+      const auto ws = cols.find(col.window.empty() ? abscissa : col.window);
+      if (it != cols.end() && ts != cols.end() && ws != cols.end())
+        v = statistic(col, ws->second, ts->second, it->second);
     } else if (summary.is_object()) {
       const json::json_pointer p(col.summary);
       if (summary.contains(p) && summary.at(p).is_number())

@@ -74,7 +74,10 @@ Collect::Stat stat_of(const json& v, const Where& at) {
   if (s == "mean") return Collect::Stat::Mean;
   if (s == "max") return Collect::Stat::Max;
   if (s == "min") return Collect::Stat::Min;
-  at.fail("unknown statistic '" + s + "'; expected final, mean, max or min");
+  if (s == "change") return Collect::Stat::Change;
+  if (s == "rate") return Collect::Stat::Rate;
+  at.fail("unknown statistic '" + s +
+          "'; expected final, mean, max, min, change or rate");
 }
 
 }  // namespace
@@ -169,6 +172,9 @@ Spec spec_from_json(const json& j, const fs::path& file) {
       if (!member(c, "from").is_null())
         col.from = number_of(member(c, "from"), at.child("from"));
       if (!member(c, "to").is_null()) col.to = number_of(member(c, "to"), at.child("to"));
+      if (!member(c, "window").is_null())
+        col.window =
+            string_of(member(c, "window"), at.child("window"), "a probes.csv column");
     } else {
       col.summary =
           string_of(summary, at.child("summary"), "a JSON pointer into summary.json");
@@ -201,7 +207,7 @@ json spec_json(const Spec& s) {
   for (const auto& p : s.parameters)
     j["parameters"].push_back(
         {{"name", p.name}, {"pointer", p.pointer}, {"values", p.values}});
-  static const char* stats[] = {"final", "mean", "max", "min"};
+  static const char* stats[] = {"final", "mean", "max", "min", "change", "rate"};
   for (const auto& c : s.collect) {
     json o = {{"name", c.name}};
     if (c.probe.empty()) {
@@ -211,6 +217,7 @@ json spec_json(const Spec& s) {
       o["stat"] = stats[static_cast<int>(c.stat)];
       if (std::isfinite(c.from)) o["from"] = c.from;
       if (std::isfinite(c.to)) o["to"] = c.to;
+      if (!c.window.empty()) o["window"] = c.window;
     }
     j["collect"].push_back(o);
   }

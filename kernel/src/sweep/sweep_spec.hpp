@@ -20,10 +20,16 @@ struct Parameter {
 // One collected value per case: a statistic of a probes.csv column, or a value of
 // summary.json at a JSON pointer.
 struct Collect {
-  enum class Stat { Final, Mean, Max, Min };
+  // change: y(to) - y(from); rate: that divided by the time between the two rows (the
+  // mean of a quantity whose time integral the column is: a cycle-mean force from an
+  // impulse probe).
+  enum class Stat { Final, Mean, Max, Min, Change, Rate };
   std::string name;
   std::string probe;  // probes.csv column (empty for a summary value)
   Stat stat = Stat::Final;
+  // The column from and to are read in (default: the abscissa, probes.csv's first):
+  // e.g. a probe of t f, so a window in cycles follows a swept frequency.
+  std::string window;
   double from = -HUGE_VAL;  // mean, max, min: rows with the abscissa in [from, to]
   double to = HUGE_VAL;
   std::string summary;  // JSON pointer into summary.json

@@ -103,7 +103,7 @@ TEST(FuzzHarness, StructureMutationsKeepTheConfigJson) {
     if (n == 0) continue;
     buf.resize(n);
     const auto in = alula::fuzz::split_input(buf);
-    EXPECT_NO_THROW((void)nlohmann::json::parse(in.config)) << k;
+    EXPECT_TRUE(nlohmann::json::accept(in.config)) << k;
     EXPECT_GE(in.overrides.size(), 3u) << k;  // the seed's overrides are kept
     changed += buf != seed;
   }
